@@ -1,0 +1,617 @@
+"""The Landlab component: fields in, particles stepped, fields out.
+
+It orchestrates and holds no physics: the kernels are in :mod:`.physics`, the
+particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`.
+"""
+
+import numpy as np
+from landlab import Component, NodeStatus
+
+from .bed import Bed
+from .budget import Budget, VolumeBudget
+from .particles import ParticleSet
+from .physics.sph import PAPER
+from .raster import flow_at_nodes
+from .seeding import hexagonal_layer, square_layer
+from .solver import ParticleSolver, Physics, RasterGeometry, pressure_code, relation_code
+from .terrain import INTERIOR, OUTLET, WALL
+from .validate import (
+    node_parameter,
+    require_choice,
+    require_field_values,
+    require_number,
+    require_raster,
+)
+
+_RELEASE = "debris_flow__release_thickness"
+_WATER = "surface_water__depth"
+
+
+class DebrisFlowParticles(Component):
+    r"""Debris-flow runout, entrainment and deposition with depth-integrated particles.
+
+    The flow is a set of particles, each a column of soil-water mixture of
+    volume :math:`V_j` and soil concentration :math:`c_j`, moving over the
+    bed surface ``topographic__elevation`` with the momentum balance of
+    Eq. (1) of the paper,
+
+    .. math::
+
+        \frac{D\mathbf{v}}{Dt} = -g\nabla z_s - g \nabla h
+        - \frac{\boldsymbol{\tau}_b}{\rho h},
+        \qquad
+        \boldsymbol{\tau}_b = \left(\rho g R_h i_{cr}(c) |v|^m
+        + \rho g \frac{n^2}{R_h^{1/3}} |v|^2\right) \frac{\mathbf{v}}{|\mathbf{v}|},
+
+    where the flow depth is the kernel sum :math:`h_i = \sum_j V_j W(r_{ij})`
+    and its gradient is the SPH pair force (the paper's pair force as an
+    option). The bed (``soil__depth``) is stable where it lies: it moves only
+    when released (``debris_flow__release_thickness``) or entrained by a flow;
+    particles held at rest by the yield term join it.
+
+    Material enters at the start of each :meth:`run_one_step`:
+    ``debris_flow__release_thickness`` is taken out of ``soil__depth`` and
+    moves as particles with the bed's concentration (``max_concentration``
+    for in-situ soil), and ``surface_water__depth`` becomes water particles
+    (c = 0); both fields are then set to zero, so that a coupled water
+    component neither loses nor doubles water. Only core nodes release.
+
+    Closed nodes are walls; particles that reach an open boundary node leave
+    and are tallied in :attr:`budget`.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        A raster with square cells.
+    manning_n : float or array_like, optional
+        Manning coefficient n (s m^-1/3), scalar or one value per node.
+    critical_slope : float or array_like, optional
+        Critical deposition gradient of the loose deposit i_cr at
+        ``max_concentration`` (tan of the repose angle), scalar or per node.
+    diffusion_coefficient : float, optional
+        Soil-water mixing coefficient D (m2/s).
+    max_concentration : float, optional
+        Soil volume concentration of the loose deposit, c_max.
+    critical_slope_relation : {"linear", "takahashi"}, optional
+        Shape of i_cr(c) between i_cr(0) = 0 and i_cr(c_max) = critical_slope.
+    particle_spacing : float, optional
+        d0 (m), the lateral size of a particle and the kernel scale; defaults
+        to the node spacing.
+    particle_height : float, optional
+        h0 (m): the nominal particle volume is ``h0 * d0**2``.
+    water_density, sediment_density : float, optional
+        rho_w and rho_s (kg/m3).
+    grav_accel : float, optional
+        g (m/s2).
+    courant_number : float, optional
+        C in the time step ``dt <= C d0 / (sqrt(g h_max) + |v|_max)``.
+    pressure_model : {"sph", "paper"}, optional
+        Shallow-water SPH (default) or the paper's pair force (stable only on
+        a hexagonal packing of one particle per d0**2, see MODEL.md).
+    hydraulic_radius : {"depth", "spacing"}, optional
+        R_h = local depth (default; the rest threshold is then exactly i_cr)
+        or R_h = d0 (the paper's literal choice).
+    gravity_model : {"projected", "small_slope"}, optional
+        Project gravity and the yield term onto the bed (exact Coulomb
+        acceleration on steep slopes) or use the small-slope form.
+    kernel_support : float, optional
+        Kernel support in units of d0 (2 to 4).
+    yield_exponent : float, optional
+        m in Eq. (3).
+    settle_time : float, optional
+        Time (s) a particle must be held at rest before it joins the bed.
+    relaxation_steps : int, optional
+        Damped pressure-only steps that relax each new batch of particles
+        inside the cells it was seeded in, before it joins the flow.
+    seed_jitter : float, optional
+        Random displacement of seeded particles, as a fraction of their
+        spacing (0 to 0.45).
+    seed : int, optional
+        Seed of the random numbers used for seeding.
+
+    Examples
+    --------
+    A block of loose soil released on a 30-degree plane slides down, and all
+    of its soil is accounted for:
+
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_debris import DebrisFlowParticles
+    >>> grid = RasterModelGrid((20, 8), xy_spacing=1.0)
+    >>> z = grid.add_field("topographic__elevation", np.tan(np.radians(30)) * grid.y_of_node,
+    ...                    at="node")
+    >>> soil = grid.add_zeros("soil__depth", at="node")
+    >>> block = (grid.y_of_node > 12) & (grid.y_of_node < 17) & (grid.status_at_node == 0)
+    >>> soil[block] = 1.0
+    >>> z += soil
+    >>> release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    >>> release[block] = 1.0
+    >>> flow = DebrisFlowParticles(grid, critical_slope=0.3, particle_height=0.25)
+    >>> flow.run_one_step(1.0)
+    >>> flow.number_of_particles > 0
+    True
+    >>> bool(np.all(grid.at_node["soil__depth"][block] == 0.0))
+    True
+    >>> flow.budget.soil.relative_error < 1e-12
+    True
+
+    References
+    ----------
+    **Required Software Citation(s) Specific to this Component**
+
+    Zhang, N., et al. (2016). Simulation of rainfall-induced debris flow
+    considering material entrainment. Engineering Geology.
+
+    **Additional References**
+
+    Keck, J., Istanbulluoglu, E., Campforts, B., Tucker, G., Horner-Devine,
+    A. (2024). A landslide runout model for sediment transport, landscape
+    evolution, and hazard assessment applications. Earth Surface Dynamics 12,
+    1165-1191. https://doi.org/10.5194/esurf-12-1165-2024
+    """
+
+    _name = "DebrisFlowParticles"
+
+    _unit_agnostic = False
+
+    _cite_as = """@article{zhang2016debrisflow,
+      author = {Zhang, N.},
+      title = {Simulation of rainfall-induced debris flow considering material
+               entrainment},
+      journal = {Engineering Geology},
+      year = {2016}
+    }"""
+
+    _info = {
+        "topographic__elevation": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Land surface topographic elevation",
+        },
+        "soil__depth": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Depth of soil or weathered bedrock",
+        },
+        _RELEASE: {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Thickness of soil that fails and starts to move at the next step",
+        },
+        _WATER: {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Depth of water on the surface",
+        },
+        "debris_flow__flow_depth": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Depth of moving debris-flow material",
+        },
+        "debris_flow__speed": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m/s",
+            "mapping": "node",
+            "doc": "Depth-averaged speed of moving debris-flow material",
+        },
+        "debris_flow__max_flow_depth": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Largest debris-flow depth since the event began",
+        },
+        "debris_flow__max_speed": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m/s",
+            "mapping": "node",
+            "doc": "Largest debris-flow speed since the event began",
+        },
+        "debris_flow__deposit_thickness": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Cumulative thickness deposited on the bed since the event began",
+        },
+        "debris_flow__erosion_depth": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Cumulative thickness of bed released or entrained since the event began",
+        },
+        "debris_flow__soil_concentration": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "-",
+            "mapping": "node",
+            "doc": "Depth-averaged soil volume concentration of moving material",
+        },
+    }
+
+    def __init__(
+        self,
+        grid,
+        *,
+        manning_n=0.1,
+        critical_slope=0.7,
+        diffusion_coefficient=0.0,
+        max_concentration=0.6,
+        critical_slope_relation="linear",
+        particle_spacing=None,
+        particle_height=0.5,
+        water_density=1000.0,
+        sediment_density=2650.0,
+        grav_accel=9.81,
+        courant_number=0.15,
+        pressure_model="sph",
+        hydraulic_radius="depth",
+        gravity_model="projected",
+        kernel_support=2.0,
+        yield_exponent=0.01,
+        settle_time=1.0,
+        relaxation_steps=500,
+        seed_jitter=0.15,
+        seed=0,
+    ):
+        require_raster(grid)
+        for name in ("topographic__elevation", "soil__depth"):
+            if name not in grid.at_node:
+                raise ValueError(f"{name}: required node field is missing from the grid")
+        super().__init__(grid)
+
+        self._manning_n = node_parameter("manning_n", manning_n, grid, 0.0)
+        self._critical_slope = node_parameter("critical_slope", critical_slope, grid, 0.0,
+                                              low_open=True)
+        self._diffusion_coefficient = require_number("diffusion_coefficient",
+                                                     diffusion_coefficient, low=0.0)
+        c_max = require_number("max_concentration", max_concentration, low=0.0, high=1.0,
+                               low_open=True, high_open=True)
+        relation = require_choice("critical_slope_relation", critical_slope_relation,
+                                  {"linear", "takahashi"})
+        if particle_spacing is None:
+            particle_spacing = grid.dx
+        d0 = require_number("particle_spacing", particle_spacing, low=0.0, low_open=True)
+        h0 = require_number("particle_height", particle_height, low=0.0, low_open=True)
+        rho_w = require_number("water_density", water_density, low=0.0, low_open=True)
+        rho_s = require_number("sediment_density", sediment_density, low=rho_w, low_open=True)
+        g = require_number("grav_accel", grav_accel, low=0.0, low_open=True)
+        courant = require_number("courant_number", courant_number, low=0.0, high=0.5,
+                                 low_open=True)
+        pressure = require_choice("pressure_model", pressure_model, {"sph", "paper"})
+        radius = require_choice("hydraulic_radius", hydraulic_radius, {"depth", "spacing"})
+        gravity = require_choice("gravity_model", gravity_model, {"projected", "small_slope"})
+        support = require_number("kernel_support", kernel_support, low=2.0, high=4.0)
+        m = require_number("yield_exponent", yield_exponent, low=0.0, high=1.0)
+        settle = require_number("settle_time", settle_time, low=0.0)
+        if isinstance(relaxation_steps, bool) or not isinstance(relaxation_steps, (int, np.integer)):
+            raise TypeError("relaxation_steps: expected an integer")
+        if relaxation_steps < 0:
+            raise ValueError(f"relaxation_steps: must be >= 0, got {relaxation_steps}")
+        self._jitter = require_number("seed_jitter", seed_jitter, low=0.0, high=0.45)
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise TypeError("seed: expected an integer")
+        self._relaxation_steps = int(relaxation_steps)
+        self._check_boundaries()
+        self._check_bed()
+        for name in (_RELEASE, _WATER):
+            if name in grid.at_node:
+                self._check_source(name)
+
+        self._physics = Physics(
+            grav_accel=g,
+            particle_spacing=d0,
+            particle_height=h0,
+            max_concentration=c_max,
+            density_ratio=rho_s / rho_w - 1.0,
+            relation=relation_code(relation),
+            yield_exponent=m,
+            pressure_model=pressure_code(pressure),
+            hydraulic_radius_is_depth=radius == "depth",
+            project_on_slope=gravity == "projected",
+            kernel_support=support,
+            courant_number=courant,
+            settle_time=settle,
+        )
+        self._options = {
+            "critical_slope_relation": relation,
+            "pressure_model": pressure,
+            "hydraulic_radius": radius,
+            "gravity_model": gravity,
+            "water_density": rho_w,
+            "sediment_density": rho_s,
+        }
+        self._rng = np.random.default_rng(seed)
+        geometry = RasterGeometry(float(grid.x_of_node[0]), float(grid.y_of_node[0]),
+                                  float(grid.dx), grid.shape[0], grid.shape[1])
+        self._solver = ParticleSolver(geometry, self._physics)
+
+        self.initialize_output_fields()
+        self._node_code = self._build_node_code()
+        self._bc_code = grid.bc_set_code
+        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max)
+        self._initial_bed_soil = self._bed.soil_volume()
+        self._initial_bed_water = self._bed.water_volume(grid.at_node["soil__depth"])
+        self._added_water = 0.0
+        self._external_soil = 0.0
+        self._external_water = 0.0
+        self._released_soil = 0.0
+        self._released_water = 0.0
+        self._time = 0.0
+
+    # -- checks ------------------------------------------------------------------
+    def _active_nodes(self):
+        return self._grid.status_at_node != NodeStatus.CLOSED
+
+    def _check_boundaries(self):
+        if np.any(self._grid.status_at_node == NodeStatus.LOOPED):
+            raise ValueError("status_at_node: looped boundaries are not supported")
+
+    def _check_bed(self):
+        active = self._active_nodes()
+        for name in ("topographic__elevation", "soil__depth"):
+            require_field_values(self._grid, name, active,
+                                 nonnegative=name == "soil__depth")
+
+    def _check_source(self, name):
+        require_field_values(self._grid, name, self._grid.core_nodes)
+        if name == _RELEASE:
+            core = self._grid.core_nodes
+            excess = self._grid.at_node[_RELEASE][core] - self._grid.at_node["soil__depth"][core]
+            if np.any(excess > 0.0):
+                raise ValueError(
+                    f"{_RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s)"
+                )
+
+    def _build_node_code(self):
+        status = self._grid.status_at_node
+        code = np.full(status.size, INTERIOR, dtype=np.int8)
+        code[(status == NodeStatus.FIXED_VALUE) | (status == NodeStatus.FIXED_GRADIENT)] = OUTLET
+        code[status == NodeStatus.CLOSED] = WALL
+        return code
+
+    # -- parameters ------------------------------------------------------------
+    @property
+    def manning_n(self):
+        """Manning coefficient at each node (s m^-1/3)."""
+        return self._manning_n
+
+    @property
+    def critical_slope(self):
+        """Critical deposition gradient at max_concentration, at each node."""
+        return self._critical_slope
+
+    @property
+    def diffusion_coefficient(self):
+        """Soil-water mixing coefficient D (m2/s)."""
+        return self._diffusion_coefficient
+
+    @property
+    def max_concentration(self):
+        """Soil concentration of the loose deposit, c_max."""
+        return self._physics.max_concentration
+
+    @property
+    def particle_spacing(self):
+        """Particle spacing d0 (m)."""
+        return self._physics.particle_spacing
+
+    @property
+    def particle_height(self):
+        """Nominal particle height h0 (m)."""
+        return self._physics.particle_height
+
+    @property
+    def grav_accel(self):
+        """Gravitational acceleration (m/s2)."""
+        return self._physics.grav_accel
+
+    @property
+    def courant_number(self):
+        """Courant number of the time step."""
+        return self._physics.courant_number
+
+    @property
+    def water_density(self):
+        """Water density (kg/m3)."""
+        return self._options["water_density"]
+
+    @property
+    def sediment_density(self):
+        """Sediment density (kg/m3)."""
+        return self._options["sediment_density"]
+
+    @property
+    def pressure_model(self):
+        """"sph" or "paper"."""
+        return self._options["pressure_model"]
+
+    @property
+    def hydraulic_radius(self):
+        """"depth" or "spacing"."""
+        return self._options["hydraulic_radius"]
+
+    @property
+    def gravity_model(self):
+        """"projected" or "small_slope"."""
+        return self._options["gravity_model"]
+
+    @property
+    def critical_slope_relation(self):
+        """"linear" or "takahashi"."""
+        return self._options["critical_slope_relation"]
+
+    # -- state -------------------------------------------------------------------
+    @property
+    def time(self):
+        """Simulated time since the component was created (s)."""
+        return self._time
+
+    @property
+    def number_of_particles(self):
+        """Number of moving particles."""
+        return self._solver.particles.n
+
+    @property
+    def particles(self):
+        """Read-only views of the particles: x, y, vx, vy, volume, depth, c, moving."""
+        return self._solver.particles.views()
+
+    @property
+    def number_of_substeps(self):
+        """Internal time steps taken so far."""
+        return self._solver.substeps
+
+    @property
+    def particle_steps(self):
+        """Sum over the internal time steps of the number of particles moved."""
+        return self._solver.particle_steps
+
+    @property
+    def budget(self):
+        """Soil and water volumes (m3): moving, bed, outflow, inputs and transfers.
+
+        ``flow.budget.relative_error`` is zero to round-off in every run.
+        """
+        s = self._solver
+        thickness = self._grid.at_node["soil__depth"]
+        soil = VolumeBudget(
+            moving=s.particles.soil_volume,
+            bed=self._bed.soil_volume(),
+            outflow=s.outflow_soil,
+            initial_bed=self._initial_bed_soil,
+            added=0.0,
+            external=self._external_soil,
+            released=self._released_soil,
+            entrained=0.0,
+            deposited=s.deposited_soil,
+        )
+        water = VolumeBudget(
+            moving=s.particles.water_volume,
+            bed=self._bed.water_volume(thickness),
+            outflow=s.outflow_water,
+            initial_bed=self._initial_bed_water,
+            added=self._added_water,
+            external=self._external_water,
+            released=self._released_water,
+            entrained=0.0,
+            deposited=s.deposited_water,
+        )
+        return Budget(soil=soil, water=water)
+
+    # -- running -----------------------------------------------------------------
+    def run_one_step(self, dt):
+        """Advance the flow by ``dt`` seconds (sub-stepped internally).
+
+        Parameters
+        ----------
+        dt : float
+            Duration (s), > 0.
+        """
+        dt = require_number("dt", dt, low=0.0, low_open=True)
+        grid = self._grid
+        if grid.bc_set_code != self._bc_code:
+            self._check_boundaries()
+        self._check_bed()
+        sources = [name for name in (_RELEASE, _WATER) if name in grid.at_node]
+        for name in sources:
+            self._check_source(name)
+        # Every check has passed: from here on the fields change.
+        if grid.bc_set_code != self._bc_code:
+            self._node_code = self._build_node_code()
+            self._bc_code = grid.bc_set_code
+        thickness = grid.at_node["soil__depth"]
+        surface = grid.at_node["topographic__elevation"]
+        soil_change, water_change = self._bed.absorb_external_change(thickness)
+        self._external_soil += soil_change
+        self._external_water += water_change
+        for name in sources:
+            self._seed(name)
+
+        fields = grid.at_node
+        remaining = dt
+        while remaining > 0.0 and self._solver.particles.n > 0:
+            step = self._solver.step(
+                remaining, surface, thickness, self._bed.soil,
+                fields["debris_flow__deposit_thickness"], self._node_code, self._manning_n,
+                self._critical_slope, fields["debris_flow__max_flow_depth"],
+                fields["debris_flow__max_speed"],
+            )
+            remaining -= step
+            if remaining <= 1e-12 * dt:
+                break
+        self._time += dt
+        self._bed.remember(thickness)
+        flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
+                      fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
+        np.maximum(fields["debris_flow__max_flow_depth"], fields["debris_flow__flow_depth"],
+                   out=fields["debris_flow__max_flow_depth"])
+        np.maximum(fields["debris_flow__max_speed"], fields["debris_flow__speed"],
+                   out=fields["debris_flow__max_speed"])
+
+    def _seed(self, name):
+        """Turn a source field into particles at core nodes, and zero it there."""
+        grid = self._grid
+        values = grid.at_node[name]
+        core = grid.core_nodes
+        nodes = core[values[core] > 0.0]
+        if nodes.size == 0:
+            return
+        layer = values[nodes].copy()
+        thickness = grid.at_node["soil__depth"]
+        if name == _RELEASE:
+            soil_taken = self._bed.take(nodes, layer, thickness,
+                                        grid.at_node["topographic__elevation"])
+            grid.at_node["debris_flow__erosion_depth"][nodes] += layer
+            self._released_soil += float(soil_taken.sum())
+            self._released_water += float((layer * self._bed.cell_area - soil_taken).sum())
+        else:
+            soil_taken = np.zeros(nodes.size)
+            self._added_water += float(layer.sum() * self._bed.cell_area)
+        values[nodes] = 0.0
+        ph = self._physics
+        x_nodes = grid.x_of_node[nodes]
+        y_nodes = grid.y_of_node[nodes]
+        if ph.pressure_model == PAPER:
+            x, y, vol, owner = hexagonal_layer(nodes, layer, x_nodes, y_nodes, grid.dx,
+                                               ph.particle_spacing)
+        else:
+            x, y, vol, owner = square_layer(nodes, layer, x_nodes, y_nodes, grid.dx,
+                                            ph.particle_volume, self._jitter, self._rng)
+        # Soil per particle: the node's soil shared in proportion to volume, so
+        # the batch carries exactly the soil taken from the bed.
+        node_index = np.searchsorted(nodes, owner)
+        share = vol / (layer * self._bed.cell_area)[node_index]
+        soil = soil_taken[node_index] * share
+        batch = ParticleSet(len(x))
+        batch.append(x, y, vol, soil)
+        relax_code = np.full_like(self._node_code, WALL)
+        relax_code[nodes] = INTERIOR
+        self._solver.relax(batch, relax_code, self._relaxation_steps,
+                           grid.at_node["topographic__elevation"], self._manning_n,
+                           self._critical_slope)
+        self._solver.particles.extend(batch)

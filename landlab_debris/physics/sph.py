@@ -1,0 +1,235 @@
+r"""Flow depth and the pressure gradient of the depth-integrated particles.
+
+Every particle is a column of mixture of volume ``V_j``. The local flow depth
+is the kernel sum (MODEL.md Section 1)
+
+.. math::
+
+    h_i = \sum_j V_j \, W(r_{ij}; H)
+
+with the 2-D Wendland C2 kernel of support :math:`2H`, normalised to a unit
+integral over the plane,
+
+.. math::
+
+    W(q) = \frac{7}{4 \pi H^2} \left(1 - \frac{q}{2}\right)^4 (2q + 1),
+    \qquad q = r / H \le 2 .
+
+The default pressure model (``"sph"``) is shallow-water SPH: the pair force is
+the gradient of that depth (Eq. 2 of the paper with :math:`F = -dW/dr` and
+:math:`K = g h_0/d_0`, MODEL.md Section 3),
+
+.. math::
+
+    \mathbf{a}_i = -g \nabla h_i = -g \sum_j V_j \frac{dW}{dr}(r_{ij})\,
+    \mathbf{e}_{ij}, \qquad \mathbf{e}_{ij} = (\mathbf{x}_i - \mathbf{x}_j)/r_{ij}.
+
+The alternative (``"paper"``) is the paper's pair force with the sign of its
+attractive branch corrected,
+
+.. math::
+
+    \mathbf{a}_i = K \sum_j \frac{V_j}{V_0} F(r_{ij}/d_0)\,\mathbf{e}_{ij},\quad
+    F(r) = \begin{cases} (1 - r)/(1 + r) & r < 1 \\
+    (r - 1.25)^2 - 0.0625 & 1 \le r < 1.5 \\ 0 & r \ge 1.5 \end{cases}
+
+with :math:`K = 2.134\, g h_0 / d_0`: stable only on a hexagonal lattice of one
+particle per :math:`d_0^2`, it does not scale with depth and is cohesive (zero
+pressure at spacing :math:`d_0`); it is kept so that users can compare.
+
+Both pair terms are antisymmetric in the volumes, so momentum is conserved.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+SPH = 0
+PAPER = 1
+
+#: Stiffness of the paper's force on a hexagonal lattice, in units of g h0/d0
+#: (notes/prototype.md, Section 1).
+PAPER_STIFFNESS = 2.134
+#: Cut-off of the paper's force, in units of d0.
+PAPER_CUTOFF = 1.5
+
+
+@njit(cache=True)
+def wendland(r, smoothing_length):
+    """2-D Wendland C2 kernel ``W(r; H)`` with support ``2H`` (1/m2).
+
+    Examples
+    --------
+    >>> round(wendland(0.0, 1.0) * math.pi * 4 / 7, 12)
+    1.0
+    >>> wendland(2.0, 1.0)
+    0.0
+    """
+    q = r / smoothing_length
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    return 7.0 / (4.0 * math.pi * smoothing_length**2) * a**4 * (2.0 * q + 1.0)
+
+
+@njit(cache=True)
+def wendland_slope(r, smoothing_length):
+    """Minus the radial derivative of the kernel, ``-dW/dr`` (1/m3), >= 0."""
+    q = r / smoothing_length
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    return 35.0 / (4.0 * math.pi * smoothing_length**3) * q * a**3
+
+
+@njit(cache=True)
+def paper_pair_force(r):
+    """The paper's pair function F(r) of Eq. (2), attractive branch corrected.
+
+    ``r`` is the distance in units of d0. F is continuous, ``F(1) = F(1.5) = 0``
+    and its minimum is -0.0625 at r = 1.25 (MODEL.md Section 10.1).
+
+    Examples
+    --------
+    >>> paper_pair_force(1.0), paper_pair_force(1.25), paper_pair_force(1.5)
+    (0.0, -0.0625, 0.0)
+    """
+    if r < 1.0:
+        return (1.0 - r) / (1.0 + r)
+    if r < PAPER_CUTOFF:
+        return (r - 1.25) ** 2 - 0.0625
+    return 0.0
+
+
+@njit(parallel=True, cache=True)
+def depth_and_pressure(
+    x,
+    y,
+    volume,
+    n_targets,
+    origin_x,
+    origin_y,
+    ncx,
+    ncy,
+    cell_size,
+    cell_start,
+    cell_items,
+    smoothing_length,
+    grav_accel,
+    pressure_model,
+    paper_stiffness,
+    particle_spacing,
+    particle_volume,
+    depth_out,
+    ax_out,
+    ay_out,
+):
+    """Kernel depth and pressure acceleration of the first ``n_targets`` points.
+
+    The neighbours are all points of the cell list (particles and their wall
+    ghosts); each target gathers its own sums, so the loop is free of races and
+    its result does not depend on the number of threads.
+
+    Parameters
+    ----------
+    x, y, volume : ndarray of float
+        Positions (m) and volumes (m3) of particles followed by ghosts.
+    n_targets : int
+        Number of real particles (the first entries).
+    origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items
+        The cell list of all points (:func:`build_cell_list`).
+    smoothing_length : float
+        H (m); the kernel support is 2H.
+    grav_accel : float
+        g (m/s2).
+    pressure_model : int
+        ``SPH`` or ``PAPER``.
+    paper_stiffness : float
+        K (1/s2 m) of the paper's force; unused for ``SPH``.
+    particle_spacing, particle_volume : float
+        d0 (m) and V0 (m3), the nominal particle size (paper's force only).
+    depth_out, ax_out, ay_out : ndarray of float
+        Written: depth (m) and pressure acceleration (m/s2) of each target.
+    """
+    support2 = (2.0 * smoothing_length) ** 2
+    for i in prange(n_targets):
+        xi = x[i]
+        yi = y[i]
+        cx = min(max(int(np.floor((xi - origin_x) / cell_size)), 0), ncx - 1)
+        cy = min(max(int(np.floor((yi - origin_y) / cell_size)), 0), ncy - 1)
+        depth = 0.0
+        ax = 0.0
+        ay = 0.0
+        for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = jy * ncx + jx
+                for k in range(cell_start[c], cell_start[c + 1]):
+                    j = cell_items[k]
+                    dx = xi - x[j]
+                    dy = yi - y[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= support2:
+                        if pressure_model == SPH:
+                            continue
+                    r = math.sqrt(r2)
+                    depth += volume[j] * wendland(r, smoothing_length)
+                    if r <= 1e-12 * smoothing_length:
+                        continue  # itself, or a coincident point: no direction
+                    if pressure_model == SPH:
+                        f = grav_accel * volume[j] * wendland_slope(r, smoothing_length)
+                    else:
+                        f = (
+                            paper_stiffness
+                            * volume[j]
+                            / particle_volume
+                            * paper_pair_force(r / particle_spacing)
+                        )
+                    ax += f * dx / r
+                    ay += f * dy / r
+        depth_out[i] = depth
+        ax_out[i] = ax
+        ay_out[i] = ay
+
+
+@njit(parallel=True, cache=True)
+def depth_at_points(
+    px,
+    py,
+    x,
+    y,
+    weight,
+    n_sources,
+    origin_x,
+    origin_y,
+    ncx,
+    ncy,
+    cell_size,
+    cell_start,
+    cell_items,
+    smoothing_length,
+    out,
+):
+    """Kernel sum ``out[k] = sum_j weight[j] W(|p_k - x_j|)`` at query points.
+
+    Used to map particle volume (depth), momentum or soil volume to grid nodes.
+    ``cell_size`` must be at least the support 2H.
+    """
+    support2 = (2.0 * smoothing_length) ** 2
+    for k in prange(px.shape[0]):
+        cx = min(max(int(np.floor((px[k] - origin_x) / cell_size)), 0), ncx - 1)
+        cy = min(max(int(np.floor((py[k] - origin_y) / cell_size)), 0), ncy - 1)
+        total = 0.0
+        for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = jy * ncx + jx
+                for m in range(cell_start[c], cell_start[c + 1]):
+                    j = cell_items[m]
+                    if j >= n_sources:
+                        continue
+                    dx = px[k] - x[j]
+                    dy = py[k] - y[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 < support2:
+                        total += weight[j] * wendland(math.sqrt(r2), smoothing_length)
+        out[k] = total

@@ -1,0 +1,90 @@
+r"""Particles to node fields: flow depth, speed, concentration and their maxima.
+
+The flow depth at a node is the same kernel sum that the particles feel
+(MODEL.md Section 1), evaluated at the node with a smoothing length of at
+least the node spacing, :math:`H_r = \max(H, \Delta x)`:
+
+.. math::
+
+    h(\mathbf{x}_k) = \sum_j V_j W(|\mathbf{x}_k - \mathbf{x}_j|; H_r)
+
+Speed and concentration are the volume-weighted kernel means of the particles'
+speeds and concentrations. Only nodes within reach of a particle are
+evaluated. The maxima since the event began are kept from the particles
+themselves at every sub-step (the depth and speed of the particles in each
+node's cell), which costs O(N) and no grid work.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .particles import DEPTH, SOIL, VOLUME, VX, VY, X, Y
+from .physics.neighbours import build_cell_list
+from .physics.sph import depth_at_points
+from .terrain import WALL, node_of
+
+
+@njit(cache=True)
+def update_maxima(data, n, max_depth, max_speed, x0, y0, dx, nrows, ncols):
+    """Raise the node maxima to the depth and speed of the particles in their cells."""
+    for i in range(n):
+        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
+        if node < 0:
+            continue
+        speed = math.sqrt(data[VX, i] ** 2 + data[VY, i] ** 2)
+        if data[DEPTH, i] > max_depth[node]:
+            max_depth[node] = data[DEPTH, i]
+        if speed > max_speed[node]:
+            max_speed[node] = speed
+
+
+def flow_at_nodes(solver, node_code, depth, speed, concentration):
+    """Write the current flow depth, speed and concentration at the nodes.
+
+    Wall images are included, so that the depth next to a wall is not
+    under-read. Fields are zero where no particle reaches.
+    """
+    depth.fill(0.0)
+    speed.fill(0.0)
+    concentration.fill(0.0)
+    p = solver.particles
+    n = p.n
+    if n == 0:
+        return
+    geo = solver.geometry
+    n_ghosts = solver.build_ghosts(p, node_code)
+    total = n + n_ghosts
+    data = p.data
+    source = np.concatenate([np.arange(n), solver.ghost_source[:n_ghosts]])
+    x = data[X, :total]
+    y = data[Y, :total]
+    volume = data[VOLUME, source]
+    speed_p = np.hypot(data[VX, source], data[VY, source])
+    soil = data[SOIL, source]
+    h_r = max(solver.physics.smoothing_length, geo.dx)
+    reach = 2.0 * h_r
+    cols = np.arange(
+        max(int(math.floor((x[:n].min() - reach - geo.x0) / geo.dx)), 0),
+        min(int(math.ceil((x[:n].max() + reach - geo.x0) / geo.dx)) + 1, geo.ncols),
+    )
+    rows = np.arange(
+        max(int(math.floor((y[:n].min() - reach - geo.y0) / geo.dx)), 0),
+        min(int(math.ceil((y[:n].max() + reach - geo.y0) / geo.dx)) + 1, geo.nrows),
+    )
+    nodes = (rows[:, None] * geo.ncols + cols[None, :]).ravel()
+    nodes = nodes[node_code[nodes] != WALL]
+    px = geo.x0 + (nodes % geo.ncols) * geo.dx
+    py = geo.y0 + (nodes // geo.ncols) * geo.dx
+    xc = np.ascontiguousarray(x)
+    yc = np.ascontiguousarray(y)
+    ox, oy, ncx, ncy, start, items = build_cell_list(xc, yc, total, reach)
+    sums = np.empty((3, nodes.size))
+    for k, weight in enumerate((volume, volume * speed_p, soil)):
+        depth_at_points(px, py, xc, yc, np.ascontiguousarray(weight), total, ox, oy, ncx, ncy,
+                        reach, start, items, h_r, sums[k])
+    depth[nodes] = sums[0]
+    wet = sums[0] > 0.0
+    speed[nodes[wet]] = sums[1][wet] / sums[0][wet]
+    concentration[nodes[wet]] = sums[2][wet] / sums[0][wet]

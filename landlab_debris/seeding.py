@@ -1,0 +1,126 @@
+"""Turning layers on the grid (released soil, surface water) into particles.
+
+A layer of thickness ``T`` on a node's cell of area ``A`` becomes
+``k = max(1, round(T A / V0))`` particles sharing its volume exactly, so that
+no volume is lost to rounding and the particle volume stays close to the
+nominal ``V0 = h0 d0**2``. They sit on a square sub-lattice of the cell
+(``ceil(sqrt(k))`` sites a side, ``k`` of them taken at random) with a random
+jitter of a fraction of the sub-spacing: never perfectly aligned rows, which
+stick in a dam break (MODEL.md Section 3). Every particle stays inside the
+cell it came from.
+
+For the paper's pair force the particles sit on one hexagonal lattice of one
+particle per ``d0**2`` (the only packing on which that force is stable), and a
+cell's volume is shared among the lattice points that fall in it.
+"""
+
+import math
+
+import numpy as np
+
+
+def square_layer(nodes, thickness, node_x, node_y, dx, particle_volume, jitter, rng):
+    """Particles for a layer, on a jittered square sub-lattice of each cell.
+
+    Parameters
+    ----------
+    nodes : ndarray of int
+        Nodes that hold the layer.
+    thickness : ndarray of float
+        Layer thickness at those nodes (m), > 0.
+    node_x, node_y : ndarray of float
+        Coordinates of those nodes (m).
+    dx : float
+        Node spacing (m).
+    particle_volume : float
+        Nominal particle volume V0 (m3).
+    jitter : float
+        Largest displacement from a lattice site, as a fraction of the
+        sub-spacing (< 0.5 keeps each particle in its cell).
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    x, y, volume : ndarray of float
+    node : ndarray of int
+        The node each particle came from.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> x, y, v, node = square_layer(np.array([7]), np.array([1.0]), np.array([5.0]),
+    ...                              np.array([5.0]), 2.0, 1.0, 0.15, rng)
+    >>> len(x), float(v.sum())
+    (4, 4.0)
+    >>> bool(np.all(np.abs(x - 5.0) < 1.0) and np.all(np.abs(y - 5.0) < 1.0))
+    True
+    """
+    volume = thickness * dx * dx
+    count = np.maximum(1, np.rint(volume / particle_volume)).astype(np.int64)
+    side = np.ceil(np.sqrt(count)).astype(np.int64)
+    sites = side * side
+    owner = np.repeat(np.arange(len(nodes)), sites)
+    first = np.repeat(np.cumsum(sites) - sites, sites)
+    site = np.arange(owner.size) - first
+    m = side[owner]
+    col = site % m
+    row = site // m
+    keys = rng.random(owner.size)
+    order = np.lexsort((keys, owner))
+    rank = np.empty(owner.size, dtype=np.int64)
+    rank[order] = np.arange(owner.size) - first[order]
+    chosen = rank < count[owner]
+    owner = owner[chosen]
+    spacing = dx / m[chosen]
+    shift = jitter * spacing * (2.0 * rng.random((2, owner.size)) - 1.0)
+    x = node_x[owner] - 0.5 * dx + (col[chosen] + 0.5) * spacing + shift[0]
+    y = node_y[owner] - 0.5 * dx + (row[chosen] + 0.5) * spacing + shift[1]
+    return x, y, (volume / count)[owner], nodes[owner]
+
+
+def hexagonal_layer(nodes, thickness, node_x, node_y, dx, particle_spacing):
+    """Particles for a layer on one hexagonal lattice of one particle per d0**2.
+
+    Each cell's volume is shared equally by the lattice points inside it; a
+    cell too small to hold a point gets one at its node.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y, v, node = hexagonal_layer(np.array([0, 1]), np.array([1.0, 1.0]),
+    ...                                 np.array([0.0, 4.0]), np.array([0.0, 0.0]),
+    ...                                 4.0, 1.0)
+    >>> round(float(v.sum()), 12)
+    32.0
+    """
+    a = particle_spacing * math.sqrt(2.0 / math.sqrt(3.0))
+    row_step = a * math.sqrt(3.0) / 2.0
+    half = 0.5 * dx
+    x_lo, x_hi = node_x.min() - half, node_x.max() + half
+    y_lo, y_hi = node_y.min() - half, node_y.max() + half
+    rows = np.arange(int((y_hi - y_lo) / row_step) + 1)
+    cols = np.arange(int((x_hi - x_lo) / a) + 2)
+    px = x_lo + 0.25 * a + cols[None, :] * a + 0.5 * a * (rows[:, None] % 2)
+    py = y_lo + 0.5 * row_step + rows[:, None] * row_step + 0.0 * cols[None, :]
+    px = px.ravel()
+    py = py.ravel()
+    node_col = np.rint((node_x - x_lo) / dx - 0.5).astype(np.int64)
+    node_row = np.rint((node_y - y_lo) / dx - 0.5).astype(np.int64)
+    cell_map = np.full((node_row.max() + 1, node_col.max() + 1), -1, dtype=np.int64)
+    cell_map[node_row, node_col] = np.arange(len(nodes))
+    ci = np.floor((px - x_lo) / dx).astype(np.int64)
+    cj = np.floor((py - y_lo) / dx).astype(np.int64)
+    valid = (ci >= 0) & (ci < cell_map.shape[1]) & (cj >= 0) & (cj < cell_map.shape[0])
+    owner = np.full(px.size, -1, dtype=np.int64)
+    owner[valid] = cell_map[cj[valid], ci[valid]]
+    inside = owner >= 0
+    px, py, owner = px[inside], py[inside], owner[inside]
+    count = np.bincount(owner, minlength=len(nodes))
+    empty = np.flatnonzero(count == 0)
+    px = np.concatenate([px, node_x[empty]])
+    py = np.concatenate([py, node_y[empty]])
+    owner = np.concatenate([owner, empty])
+    count[empty] = 1
+    volume = thickness * dx * dx
+    return px, py, (volume / count)[owner], nodes[owner]

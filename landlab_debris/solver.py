@@ -1,0 +1,253 @@
+"""The particle solver: sub-steps of the dynamics over a raster, no Landlab objects.
+
+One sub-step (MODEL.md Section 9):
+
+1. wall ghosts and the cell list of particles and ghosts;
+2. kernel depth and pressure acceleration (:mod:`.physics.sph`);
+3. the stable time step;
+4. gravity, pressure, friction, new positions, walls and outlets
+   (:mod:`.physics.integrate`);
+5. particles that left are tallied, particles held at rest for the settle
+   time join the bed (:mod:`.bed`);
+6. the node maxima of depth and speed (:mod:`.raster`).
+
+The solver works on plain arrays handed to it by the component: the surface
+elevation, the bed thickness and the per-node parameters, all updated in place.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bed import settle_and_remove
+from .particles import AX, AY, DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y, ParticleSet
+from .physics.friction import LINEAR, TAKAHASHI
+from .physics.integrate import advance, fire_turn, stable_time_step
+from .physics.neighbours import build_cell_list
+from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
+from .raster import update_maxima
+from .terrain import WALL, count_ghosts, fill_ghosts
+
+
+@dataclass(frozen=True)
+class RasterGeometry:
+    """What the kernels need to know of the raster."""
+
+    x0: float
+    y0: float
+    dx: float
+    nrows: int
+    ncols: int
+
+    @property
+    def cell_area(self):
+        return self.dx * self.dx
+
+    def args(self):
+        return self.x0, self.y0, self.dx, self.nrows, self.ncols
+
+
+@dataclass(frozen=True)
+class Physics:
+    """Model constants, validated by the component."""
+
+    grav_accel: float
+    particle_spacing: float
+    particle_height: float
+    max_concentration: float
+    density_ratio: float  # rho_s / rho_w - 1
+    relation: int
+    yield_exponent: float
+    pressure_model: int
+    hydraulic_radius_is_depth: bool
+    project_on_slope: bool
+    kernel_support: float  # in units of d0
+    courant_number: float
+    settle_time: float
+
+    @property
+    def particle_volume(self):
+        return self.particle_height * self.particle_spacing**2
+
+    @property
+    def smoothing_length(self):
+        return 0.5 * self.kernel_support * self.particle_spacing
+
+    @property
+    def reach(self):
+        """Largest interaction distance (m): the cell size and the ghost reach."""
+        r = 2.0 * self.smoothing_length
+        if self.pressure_model == PAPER:
+            r = max(r, PAPER_CUTOFF * self.particle_spacing)
+        return r
+
+
+class ParticleSolver:
+    """Particles moving over a raster whose bed they may join.
+
+    Parameters
+    ----------
+    geometry : RasterGeometry
+    physics : Physics
+    """
+
+    def __init__(self, geometry, physics):
+        self.geometry = geometry
+        self.physics = physics
+        self.particles = ParticleSet()
+        self.ghost_source = np.zeros(0, dtype=np.int64)
+        self.ghost_counts = np.zeros(0, dtype=np.int64)
+        self.n_ghosts = 0
+        self.substeps = 0
+        self.particle_steps = 0
+        self.outflow_soil = 0.0
+        self.outflow_water = 0.0
+        self.deposited_soil = 0.0
+        self.deposited_water = 0.0
+
+    # -- forces -----------------------------------------------------------------
+    def build_ghosts(self, particles, node_code):
+        """Write the wall images of ``particles`` after them; return their count."""
+        n = particles.n
+        geo = self.geometry
+        reach = self.physics.reach
+        if self.ghost_counts.size < n:
+            self.ghost_counts = np.zeros(max(n, 2 * self.ghost_counts.size), dtype=np.int64)
+        counts = self.ghost_counts[:n]
+        data = particles.data
+        count_ghosts(data[X], data[Y], n, reach, node_code, *geo.args(), counts)
+        n_ghosts = int(counts.sum())
+        particles.reserve(n + n_ghosts)
+        data = particles.data
+        if self.ghost_source.size < n_ghosts:
+            self.ghost_source = np.zeros(max(n_ghosts, 2 * self.ghost_source.size), dtype=np.int64)
+        offsets = n + np.cumsum(counts) - counts
+        fill_ghosts(data[X], data[Y], data[VOLUME], n, offsets, reach, node_code, *geo.args(),
+                    self.ghost_source)
+        self.n_ghosts = n_ghosts
+        return n_ghosts
+
+    def cell_list(self, particles, n_points):
+        data = particles.data
+        return build_cell_list(data[X], data[Y], n_points, self.physics.reach)
+
+    def compute_forces(self, particles, node_code):
+        """Kernel depth and pressure acceleration of every particle."""
+        n = particles.n
+        if n == 0:
+            return
+        ph = self.physics
+        n_ghosts = self.build_ghosts(particles, node_code)
+        data = particles.data
+        ox, oy, ncx, ncy, start, items = self.cell_list(particles, n + n_ghosts)
+        depth_and_pressure(
+            data[X], data[Y], data[VOLUME], n, ox, oy, ncx, ncy, ph.reach, start, items,
+            ph.smoothing_length, ph.grav_accel, ph.pressure_model,
+            PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
+            ph.particle_spacing, ph.particle_volume, data[DEPTH], data[AX], data[AY],
+        )
+
+    def time_step(self, particles):
+        data = particles.data
+        ph = self.physics
+        return stable_time_step(data[VX], data[VY], data[DEPTH], particles.n, ph.grav_accel,
+                                ph.particle_spacing, ph.courant_number)
+
+    def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True,
+             damping=0.0):
+        """One application of :func:`advance` (forces must be current)."""
+        ph = self.physics
+        data = particles.data
+        return advance(
+            data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH],
+            data[AX], data[AY], data[REST_TIME], particles.state, particles.n, dt, surface,
+            node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
+            ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
+            ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
+            gravity_on, damping,
+        )
+
+    # -- the flow ------------------------------------------------------------------
+    def step(self, dt_max, surface, thickness, bed_soil, deposit, node_code, manning, icr_max,
+             max_depth, max_speed):
+        """One sub-step of at most ``dt_max`` seconds; returns its length."""
+        p = self.particles
+        self.compute_forces(p, node_code)
+        dt = min(dt_max, self.time_step(p))
+        n = p.n
+        self.move(p, dt, surface, node_code, manning, icr_max)
+        update_maxima(p.data, n, max_depth, max_speed, *self.geometry.args())
+        kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
+            p.data, p.state, n, self.physics.settle_time, thickness, surface, bed_soil,
+            deposit, self.geometry.cell_area, *self.geometry.args(),
+        )
+        p.n = kept
+        self.outflow_soil += out_s
+        self.outflow_water += out_w
+        self.deposited_soil += dep_s
+        self.deposited_water += dep_w
+        self.substeps += 1
+        self.particle_steps += n
+        return dt
+
+    def relax(self, batch, node_code, max_steps, surface, manning, icr_max, tolerance=1e-5):
+        """Let a freshly seeded batch settle into a packing at rest.
+
+        The batch moves alone under its pressure only, inside the cells it was
+        seeded in (all other cells act as walls, so the free edges of the layer
+        do not spread before the flow starts), and is driven to a minimum of
+        its energy with FIRE (Bitzek et al. 2006, Phys. Rev. Lett. 97,
+        170201): inertial steps whose velocity is turned towards the force and
+        reset whenever it points uphill. It stops once every particle's
+        pressure acceleration is below ``tolerance * g``, or after
+        ``max_steps``; velocities are then zero (MODEL.md Section 3: the
+        seeding noise must not slosh through the flow).
+
+        Returns the number of steps taken.
+        """
+        if max_steps <= 0 or batch.n == 0:
+            return 0
+        ph = self.physics
+        no_friction = np.zeros_like(manning)
+        alpha = FIRE_ALPHA_START
+        since_uphill = 0
+        self.compute_forces(batch, node_code)
+        dt = self.time_step(batch)
+        dt_max = FIRE_DT_GROWTH_LIMIT * dt
+        for step in range(max_steps):
+            uphill, a_max = fire_turn(batch.data[VX], batch.data[VY], batch.data[AX],
+                                      batch.data[AY], batch.n, alpha)
+            if a_max < tolerance * ph.grav_accel:
+                break
+            if uphill:
+                dt *= 0.5
+                alpha = FIRE_ALPHA_START
+                since_uphill = 0
+            else:
+                since_uphill += 1
+                if since_uphill > 5:
+                    dt = min(1.1 * dt, dt_max)
+                    alpha *= 0.99
+            self.move(batch, dt, surface, node_code, no_friction, icr_max, gravity_on=False)
+            self.compute_forces(batch, node_code)
+        batch.row(VX)[:] = 0.0
+        batch.row(VY)[:] = 0.0
+        batch.row(REST_TIME)[:] = 0.0
+        batch.state[: batch.n] = 0
+        return step + 1
+
+
+FIRE_ALPHA_START = 0.1
+FIRE_DT_GROWTH_LIMIT = 4.0
+
+
+def relation_code(name):
+    return {"linear": LINEAR, "takahashi": TAKAHASHI}[name]
+
+
+def pressure_code(name):
+    return {"sph": SPH, "paper": PAPER}[name]
+
+
+__all__ = ["ParticleSolver", "Physics", "RasterGeometry", "WALL"]

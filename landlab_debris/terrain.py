@@ -1,0 +1,217 @@
+"""Terrain seen by the particles: bed-surface gradient, walls and outlets.
+
+The raster is described to the kernels by plain numbers and arrays: the
+lower-left node ``(x0, y0)``, the spacing ``dx`` (square cells), the shape
+``(nrows, ncols)`` and a per-node code:
+
+- ``INTERIOR``: a core node, the flow moves freely over its cell;
+- ``OUTLET``: an open boundary node; a particle entering its cell leaves;
+- ``WALL``: a closed node; its cell is a wall (mirror ghosts and reflection).
+
+A particle belongs to the cell of its nearest node. The wall treatment is the
+mirror-ghost method of MODEL.md Section 3: every particle within the kernel
+support of a wall face gets an image behind it, so that the depth next to a
+wall is that of the interior and a lake stays at rest.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+INTERIOR = 0
+OUTLET = 1
+WALL = 2
+
+
+@njit(cache=True)
+def node_of(px, py, x0, y0, dx, nrows, ncols):
+    """Index of the node whose cell holds ``(px, py)``; -1 outside the raster."""
+    col = int(math.floor((px - x0) / dx + 0.5))
+    row = int(math.floor((py - y0) / dx + 0.5))
+    if col < 0 or col >= ncols or row < 0 or row >= nrows:
+        return -1
+    return row * ncols + col
+
+
+@njit(cache=True)
+def surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols):
+    """Gradient of the bilinear interpolant of the bed surface at a point.
+
+    Corners that are walls take the surface of the point's own node, so that a
+    wall's elevation (often a NODATA value) never drives the flow.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.array([0.0, 1.0, 0.0, 1.0])          # 2 x 2 nodes, dz/dx = 1
+    >>> code = np.zeros(4, dtype=np.int8)
+    >>> surface_gradient(0.3, 0.6, z, code, 0.0, 0.0, 1.0, 2, 2)
+    (1.0, 0.0)
+    """
+    fx = (px - x0) / dx
+    fy = (py - y0) / dx
+    i0 = min(max(int(math.floor(fx)), 0), ncols - 2)
+    j0 = min(max(int(math.floor(fy)), 0), nrows - 2)
+    tx = min(max(fx - i0, 0.0), 1.0)
+    ty = min(max(fy - j0, 0.0), 1.0)
+    n00 = j0 * ncols + i0
+    n10 = n00 + 1
+    n01 = n00 + ncols
+    n11 = n01 + 1
+    own = node_of(px, py, x0, y0, dx, nrows, ncols)
+    if own < 0 or node_code[own] == WALL:
+        return 0.0, 0.0
+    z_own = surface[own]
+    z00 = z_own if node_code[n00] == WALL else surface[n00]
+    z10 = z_own if node_code[n10] == WALL else surface[n10]
+    z01 = z_own if node_code[n01] == WALL else surface[n01]
+    z11 = z_own if node_code[n11] == WALL else surface[n11]
+    gx = ((1.0 - ty) * (z10 - z00) + ty * (z11 - z01)) / dx
+    gy = ((1.0 - tx) * (z01 - z00) + tx * (z11 - z10)) / dx
+    return gx, gy
+
+
+@njit(cache=True)
+def _wall_face(px, py, step_col, step_row, reach, node_code, x0, y0, dx, nrows, ncols):
+    """Distance-defining face of the first wall cell along one axis direction.
+
+    Walks from the point's cell in the direction (step_col, step_row) up to
+    ``reach`` metres and returns the coordinate of the face of the first wall
+    cell met, or NaN if none lies within reach.
+    """
+    col = int(math.floor((px - x0) / dx + 0.5))
+    row = int(math.floor((py - y0) / dx + 0.5))
+    ncell = int(math.ceil(reach / dx)) + 1
+    for k in range(1, ncell + 1):
+        c = col + k * step_col
+        r = row + k * step_row
+        if c < 0 or c >= ncols or r < 0 or r >= nrows:
+            return np.nan
+        if node_code[r * ncols + c] == WALL:
+            if step_col != 0:
+                face = x0 + (c - 0.5 * step_col) * dx
+                if abs(face - px) < reach:
+                    return face
+                return np.nan
+            face = y0 + (r - 0.5 * step_row) * dx
+            if abs(face - py) < reach:
+                return face
+            return np.nan
+    return np.nan
+
+
+@njit(cache=True)
+def _ghost_images(px, py, reach, node_code, x0, y0, dx, nrows, ncols, out_x, out_y):
+    """Mirror images of one point behind the walls within ``reach``.
+
+    Writes up to 8 images into ``out_x``/``out_y`` and returns their number:
+    one behind the nearest wall face in each of the four axis directions, and
+    one behind each corner formed by an x face and a y face.
+    """
+    faces_x = np.empty(2)
+    faces_y = np.empty(2)
+    nfx = 0
+    nfy = 0
+    for s in (-1, 1):
+        f = _wall_face(px, py, s, 0, reach, node_code, x0, y0, dx, nrows, ncols)
+        if not np.isnan(f):
+            faces_x[nfx] = f
+            nfx += 1
+        f = _wall_face(px, py, 0, s, reach, node_code, x0, y0, dx, nrows, ncols)
+        if not np.isnan(f):
+            faces_y[nfy] = f
+            nfy += 1
+    count = 0
+    for a in range(nfx):
+        out_x[count] = 2.0 * faces_x[a] - px
+        out_y[count] = py
+        count += 1
+    for b in range(nfy):
+        out_x[count] = px
+        out_y[count] = 2.0 * faces_y[b] - py
+        count += 1
+    for a in range(nfx):
+        for b in range(nfy):
+            out_x[count] = 2.0 * faces_x[a] - px
+            out_y[count] = 2.0 * faces_y[b] - py
+            count += 1
+    return count
+
+
+@njit(parallel=True, cache=True)
+def count_ghosts(x, y, n, reach, node_code, x0, y0, dx, nrows, ncols, counts):
+    """Number of wall images of each of the first ``n`` particles."""
+    for i in prange(n):
+        bx = np.empty(8)
+        by = np.empty(8)
+        counts[i] = _ghost_images(x[i], y[i], reach, node_code, x0, y0, dx, nrows, ncols, bx, by)
+
+
+@njit(parallel=True, cache=True)
+def fill_ghosts(x, y, volume, n, offsets, reach, node_code, x0, y0, dx, nrows, ncols, source):
+    """Append the wall images after the ``n`` particles.
+
+    ``offsets[i]`` is where the images of particle ``i`` start (``n`` plus the
+    running sum of :func:`count_ghosts`); ``source`` receives, for each image,
+    the particle it mirrors. ``x``, ``y`` and ``volume`` must hold room for
+    the images.
+    """
+    for i in prange(n):
+        bx = np.empty(8)
+        by = np.empty(8)
+        m = _ghost_images(x[i], y[i], reach, node_code, x0, y0, dx, nrows, ncols, bx, by)
+        for k in range(m):
+            g = offsets[i] + k
+            x[g] = bx[k]
+            y[g] = by[k]
+            volume[g] = volume[i]
+            source[g - n] = i
+
+
+@njit(cache=True)
+def confine(px, py, vx, vy, old_x, old_y, node_code, x0, y0, dx, nrows, ncols):
+    """Keep a moved particle out of wall cells; tell whether it left the raster.
+
+    A particle whose new cell is a wall is reflected across the face it
+    crossed (position mirrored, normal velocity reversed), one axis at a time;
+    if it still lands in a wall (a corner), it is put back where it was and
+    stopped.
+
+    Returns
+    -------
+    px, py, vx, vy : float
+        The position and velocity after reflection.
+    outlet : bool
+        True if the particle is now in an outlet cell or off the raster.
+    """
+    node = node_of(px, py, x0, y0, dx, nrows, ncols)
+    if node < 0:
+        return px, py, vx, vy, True
+    code = node_code[node]
+    if code == OUTLET:
+        return px, py, vx, vy, True
+    if code == INTERIOR:
+        return px, py, vx, vy, False
+    old_col = int(math.floor((old_x - x0) / dx + 0.5))
+    old_row = int(math.floor((old_y - y0) / dx + 0.5))
+    new_col = int(math.floor((px - x0) / dx + 0.5))
+    new_row = int(math.floor((py - y0) / dx + 0.5))
+    if new_col != old_col:
+        n_x = node_of(px, old_y, x0, y0, dx, nrows, ncols)
+        if n_x >= 0 and node_code[n_x] == WALL:
+            face = x0 + (0.5 * (old_col + new_col)) * dx
+            px = 2.0 * face - px
+            vx = -vx
+    if new_row != old_row:
+        n_y = node_of(px, py, x0, y0, dx, nrows, ncols)
+        if n_y >= 0 and node_code[n_y] == WALL:
+            face = y0 + (0.5 * (old_row + new_row)) * dx
+            py = 2.0 * face - py
+            vy = -vy
+    node = node_of(px, py, x0, y0, dx, nrows, ncols)
+    if node < 0:
+        return px, py, vx, vy, True
+    if node_code[node] == WALL:
+        return old_x, old_y, 0.0, 0.0, False
+    return px, py, vx, vy, node_code[node] == OUTLET

@@ -1,0 +1,84 @@
+"""Every input check, run before anything is written.
+
+Each function raises ``TypeError`` or ``ValueError`` with the name of the
+offending parameter or field, so that a user learns what to fix and no grid
+field is half-written.
+"""
+
+import math
+import numbers
+
+import numpy as np
+from landlab import RasterModelGrid
+
+
+def require_raster(grid):
+    """The grid must be a RasterModelGrid with square cells."""
+    if not isinstance(grid, RasterModelGrid):
+        raise TypeError(
+            f"grid: DebrisFlowParticles needs a RasterModelGrid, not {type(grid).__name__}"
+        )
+    if not math.isclose(grid.dx, grid.dy, rel_tol=1e-12):
+        raise ValueError(f"grid: cells must be square (dx = {grid.dx}, dy = {grid.dy})")
+
+
+def require_number(name, value, low=None, high=None, low_open=False, high_open=False):
+    """A finite real number within [low, high] (or the open ends); returned as float."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name}: must be finite, got {value}")
+    if low is not None and (value < low or (low_open and value == low)):
+        bound = ">" if low_open else ">="
+        raise ValueError(f"{name}: must be {bound} {low}, got {value}")
+    if high is not None and (value > high or (high_open and value == high)):
+        bound = "<" if high_open else "<="
+        raise ValueError(f"{name}: must be {bound} {high}, got {value}")
+    return value
+
+
+def require_choice(name, value, choices):
+    """One of a fixed set of strings."""
+    if value not in choices:
+        raise ValueError(f"{name}: must be one of {sorted(choices)}, got {value!r}")
+    return value
+
+
+def node_parameter(name, value, grid, low, low_open=False):
+    """A scalar or an array of one value per node, every value finite and >= low.
+
+    Returns a float array of one value per node.
+    """
+    if isinstance(value, str):
+        if value not in grid.at_node:
+            raise ValueError(f"{name}: no node field named {value!r}")
+        value = grid.at_node[value]
+    if np.ndim(value) == 0:
+        scalar = require_number(name, value, low=low, low_open=low_open)
+        return np.full(grid.number_of_nodes, scalar)
+    array = np.asarray(value, dtype=float)
+    if array.shape != (grid.number_of_nodes,):
+        raise ValueError(
+            f"{name}: expected a scalar or one value per node "
+            f"({grid.number_of_nodes}), got shape {array.shape}"
+        )
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: contains NaN or infinite values")
+    bad = array <= low if low_open else array < low
+    if np.any(bad):
+        bound = ">" if low_open else ">="
+        raise ValueError(f"{name}: every value must be {bound} {low}")
+    return array.copy()
+
+
+def require_field_values(grid, name, active, *, nonnegative=True):
+    """A node field must be finite (and >= 0) at the active nodes."""
+    values = grid.at_node[name]
+    if values.dtype.kind != "f":
+        raise TypeError(f"{name}: must be a float field, got dtype {values.dtype}")
+    sub = values[active]
+    if not np.all(np.isfinite(sub)):
+        raise ValueError(f"{name}: contains NaN or infinite values at open nodes")
+    if nonnegative and np.any(sub < 0.0):
+        raise ValueError(f"{name}: must not be negative (min {sub.min()})")
