@@ -1,6 +1,6 @@
 """Side-by-side performance benchmark: ``DebrisFlowParticles`` vs AvaFrame com1DFA.
 
-Both models are run once, in this process's session, on the *same* terrain
+Both models are run once, in one invocation, on the *same* terrain
 (a parabolic slope with a flat foreland built by AvaFrame's own
 ``avaframe.in3Utils.generateTopo``, ``demType = PF``), with the *same*
 release volume, approximately the same number of particles and the same
@@ -27,12 +27,18 @@ Usage
 -----
 ::
 
-    python benchmarks/compare_avaframe.py                   # ~1e5 particles
-    python benchmarks/compare_avaframe.py --particles 20000 --end-time 30
+    python benchmarks/compare_avaframe.py                   # 1e5 particles, 15 s
+    python benchmarks/compare_avaframe.py --particles 20000 --end-time 60
+    python benchmarks/compare_avaframe.py --numba-threads 1 # single core each
     python benchmarks/compare_avaframe.py --skip-ours       # AvaFrame only
     python benchmarks/compare_avaframe.py --help
 
-The default run takes a few minutes on a 2-core machine. All AvaFrame
+``landlab_debris`` must be importable (``pip install .[bench]`` or
+``pip install -e .``); if it is not, only the AvaFrame half runs. The
+default run takes about 3.5 minutes on a 2-core machine. At 15 s the flow
+is still moving (it stops after about 50 s on the default terrain), so the
+runout lengths are front positions at the end time; ``--end-time 60`` gives
+the final runout. All AvaFrame
 input/output files are written to a temporary directory that is removed at
 the end (use ``--work-dir`` to keep them).
 
@@ -115,7 +121,7 @@ def parse_args(argv=None):
         "--particles", type=int, default=100_000, help="target number of particles"
     )
     parser.add_argument(
-        "--end-time", type=float, default=20.0, help="simulated time [s]"
+        "--end-time", type=float, default=15.0, help="simulated time [s]"
     )
     parser.add_argument("--dx", type=float, default=5.0, help="cell size [m]")
     parser.add_argument(

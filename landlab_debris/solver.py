@@ -165,7 +165,7 @@ class ParticleSolver:
             node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
             ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
             ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
-            gravity_on, damping,
+            gravity_on, damping, RESET_SPEED_FACTOR * math.sqrt(ph.grav_accel * ph.particle_spacing),
         )
 
     # -- the flow ------------------------------------------------------------------
@@ -238,6 +238,8 @@ class ParticleSolver:
         return step + 1
 
 
+#: A particle's rest clock restarts only above this fraction of sqrt(g d0).
+RESET_SPEED_FACTOR = 0.1
 FIRE_ALPHA_START = 0.1
 FIRE_DT_GROWTH_LIMIT = 4.0
 

@@ -35,11 +35,28 @@ def node_of(px, py, x0, y0, dx, nrows, ncols):
 
 
 @njit(cache=True)
+def _open_value(node, across_row, across_col, fallback, surface, node_code):
+    """Surface at a corner of the interpolation cell, or a stand-in for a wall.
+
+    A wall corner takes the value of its neighbour across the wall's row, then
+    across its column: the gradient along a wall is kept and the gradient into
+    it vanishes.
+    """
+    if node_code[node] != WALL:
+        return surface[node]
+    if node_code[across_row] != WALL:
+        return surface[across_row]
+    if node_code[across_col] != WALL:
+        return surface[across_col]
+    return fallback
+
+
+@njit(cache=True)
 def surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols):
     """Gradient of the bilinear interpolant of the bed surface at a point.
 
-    Corners that are walls take the surface of the point's own node, so that a
-    wall's elevation (often a NODATA value) never drives the flow.
+    Corners that are walls take the surface of an open corner beside them, so
+    that a wall's elevation (often a NODATA value) never drives the flow.
 
     Examples
     --------
@@ -63,10 +80,10 @@ def surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols):
     if own < 0 or node_code[own] == WALL:
         return 0.0, 0.0
     z_own = surface[own]
-    z00 = z_own if node_code[n00] == WALL else surface[n00]
-    z10 = z_own if node_code[n10] == WALL else surface[n10]
-    z01 = z_own if node_code[n01] == WALL else surface[n01]
-    z11 = z_own if node_code[n11] == WALL else surface[n11]
+    z00 = _open_value(n00, n01, n10, z_own, surface, node_code)
+    z10 = _open_value(n10, n11, n00, z_own, surface, node_code)
+    z01 = _open_value(n01, n00, n11, z_own, surface, node_code)
+    z11 = _open_value(n11, n10, n01, z_own, surface, node_code)
     gx = ((1.0 - ty) * (z10 - z00) + ty * (z11 - z01)) / dx
     gy = ((1.0 - tx) * (z01 - z00) + tx * (z11 - z10)) / dx
     return gx, gy

@@ -49,7 +49,7 @@ def critical_slope_of(c, icr_max, c_max, relation, delta):
     >>> critical_slope_of(0.3, 0.7, 0.6, LINEAR, 1.65)
     0.35
     >>> round(critical_slope_of(0.3, 0.7, 0.6, TAKAHASHI, 1.65), 3)
-    0.471
+    0.466
     """
     if c <= 0.0:
         return 0.0

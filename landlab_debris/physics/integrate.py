@@ -64,12 +64,13 @@ def advance(
     project_on_slope,
     gravity_on,
     damping,
+    reset_speed,
 ):
     """Advance the first ``n`` particles by one step of length ``dt``.
 
     ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle;
     ``rest_time`` accumulates the time a particle has been held at rest and is
-    reset when it moves. ``gravity_on`` is False and ``damping`` (1/s) > 0
+    reset when it moves faster than ``reset_speed`` (m/s). ``gravity_on`` is False and ``damping`` (1/s) > 0
     only while freshly seeded particles relax before they join the flow.
     Returns the number of particles that left through an outlet.
     """
@@ -117,7 +118,10 @@ def advance(
             rest_time[i] += dt
         else:
             state[i] = MOVING
-            rest_time[i] = 0.0
+            # A particle rattling in a hollow of the bed halts and moves by
+            # turns: only a real flow speed restarts its clock.
+            if ux * ux + uy * uy > reset_speed * reset_speed:
+                rest_time[i] = 0.0
     return n_left
 
 

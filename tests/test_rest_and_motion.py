@@ -1,0 +1,141 @@
+"""Rest and motion thresholds: MODEL.md Section 10, checks 2 and 9."""
+
+import math
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from cases import flat_grid
+from landlab_debris import DebrisFlowParticles
+
+
+def plane(shape, gradient, dx=1.0, closed=True):
+    """A plane dipping towards -x with the given gradient."""
+    grid = RasterModelGrid(shape, xy_spacing=dx)
+    if closed:
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_field("topographic__elevation", gradient * grid.x_of_node, at="node")
+    grid.add_zeros("soil__depth", at="node")
+    return grid
+
+
+def release_block(grid, x_lo, x_hi, thickness):
+    """Soil of the given thickness on a block of core nodes, all released."""
+    core = grid.status_at_node == 0
+    block = (grid.x_of_node >= x_lo) & (grid.x_of_node <= x_hi) & core
+    grid.at_node["soil__depth"][block] += thickness
+    grid.at_node["topographic__elevation"][block] += thickness
+    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    release[block] = thickness
+    return block
+
+
+def test_lake_at_rest_stays_at_rest():
+    grid = flat_grid((22, 22))
+    water = grid.add_zeros("surface_water__depth", at="node")
+    water[grid.core_nodes] = 1.0
+    flow = DebrisFlowParticles(grid, particle_height=0.25)
+    for _ in range(6):
+        flow.run_one_step(10.0)
+    p = flow.particles
+    assert np.max(np.hypot(p["vx"], p["vy"])) < 1e-3
+    # the seeded, relaxed layer reads its true depth within 5 %
+    assert abs(np.mean(p["depth"]) - 1.0) < 0.05
+    depth = grid.at_node["debris_flow__flow_depth"][grid.core_nodes]
+    assert np.all(np.abs(depth - 1.0) < 0.05)
+    assert np.all(grid.at_node["surface_water__depth"] == 0.0)
+    assert flow.budget.water.moving == pytest.approx(400.0, rel=1e-12)
+    assert flow.budget.relative_error < 1e-9
+
+
+@pytest.mark.parametrize("gradient, moves", [(0.25, False), (0.5, True)])
+def test_released_layer_moves_only_above_critical_slope(gradient, moves):
+    grid = plane((12, 40), gradient)
+    block = release_block(grid, 10, 30, 0.5)
+    flow = DebrisFlowParticles(grid, critical_slope=0.35, particle_height=0.25)
+    x_start = grid.x_of_node[block].mean()
+    flow.run_one_step(0.05)
+    x_start = np.average(flow.particles["x"], weights=flow.particles["volume"])
+    flow.run_one_step(3.0)
+    p = flow.particles
+    if not moves:
+        flow.run_one_step(7.0)
+    if moves:
+        assert flow.number_of_particles > 0
+        x_now = np.average(p["x"], weights=p["volume"])
+        assert x_start - x_now > 2.0  # slid at least two cells downhill
+    else:
+        # everything stopped and joined the bed again, where it was released;
+        # only the edges, whose surface (bed + flow) is steeper than i_cr,
+        # slump by a few cells
+        assert flow.number_of_particles == 0
+        deposit = grid.at_node["debris_flow__deposit_thickness"]
+        moved_out = deposit[~block].sum() / deposit.sum()
+        assert moved_out < 0.05
+        assert grid.x_of_node[deposit > 0].min() > 10 - 4
+        assert grid.at_node["soil__depth"].sum() == pytest.approx(0.5 * block.sum(), rel=1e-12)
+    assert flow.budget.relative_error < 1e-9
+
+
+def test_unreleased_soil_stays_put_on_any_slope():
+    """1 m of soil on a 45-degree slope with no release and no water."""
+    grid = plane((10, 10), 1.0, closed=False)
+    grid.at_node["soil__depth"][:] = 1.0
+    grid.at_node["topographic__elevation"] += 1.0
+    before = {k: grid.at_node[k].copy() for k in ("soil__depth", "topographic__elevation")}
+    flow = DebrisFlowParticles(grid, critical_slope=0.2)
+    for _ in range(60):
+        flow.run_one_step(1.0)
+    for name, values in before.items():
+        np.testing.assert_array_equal(grid.at_node[name], values)
+    assert flow.number_of_particles == 0
+
+
+@pytest.mark.parametrize("yield_exponent, tolerance", [(0.0, 1e-3), (0.01, 0.03)])
+def test_block_on_steep_plane_has_coulomb_acceleration(yield_exponent, tolerance):
+    """A wide block on a 30-degree plane, i_cr = tan 20, n = 0 (MODEL.md 10.2).
+
+    The interior accelerates horizontally at g cos(phi)(sin(phi) - cos(phi) i_cr);
+    with the default m = 0.01 the factor |v|**m shifts it by about 1.5 %.
+    """
+    phi = math.radians(30.0)
+    icr = math.tan(math.radians(20.0))
+    grid = plane((12, 80), math.tan(phi))
+    release_block(grid, 40, 75, 1.0)
+    flow = DebrisFlowParticles(grid, manning_n=0.0, critical_slope=icr, particle_height=0.5,
+                               settle_time=100.0, yield_exponent=yield_exponent)
+
+    def interior_speed():
+        x = flow.particles["x"]
+        lo, hi = np.percentile(x, [35, 65])
+        inside = (x > lo) & (x < hi)
+        return flow.particles["vx"][inside].mean()
+
+    flow.run_one_step(1.0)
+    v1 = interior_speed()
+    flow.run_one_step(1.0)
+    v2 = interior_speed()
+    expected = -9.81 * math.cos(phi) * (math.sin(phi) - math.cos(phi) * icr)
+    assert (v2 - v1) / 1.0 == pytest.approx(expected, rel=tolerance)
+    assert flow.budget.relative_error < 1e-9
+
+
+def test_small_slope_form_overstates_steep_acceleration():
+    """The alternative gravity model gives g (tan(phi) - i_cr), as documented."""
+    phi = math.radians(30.0)
+    icr = math.tan(math.radians(20.0))
+    grid = plane((12, 80), math.tan(phi))
+    release_block(grid, 40, 75, 1.0)
+    flow = DebrisFlowParticles(grid, manning_n=0.0, critical_slope=icr, particle_height=0.5,
+                               settle_time=100.0, yield_exponent=0.0,
+                               gravity_model="small_slope")
+    flow.run_one_step(1.0)
+    x = flow.particles["x"]
+    inside = (x > np.percentile(x, 35)) & (x < np.percentile(x, 65))
+    v1 = flow.particles["vx"][inside].mean()
+    flow.run_one_step(1.0)
+    x = flow.particles["x"]
+    inside = (x > np.percentile(x, 35)) & (x < np.percentile(x, 65))
+    v2 = flow.particles["vx"][inside].mean()
+    assert v2 - v1 == pytest.approx(-9.81 * (math.tan(phi) - icr), rel=1e-3)

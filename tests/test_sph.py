@@ -1,0 +1,170 @@
+"""Kernel depth and pressure: MODEL.md Section 10, checks 1 and 3.
+
+Small longitudinal waves in a periodic box, integrated with the package's
+own kernels: a standing wave u = A sin(k.x) oscillates as A cos(omega t), so
+the first zero crossing of its amplitude gives the wave speed omega / |k|.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from landlab_debris.physics.neighbours import build_cell_list
+from landlab_debris.physics.sph import (
+    PAPER,
+    PAPER_STIFFNESS,
+    SPH,
+    depth_and_pressure,
+    paper_pair_force,
+    wendland,
+)
+
+G = 9.81
+
+
+def square_lattice(n_side, spacing):
+    i, j = np.meshgrid(np.arange(n_side), np.arange(n_side))
+    return (i.ravel() + 0.5) * spacing, (j.ravel() + 0.5) * spacing, n_side * spacing, n_side * spacing
+
+
+def hexagonal_lattice(n_cols, n_rows, a):
+    i, j = np.meshgrid(np.arange(n_cols), np.arange(n_rows))
+    x = (i + 0.5 * (j % 2) + 0.25) * a
+    y = (j + 0.5) * a * math.sqrt(3.0) / 2.0
+    return x.ravel(), y.ravel(), n_cols * a, n_rows * a * math.sqrt(3.0) / 2.0
+
+
+def periodic_forces(x, y, volume, box, reach, smoothing, model, stiffness, d0, v0):
+    """Depth and pressure in a periodic box: images within reach of the edges."""
+    lx, ly = box
+    xs, ys = [x], [y]
+    for sx in (-1, 0, 1):
+        for sy in (-1, 0, 1):
+            if sx == 0 and sy == 0:
+                continue
+            px = x + sx * lx
+            py = y + sy * ly
+            near = (px > -reach) & (px < lx + reach) & (py > -reach) & (py < ly + reach)
+            xs.append(px[near])
+            ys.append(py[near])
+    ex = np.concatenate(xs)
+    ey = np.concatenate(ys)
+    ev = np.full(ex.size, volume)
+    n = x.size
+    ox, oy, ncx, ncy, start, items = build_cell_list(ex, ey, ex.size, reach)
+    depth = np.empty(n)
+    ax = np.empty(n)
+    ay = np.empty(n)
+    depth_and_pressure(ex, ey, ev, n, ox, oy, ncx, ncy, reach, start, items, smoothing, G,
+                       model, stiffness, d0, v0, depth, ax, ay)
+    return depth, ax, ay
+
+
+def wave_speed(x0, y0, box, volume, direction, model=SPH, d0=1.0, h0=1.0, support=2.0):
+    """Measured speed of a small standing wave along ``direction``."""
+    lx, ly = box
+    # the wave vector must be periodic in the box: whole waves across it
+    k = 2.0 * math.pi * np.array([direction[0] / lx, direction[1] / ly])
+    e = k / np.linalg.norm(k)
+    kk = np.linalg.norm(k)
+    amp = 0.02 * d0
+    phase = k[0] * x0 + k[1] * y0
+    x = x0 + amp * np.sin(phase) * e[0]
+    y = y0 + amp * np.sin(phase) * e[1]
+    vx = np.zeros_like(x)
+    vy = np.zeros_like(y)
+    smoothing = 0.5 * support * d0
+    reach = max(2.0 * smoothing, 1.5 * d0)
+    stiffness = PAPER_STIFFNESS * G * h0 / d0
+    h_mean = volume * x.size / (lx * ly)
+    dt = 0.02 * d0 / math.sqrt(G * h_mean)
+    t = 0.0
+    previous = amp
+    for _ in range(200000):
+        _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model,
+                                    stiffness, d0, h0 * d0 * d0)
+        vx += dt * ax
+        vy += dt * ay
+        x += dt * vx
+        y += dt * vy
+        t += dt
+        u = (x - x0) * e[0] + (y - y0) * e[1]
+        a = 2.0 * np.mean(u * np.sin(phase))
+        if a <= 0.0:
+            t_cross = t - dt * a / (a - previous)
+            omega = 0.5 * math.pi / t_cross
+            return omega / kk / math.sqrt(G * h_mean)
+        previous = a
+    raise AssertionError("the wave never crossed zero")
+
+
+def test_paper_force_is_continuous_with_corrected_sign():
+    r = np.linspace(0.0, 2.0, 2001)
+    f = np.array([paper_pair_force(v) for v in r])
+    assert paper_pair_force(1.0) == 0.0
+    assert paper_pair_force(1.5) == 0.0
+    assert np.max(np.abs(np.diff(f))) < 2e-3  # no jump anywhere
+    assert f.min() == pytest.approx(-0.0625, abs=1e-9)
+    assert r[np.argmin(f)] == pytest.approx(1.25, abs=1e-3)
+    # slopes match at r = 1: -1/2 on both branches
+    eps = 1e-6
+    left = (paper_pair_force(1.0 - eps) - paper_pair_force(1.0 - 2 * eps)) / eps
+    right = (paper_pair_force(1.0 + 2 * eps) - paper_pair_force(1.0 + eps)) / eps
+    assert left == pytest.approx(-0.5, rel=1e-3)
+    assert right == pytest.approx(-0.5, rel=1e-3)
+
+
+def test_kernel_integrates_to_one():
+    r = np.linspace(0.0, 2.0, 20001)
+    w = np.array([wendland(v, 1.0) for v in r])
+    integral = np.trapezoid(2.0 * math.pi * r * w, r)
+    assert integral == pytest.approx(1.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("per_d0", [1, 4])
+@pytest.mark.parametrize("packing", ["square", "hexagonal"])
+def test_kernel_depth_of_uniform_layer(per_d0, packing):
+    """The kernel depth of a uniform layer is within 5 % of the truth."""
+    d0 = 1.0
+    h_true = 1.0
+    spacing = d0 / math.sqrt(per_d0)
+    if packing == "square":
+        x, y, lx, ly = square_lattice(int(20 * math.sqrt(per_d0)), spacing)
+    else:
+        a = spacing * math.sqrt(2.0 / math.sqrt(3.0))
+        x, y, lx, ly = hexagonal_lattice(int(20 / a), 2 * int(10 / (a * 0.866)), a)
+    volume = h_true * lx * ly / x.size
+    depth, ax, ay = periodic_forces(x % lx, y % ly, volume, (lx, ly), 2.0, 1.0, SPH, 0.0, d0,
+                                    volume)
+    assert abs(depth.mean() / h_true - 1.0) < 0.05
+    # a perfect lattice is an equilibrium of the SPH force
+    assert np.max(np.hypot(ax, ay)) < 1e-9
+
+
+@pytest.mark.parametrize("per_d0", [1, 4])
+@pytest.mark.parametrize("direction", [(1, 0), (1, 1)], ids=["axis", "diagonal"])
+def test_sph_wave_speed(per_d0, direction):
+    """Small waves travel at 0.92-1.05 sqrt(g h) (MODEL.md Section 10.3)."""
+    spacing = 1.0 / math.sqrt(per_d0)
+    x, y, lx, ly = square_lattice(int(24 * math.sqrt(per_d0)), spacing)
+    h0 = 1.0
+    volume = h0 * spacing**2
+    c = wave_speed(x, y, (lx, ly), volume, direction, SPH, d0=1.0, h0=h0)
+    assert 0.92 <= c <= 1.05
+
+
+def test_paper_force_wave_speed_on_hexagonal_lattice():
+    """The paper's force with K = 2.134 g h0/d0 carries waves at sqrt(g h0) (5 %)."""
+    a = math.sqrt(2.0 / math.sqrt(3.0))  # one particle per d0**2
+    x, y, lx, ly = hexagonal_lattice(24, 28, a)
+    c = wave_speed(x, y, (lx, ly), 1.0, (1, 0), PAPER, d0=1.0, h0=1.0)
+    assert c == pytest.approx(1.0, abs=0.05)
+
+
+def test_paper_force_is_unstable_on_a_square_lattice():
+    """Documented limit: the square lattice is unstable under the paper's force."""
+    x, y, lx, ly = square_lattice(16, 1.0)
+    with pytest.raises((AssertionError, FloatingPointError)):
+        c = wave_speed(x, y, (lx, ly), 1.0, (1, 0), PAPER, d0=1.0, h0=1.0)
+        assert 0.9 < c < 1.1
