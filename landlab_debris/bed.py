@@ -2,19 +2,22 @@
 
 The bed is stable where it lies (MODEL.md Section 5): it never moves by
 itself, whatever the slope. Its thickness is the grid's ``soil__depth`` and
-its top is ``topographic__elevation``; beside them each node keeps the soil
-volume of its column, so that the water volume is ``thickness * area - soil``
-and both are conserved exactly. A static bed costs no particles: material
+its top is ``topographic__elevation``. Beside them each node keeps the soil
+volume of its whole column (the water volume is ``thickness * area - soil``)
+and the soil volume of its top layer, which holds at most one particle volume
+and is what a flow mixes with. A static bed costs no particles: material
 becomes particles only when it is released or entrained, and particles that
-stop join the column of their node.
+stop join the column of their node as its new top layer.
 """
 
 import numpy as np
 from numba import njit
 
-from .particles import REST_TIME, SOIL, VOLUME, X, Y
+from .particles import REST_TIME, SOIL, VOLUME, VX, VY, X, Y
+from .physics.friction import critical_slope_of
 from .physics.integrate import HALTED, LEFT
-from .terrain import node_of
+from .physics.mixing import exchange_volume
+from .terrain import node_of, surface_gradient
 
 
 class Bed:
@@ -28,19 +31,30 @@ class Bed:
         Plan area of a node's cell (m2).
     max_concentration : float
         Concentration of in-situ soil and of soil added from outside.
+    layer_volume : float
+        Volume of the top layer (m3): one nominal particle volume.
     """
 
-    def __init__(self, thickness, cell_area, max_concentration):
+    def __init__(self, thickness, cell_area, max_concentration, layer_volume):
         self.cell_area = float(cell_area)
         self.max_concentration = float(max_concentration)
+        self.layer_volume = float(layer_volume)
         self.soil = max_concentration * thickness * cell_area
+        self.top_soil = np.zeros_like(self.soil)
+        self.reset_top_layer(np.arange(thickness.size), thickness)
         self.last_thickness = thickness.copy()
+        self.entrained_at_step = np.full(thickness.size, -1, dtype=np.int64)
 
     def concentration(self, nodes, thickness):
         """Mean soil concentration of the columns at ``nodes``."""
         volume = thickness[nodes] * self.cell_area
         safe = np.where(volume > 0.0, volume, 1.0)
         return np.where(volume > 0.0, self.soil[nodes] / safe, self.max_concentration)
+
+    def reset_top_layer(self, nodes, thickness):
+        """Make the top layer at ``nodes`` as rich in soil as the column."""
+        top = np.minimum(self.layer_volume, thickness[nodes] * self.cell_area)
+        self.top_soil[nodes] = self.concentration(nodes, thickness) * top
 
     def soil_volume(self):
         """Soil in the bed (m3)."""
@@ -61,6 +75,7 @@ class Bed:
         self.soil[nodes] -= soil
         thickness[nodes] -= depth
         elevation[nodes] -= depth
+        self.reset_top_layer(nodes, thickness)
         return soil
 
     def absorb_external_change(self, thickness):
@@ -82,12 +97,132 @@ class Bed:
         soil = c * d * self.cell_area
         soil = np.maximum(soil, -self.soil[changed])
         self.soil[changed] += soil
+        self.reset_top_layer(changed, thickness)
         total = float(d.sum() * self.cell_area)
         return float(soil.sum()), total - float(soil.sum())
 
     def remember(self, thickness):
         """Store the thickness we wrote, to detect outside changes next time."""
         self.last_thickness[:] = thickness
+
+
+@njit(cache=True)
+def _top_volume(thickness, cell_area, layer_volume):
+    return min(layer_volume, thickness * cell_area)
+
+
+@njit(cache=True)
+def exchange_and_entrain(
+    data,
+    n,
+    dt,
+    rate,
+    step_id,
+    thickness,
+    elevation,
+    bed_soil,
+    top_soil,
+    erosion,
+    entrained_at_step,
+    cell_area,
+    layer_volume,
+    icr_max_at_node,
+    c_max,
+    relation,
+    delta,
+    node_code,
+    x0,
+    y0,
+    dx,
+    nrows,
+    ncols,
+    new_particles,
+):
+    """Mix each particle with its node's top layer, and mobilise what gives way.
+
+    Each particle swaps equal volumes of mixture with the top layer of the
+    column beneath it (:func:`.physics.mixing.exchange_volume`): soil moves
+    into the water-rich flow, water into the bed. A top layer whose soil the
+    flow has just diluted, and whose critical slope ``i_cr(c_top)`` no longer
+    holds it on the local bed gradient, leaves the bed as a new particle
+    (entrainment), at most one layer per node and step. The new particle takes
+    the mirror position of the mobilising particle in the node's cell and
+    shares its momentum. Bedrock (zero thickness) neither mixes nor erodes.
+
+    Serial on purpose: several particles share one top layer.
+
+    Returns
+    -------
+    n_new : int
+        Rows written to ``new_particles`` (x, y, vx, vy, volume, soil).
+    entrained_soil, entrained_water : float
+        Volumes (m3) that left the bed as new particles.
+    """
+    n_new = 0
+    ent_soil = 0.0
+    ent_water = 0.0
+    for i in range(n):
+        px = data[X, i]
+        py = data[Y, i]
+        node = node_of(px, py, x0, y0, dx, nrows, ncols)
+        if node < 0 or thickness[node] <= 0.0:
+            continue
+        v_top = _top_volume(thickness[node], cell_area, layer_volume)
+        volume = data[VOLUME, i]
+        c_top = top_soil[node] / v_top
+        c_i = data[SOIL, i] / volume
+        q = exchange_volume(volume, v_top, rate, dt)
+        moved = q * (c_top - c_i)  # soil from the bed into the particle
+        data[SOIL, i] += moved
+        top_soil[node] -= moved
+        bed_soil[node] -= moved
+        if moved <= 0.0 or entrained_at_step[node] == step_id:
+            continue
+        gx, gy = surface_gradient(px, py, elevation, node_code, x0, y0, dx, nrows, ncols)
+        slope = np.sqrt(gx * gx + gy * gy)
+        c_top = top_soil[node] / v_top
+        if critical_slope_of(c_top, icr_max_at_node[node], c_max, relation, delta) >= slope:
+            continue
+        # the top layer gives way
+        soil = top_soil[node]
+        entrained_at_step[node] = step_id
+        node_x = x0 + (node % ncols) * dx
+        node_y = y0 + (node // ncols) * dx
+        nx = 2.0 * node_x - px
+        ny = 2.0 * node_y - py
+        if abs(nx - px) + abs(ny - py) < 1e-6 * dx:
+            nx += 0.25 * dx
+        share = volume / (volume + v_top)
+        vx = data[VX, i] * share
+        vy = data[VY, i] * share
+        data[VX, i] = vx
+        data[VY, i] = vy
+        new_particles[0, n_new] = nx
+        new_particles[1, n_new] = ny
+        new_particles[2, n_new] = vx
+        new_particles[3, n_new] = vy
+        new_particles[4, n_new] = v_top
+        new_particles[5, n_new] = soil
+        n_new += 1
+        ent_soil += soil
+        ent_water += v_top - soil
+        whole_column = v_top >= thickness[node] * cell_area
+        if whole_column:
+            erosion[node] += thickness[node]
+            elevation[node] -= thickness[node]
+            thickness[node] = 0.0
+            bed_soil[node] = 0.0
+            top_soil[node] = 0.0
+            continue
+        drop = v_top / cell_area
+        erosion[node] += drop
+        elevation[node] -= drop
+        thickness[node] -= drop
+        bed_soil[node] = max(bed_soil[node] - soil, 0.0)
+        column = thickness[node] * cell_area
+        top_soil[node] = bed_soil[node] / column * _top_volume(thickness[node], cell_area,
+                                                                layer_volume)
+    return n_new, ent_soil, ent_water
 
 
 @njit(cache=True)
@@ -99,8 +234,10 @@ def settle_and_remove(
     thickness,
     elevation,
     bed_soil,
+    top_soil,
     deposit,
     cell_area,
+    layer_volume,
     x0,
     y0,
     dx,
@@ -111,9 +248,10 @@ def settle_and_remove(
 
     A particle that crossed an outlet is tallied as outflow. A particle held at
     rest by the yield term for ``settle_time`` seconds joins the bed column of
-    its node: the column thickens by its volume over the cell area, and its
-    soil joins the column's soil. The remaining particles are compacted to the
-    front, keeping their order.
+    its node: the column thickens by its volume over the cell area, its soil
+    joins the column's, and it becomes the column's top layer (topped up from
+    the old top layer if it is smaller than one layer). The remaining
+    particles are compacted to the front, keeping their order.
 
     Returns
     -------
@@ -135,13 +273,22 @@ def settle_and_remove(
             continue
         if st == HALTED and data[REST_TIME, i] >= settle_time:
             node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
-            rise = data[VOLUME, i] / cell_area
+            volume = data[VOLUME, i]
+            soil = data[SOIL, i]
+            old_top = _top_volume(thickness[node], cell_area, layer_volume)
+            c_old = top_soil[node] / old_top if old_top > 0.0 else 0.0
+            rise = volume / cell_area
             thickness[node] += rise
             elevation[node] += rise
             deposit[node] += rise
-            bed_soil[node] += data[SOIL, i]
-            dep_soil += data[SOIL, i]
-            dep_water += data[VOLUME, i] - data[SOIL, i]
+            bed_soil[node] += soil
+            new_top = _top_volume(thickness[node], cell_area, layer_volume)
+            if volume >= new_top:
+                top_soil[node] = soil * new_top / volume
+            else:
+                top_soil[node] = soil + c_old * (new_top - volume)
+            dep_soil += soil
+            dep_water += volume - soil
             continue
         if keep != i:
             for q in range(nq):

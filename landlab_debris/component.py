@@ -13,7 +13,14 @@ from .particles import ParticleSet
 from .physics.sph import PAPER
 from .raster import flow_at_nodes
 from .seeding import hexagonal_layer, square_layer
-from .solver import ParticleSolver, Physics, RasterGeometry, pressure_code, relation_code
+from .solver import (
+    GridArrays,
+    ParticleSolver,
+    Physics,
+    RasterGeometry,
+    pressure_code,
+    relation_code,
+)
 from .terrain import INTERIOR, OUTLET, WALL
 from .validate import (
     node_parameter,
@@ -336,6 +343,7 @@ class DebrisFlowParticles(Component):
             kernel_support=support,
             courant_number=courant,
             settle_time=settle,
+            diffusion=self._diffusion_coefficient,
         )
         self._options = {
             "critical_slope_relation": relation,
@@ -353,7 +361,8 @@ class DebrisFlowParticles(Component):
         self.initialize_output_fields()
         self._node_code = self._build_node_code()
         self._bc_code = grid.bc_set_code
-        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max)
+        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max,
+                        self._physics.particle_volume)
         self._initial_bed_soil = self._bed.soil_volume()
         self._initial_bed_water = self._bed.water_volume(grid.at_node["soil__depth"])
         self._added_water = 0.0
@@ -507,7 +516,7 @@ class DebrisFlowParticles(Component):
             added=0.0,
             external=self._external_soil,
             released=self._released_soil,
-            entrained=0.0,
+            entrained=s.entrained_soil,
             deposited=s.deposited_soil,
         )
         water = VolumeBudget(
@@ -518,7 +527,7 @@ class DebrisFlowParticles(Component):
             added=self._added_water,
             external=self._external_water,
             released=self._released_water,
-            entrained=0.0,
+            entrained=s.entrained_water,
             deposited=s.deposited_water,
         )
         return Budget(soil=soil, water=water)
@@ -553,15 +562,20 @@ class DebrisFlowParticles(Component):
             self._seed(name)
 
         fields = grid.at_node
+        arrays = GridArrays(
+            surface=surface,
+            thickness=thickness,
+            deposit=fields["debris_flow__deposit_thickness"],
+            erosion=fields["debris_flow__erosion_depth"],
+            max_depth=fields["debris_flow__max_flow_depth"],
+            max_speed=fields["debris_flow__max_speed"],
+            node_code=self._node_code,
+            manning=self._manning_n,
+            icr_max=self._critical_slope,
+        )
         remaining = dt
         while remaining > 0.0 and self._solver.particles.n > 0:
-            step = self._solver.step(
-                remaining, surface, thickness, self._bed.soil,
-                fields["debris_flow__deposit_thickness"], self._node_code, self._manning_n,
-                self._critical_slope, fields["debris_flow__max_flow_depth"],
-                fields["debris_flow__max_speed"],
-            )
-            remaining -= step
+            remaining -= self._solver.step(remaining, arrays, self._bed)
             if remaining <= 1e-12 * dt:
                 break
         self._time += dt

@@ -5,11 +5,14 @@ One sub-step (MODEL.md Section 9):
 1. wall ghosts and the cell list of particles and ghosts;
 2. kernel depth and pressure acceleration (:mod:`.physics.sph`);
 3. the stable time step;
-4. gravity, pressure, friction, new positions, walls and outlets
+4. soil-water mixing between particles (:mod:`.physics.mixing`);
+5. gravity, pressure, friction, new positions, walls and outlets
    (:mod:`.physics.integrate`);
-5. particles that left are tallied, particles held at rest for the settle
-   time join the bed (:mod:`.bed`);
-6. the node maxima of depth and speed (:mod:`.raster`).
+6. mixing with the bed's top layer and entrainment of what gives way
+   (:mod:`.bed`);
+7. the node maxima of depth and speed (:mod:`.raster`);
+8. particles that left are tallied, particles held at rest for the settle
+   time join the bed (:mod:`.bed`).
 
 The solver works on plain arrays handed to it by the component: the surface
 elevation, the bed thickness and the per-node parameters, all updated in place.
@@ -20,10 +23,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bed import settle_and_remove
+from .bed import exchange_and_entrain, settle_and_remove
 from .particles import AX, AY, DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y, ParticleSet
 from .physics.friction import LINEAR, TAKAHASHI
 from .physics.integrate import advance, fire_turn, stable_time_step
+from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import build_cell_list
 from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
 from .raster import update_maxima
@@ -48,6 +52,21 @@ class RasterGeometry:
         return self.x0, self.y0, self.dx, self.nrows, self.ncols
 
 
+@dataclass
+class GridArrays:
+    """The node arrays a sub-step reads and updates in place."""
+
+    surface: np.ndarray
+    thickness: np.ndarray
+    deposit: np.ndarray
+    erosion: np.ndarray
+    max_depth: np.ndarray
+    max_speed: np.ndarray
+    node_code: np.ndarray
+    manning: np.ndarray
+    icr_max: np.ndarray
+
+
 @dataclass(frozen=True)
 class Physics:
     """Model constants, validated by the component."""
@@ -65,6 +84,7 @@ class Physics:
     kernel_support: float  # in units of d0
     courant_number: float
     settle_time: float
+    diffusion: float  # D (m2/s)
 
     @property
     def particle_volume(self):
@@ -105,6 +125,11 @@ class ParticleSolver:
         self.outflow_water = 0.0
         self.deposited_soil = 0.0
         self.deposited_water = 0.0
+        self.entrained_soil = 0.0
+        self.entrained_water = 0.0
+        self.mixing_substeps = 0
+        self.scratch = np.zeros(0)
+        self.new_particles = np.zeros((6, 0))
 
     # -- forces -----------------------------------------------------------------
     def build_ghosts(self, particles, node_code):
@@ -136,7 +161,7 @@ class ParticleSolver:
         """Kernel depth and pressure acceleration of every particle."""
         n = particles.n
         if n == 0:
-            return
+            return None
         ph = self.physics
         n_ghosts = self.build_ghosts(particles, node_code)
         data = particles.data
@@ -147,6 +172,7 @@ class ParticleSolver:
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, data[DEPTH], data[AX], data[AY],
         )
+        return ox, oy, ncx, ncy, start, items
 
     def time_step(self, particles):
         data = particles.data
@@ -169,18 +195,26 @@ class ParticleSolver:
         )
 
     # -- the flow ------------------------------------------------------------------
-    def step(self, dt_max, surface, thickness, bed_soil, deposit, node_code, manning, icr_max,
-             max_depth, max_speed):
-        """One sub-step of at most ``dt_max`` seconds; returns its length."""
+    def step(self, dt_max, arrays, bed):
+        """One sub-step of at most ``dt_max`` seconds; returns its length.
+
+        ``arrays`` is a :class:`GridArrays`, ``bed`` the :class:`.bed.Bed`.
+        """
         p = self.particles
-        self.compute_forces(p, node_code)
+        ph = self.physics
+        geo = self.geometry
+        cells = self.compute_forces(p, arrays.node_code)
         dt = min(dt_max, self.time_step(p))
+        if ph.diffusion > 0.0:
+            self.mix(p, cells, dt)
         n = p.n
-        self.move(p, dt, surface, node_code, manning, icr_max)
-        update_maxima(p.data, n, max_depth, max_speed, *self.geometry.args())
+        self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
+        if ph.diffusion > 0.0:
+            self.exchange_with_bed(p, dt, arrays, bed)
+        update_maxima(p.data, p.n, arrays.max_depth, arrays.max_speed, *geo.args())
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
-            p.data, p.state, n, self.physics.settle_time, thickness, surface, bed_soil,
-            deposit, self.geometry.cell_area, *self.geometry.args(),
+            p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,
+            bed.top_soil, arrays.deposit, geo.cell_area, bed.layer_volume, *geo.args(),
         )
         p.n = kept
         self.outflow_soil += out_s
@@ -190,6 +224,55 @@ class ParticleSolver:
         self.substeps += 1
         self.particle_steps += n
         return dt
+
+    def mix(self, particles, cells, dt):
+        """Soil-water exchange between particles over ``dt``, split if needed.
+
+        The first pass measures the largest exchange rate; if ``dt`` exceeds
+        the explicit bound, the exchange is repeated over equal shorter steps
+        on the same neighbours (the particles do not move meanwhile).
+        """
+        n = particles.n
+        ph = self.physics
+        data = particles.data
+        if self.scratch.size < n:
+            self.scratch = np.zeros(max(n, 2 * self.scratch.size))
+        out = self.scratch[:n]
+        ox, oy, ncx, ncy, start, items = cells
+        args = (data[X], data[Y], data[VOLUME])
+        soil = data[SOIL]
+        rate = mix_particles(*args, soil, data[DEPTH], n, n, ox, oy, ncx, ncy, ph.reach, start,
+                             items, ph.smoothing_length, ph.diffusion, dt, out)
+        parts = max(1, int(math.ceil(dt * rate / MIXING_STABILITY)))
+        if parts > 1:
+            sub = dt / parts
+            for _ in range(parts):
+                mix_particles(*args, soil, data[DEPTH], n, n, ox, oy, ncx, ncy, ph.reach, start,
+                              items, ph.smoothing_length, ph.diffusion, sub, out)
+                soil[:n] = out
+        else:
+            soil[:n] = out
+        self.mixing_substeps += parts
+
+    def exchange_with_bed(self, particles, dt, arrays, bed):
+        """Mix particles with the bed's top layer; append the entrained layers."""
+        ph = self.physics
+        geo = self.geometry
+        n = particles.n
+        if self.new_particles.shape[1] < n:
+            self.new_particles = np.zeros((6, max(n, 2 * self.new_particles.shape[1])))
+        n_new, ent_s, ent_w = exchange_and_entrain(
+            particles.data, n, dt, ph.diffusion / ph.particle_spacing**2, self.substeps,
+            arrays.thickness, arrays.surface, bed.soil, bed.top_soil, arrays.erosion,
+            bed.entrained_at_step, geo.cell_area, bed.layer_volume, arrays.icr_max,
+            ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
+            *geo.args(), self.new_particles,
+        )
+        if n_new:
+            new = self.new_particles[:, :n_new]
+            particles.append(new[0], new[1], new[4], new[5], vx=new[2], vy=new[3])
+        self.entrained_soil += ent_s
+        self.entrained_water += ent_w
 
     def relax(self, batch, node_code, max_steps, surface, manning, icr_max, tolerance=1e-5):
         """Let a freshly seeded batch settle into a packing at rest.

@@ -1,0 +1,127 @@
+r"""Soil-water mixing: equal-volume exchange between particles and with the bed.
+
+The paper lets particles "exchange the soil mass with the neighbouring
+particles according to the diffusion equation" (MODEL.md Section 6), with the
+continuum target :math:`\partial c/\partial t = D \nabla^2 c`.
+
+**Between particles** the SPH Laplacian of Cleary and Monaghan (1999) gives,
+with the particle's plan area :math:`A_j = V_j/h_j`,
+
+.. math::
+
+    \frac{dc_i}{dt} = D \sum_j \frac{2 A_j |W'(r_{ij})|}{r_{ij}} (c_j - c_i).
+
+It is applied as a pairwise exchange: soil
+:math:`dt\,k_{ij}(c_j - c_i)` moves from j to i and the same volume of water
+from i to j, with the symmetric coefficient
+:math:`k_{ij} = 2 D V_i V_j |W'(r_{ij})| / (r_{ij} \bar h_{ij})`,
+:math:`\bar h_{ij} = (h_i + h_j)/2`. Every particle keeps its volume, and soil
+and water are each conserved exactly (the pair terms are antisymmetric). The
+explicit update keeps every c within the range of its neighbours when
+:math:`dt \sum_j k_{ij}/V_i \le 1/2`; longer steps are split.
+
+**With the bed** each particle exchanges with the top layer of its node's
+column (volume :math:`V_t`, at most one particle volume) at the rate
+:math:`\lambda = D/d_0^2`, the scale of the neighbour exchange: the pair is
+relaxed exactly over the step,
+
+.. math::
+
+    \Delta c(t + dt) = \Delta c(t)\, e^{-\lambda\, dt\, (1 + V_i/V_t)},
+
+which is stable for any step and independent of its length.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .sph import wendland_slope
+
+#: Largest explicit mixing step, as a fraction of the inverse exchange rate.
+MIXING_STABILITY = 0.5
+
+
+@njit(parallel=True, cache=True)
+def mix_particles(
+    x,
+    y,
+    volume,
+    soil,
+    depth,
+    n,
+    n_sources,
+    origin_x,
+    origin_y,
+    ncx,
+    ncy,
+    cell_size,
+    cell_start,
+    cell_items,
+    smoothing_length,
+    diffusion,
+    dt,
+    soil_out,
+):
+    """One explicit exchange step of the first ``n`` particles.
+
+    Neighbours are the first ``n_sources`` points of the cell list: the
+    particles themselves (``n_sources = n``: wall ghosts, stored after them,
+    are skipped, so walls are closed to soil and water), or particles and
+    their periodic images. Reads ``soil`` (and ``depth``) of all sources and
+    writes ``soil_out`` for the first ``n``; returns the largest exchange
+    rate ``sum_j k_ij / V_i`` (1/s) met, so that the caller can check the
+    explicit bound.
+    """
+    support2 = (2.0 * smoothing_length) ** 2
+    rate_max = 0.0
+    for i in prange(n):
+        xi = x[i]
+        yi = y[i]
+        ci = soil[i] / volume[i]
+        cx = min(max(int(np.floor((xi - origin_x) / cell_size)), 0), ncx - 1)
+        cy = min(max(int(np.floor((yi - origin_y) / cell_size)), 0), ncy - 1)
+        gain = 0.0
+        rate = 0.0
+        for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = jy * ncx + jx
+                for k in range(cell_start[c], cell_start[c + 1]):
+                    j = cell_items[k]
+                    if j >= n_sources or j == i:
+                        continue
+                    dx = xi - x[j]
+                    dy = yi - y[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= support2 or r2 == 0.0:
+                        continue
+                    r = math.sqrt(r2)
+                    k_ij = (
+                        4.0 * diffusion * volume[i] * volume[j]
+                        * wendland_slope(r, smoothing_length) / (r * (depth[i] + depth[j]))
+                    )
+                    gain += k_ij * (soil[j] / volume[j] - ci)
+                    rate += k_ij
+        soil_out[i] = soil[i] + dt * gain
+        rate_max = max(rate_max, rate / volume[i])
+    return rate_max
+
+
+@njit(cache=True)
+def exchange_volume(volume, top_volume, rate, dt):
+    """Volume swapped (each way) by a particle and the bed top layer in ``dt``.
+
+    Chosen so that their concentration difference decays exactly as
+    ``exp(-rate dt (1 + V/V_t))``.
+
+    Examples
+    --------
+    >>> q = exchange_volume(1.0, 1.0, 1.0, 1e9)   # long enough to equilibrate
+    >>> round(q, 12)                               # half of each, swapped
+    0.5
+    """
+    if top_volume <= 0.0 or rate <= 0.0:
+        return 0.0
+    decay = math.exp(-rate * dt * (1.0 + volume / top_volume))
+    return (1.0 - decay) / (1.0 / volume + 1.0 / top_volume)

@@ -1,0 +1,42 @@
+"""A straight flume with a loose bed and steady water inflow (MODEL.md 10.6)."""
+
+import numpy as np
+from landlab import RasterModelGrid
+
+from landlab_debris import DebrisFlowParticles
+
+
+def flume(gradient, length=120, width=4, bed_from=10, bed_to=100, soil=1.0, dx=1.0):
+    """Flume dipping towards x = 0, open at its low end, with a loose bed.
+
+    The surface is one plane: the loose bed fills a trench cut into the base.
+    """
+    grid = RasterModelGrid((width + 2, length + 2), xy_spacing=dx)
+    grid.set_closed_boundaries_at_grid_edges(True, True, False, True)
+    z = grid.add_field("topographic__elevation", gradient * grid.x_of_node, at="node")
+    depth = grid.add_zeros("soil__depth", at="node")
+    loose = (grid.x_of_node >= bed_from) & (grid.x_of_node <= bed_to)
+    depth[loose] = soil
+    grid.add_zeros("surface_water__depth", at="node")
+    return grid
+
+
+def run_inflow(grid, duration, inflow_depth=0.05, inflow_at=(105, 112), step=1.0,
+               **kwargs):
+    """Add ``inflow_depth`` of water on the inflow cells every ``step`` seconds.
+
+    Returns the component and the outflow soil and water volumes per step.
+    """
+    flow = DebrisFlowParticles(grid, **kwargs)
+    water = grid.at_node["surface_water__depth"]
+    core = grid.core_nodes
+    source = core[(grid.x_of_node[core] >= inflow_at[0]) & (grid.x_of_node[core] <= inflow_at[1])]
+    out = []
+    for _ in range(int(round(duration / step))):
+        water[source] = inflow_depth
+        before = flow.budget
+        flow.run_one_step(step)
+        after = flow.budget
+        out.append((after.soil.outflow - before.soil.outflow,
+                    after.water.outflow - before.water.outflow))
+    return flow, np.array(out)

@@ -1,0 +1,115 @@
+"""Soil-water mixing (MODEL.md Sections 6 and 10.8)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from landlab_debris.physics.mixing import (
+    MIXING_STABILITY,
+    exchange_volume,
+    mix_particles,
+)
+from landlab_debris.physics.neighbours import build_cell_list
+from landlab_debris.physics.sph import SPH, depth_and_pressure
+
+G = 9.81
+
+
+def erfinv(value):
+    """Inverse error function by Newton's method (no SciPy needed)."""
+    z = 0.0
+    for _ in range(50):
+        z -= (math.erf(z) - value) / (2.0 / math.sqrt(math.pi) * math.exp(-z * z))
+    return z
+
+
+def strip_with_images(nx, ny, spacing, soil, volume):
+    """A square lattice, periodic across y: images of the rows near the edges."""
+    i, j = np.meshgrid(np.arange(nx), np.arange(ny))
+    x = (i.ravel() + 0.5) * spacing
+    y = (j.ravel() + 0.5) * spacing
+    ly = ny * spacing
+    reach = 2.0
+    lower = y < reach
+    upper = y > ly - reach
+    source = np.concatenate([np.arange(x.size), np.flatnonzero(lower), np.flatnonzero(upper)])
+    ex = x[source]
+    ey = np.concatenate([y, y[lower] + ly, y[upper] - ly])
+    return ex, ey, source, x.size
+
+
+def test_step_in_concentration_spreads_like_the_diffusion_equation():
+    """A step of c relaxes to the error function of dc/dt = D lap(c), width within 5 %."""
+    c_max = 0.6
+    nx, ny, spacing = 80, 12, 1.0
+    ex, ey, source, n = strip_with_images(nx, ny, spacing, None, None)
+    volume = np.full(ex.size, 1.0)
+    x0 = 0.5 * nx * spacing
+    soil_real = np.where(ex[:n] < x0, c_max, 0.0)
+    ox, oy, ncx, ncy, start, items = build_cell_list(ex, ey, ex.size, 2.0)
+    depth = np.empty(n)
+    ax = np.empty(n)
+    ay = np.empty(n)
+    depth_and_pressure(ex, ey, volume, n, ox, oy, ncx, ncy, 2.0, start, items, 1.0, G, SPH,
+                       0.0, 1.0, 1.0, depth, ax, ay)
+    full_depth = depth[source]
+    diffusion = 0.5
+    total_time = 12.0  # 6 d0**2 / D
+    soil_total = soil_real.sum()
+    water_total = (volume[:n] - soil_real).sum()
+    out = np.empty(n)
+    # the explicit bound, measured on the lattice
+    rate = mix_particles(ex, ey, volume, soil_real[source], full_depth, n, ex.size, ox, oy,
+                         ncx, ncy, 2.0, start, items, 1.0, diffusion, 0.0, out)
+    dt = MIXING_STABILITY / rate
+    steps = int(math.ceil(total_time / dt))
+    dt = total_time / steps
+    for _ in range(steps):
+        mix_particles(ex, ey, volume, soil_real[source], full_depth, n, ex.size, ox, oy, ncx,
+                      ncy, 2.0, start, items, 1.0, diffusion, dt, out)
+        soil_real = out.copy()
+    c = soil_real / volume[:n]
+    assert c.min() >= 0.0 and c.max() <= c_max
+    assert abs(soil_real.sum() - soil_total) <= 1e-12 * soil_total
+    assert abs((volume[:n] - soil_real).sum() - water_total) <= 1e-12 * water_total
+    profile = c.reshape(ny, nx).mean(axis=0)
+    xs = (np.arange(nx) + 0.5) * spacing
+    # width between the 75 % and 25 % levels, against the error function's
+    falling = profile[::-1]
+    x75 = np.interp(0.75 * c_max, falling, xs[::-1])
+    x25 = np.interp(0.25 * c_max, falling, xs[::-1])
+    expected = 2.0 * 2.0 * math.sqrt(diffusion * total_time) * erfinv(0.5)
+    assert (x25 - x75) == pytest.approx(expected, rel=0.05)
+    # the profile is centred on the step
+    assert 0.5 * (x25 + x75) == pytest.approx(x0, abs=0.25 * spacing)
+
+
+@pytest.mark.parametrize("volume, top", [(1.0, 1.0), (0.2, 1.0), (1.0, 0.1)])
+def test_bed_exchange_is_exact_relaxation(volume, top):
+    """Equal-volume exchange with the bed relaxes the difference exponentially."""
+    rate, dt = 0.3, 0.7
+    c_particle, c_top = 0.0, 0.6
+    q = exchange_volume(volume, top, rate, dt)
+    moved = q * (c_top - c_particle)
+    new_particle = c_particle + moved / volume
+    new_top = c_top - moved / top
+    expected = (c_top - c_particle) * math.exp(-rate * dt * (1 + volume / top))
+    assert new_top - new_particle == pytest.approx(expected, rel=1e-12)
+    # soil is conserved and neither overshoots the other
+    assert new_particle * volume + new_top * top == pytest.approx(c_top * top, rel=1e-14)
+    assert c_particle <= new_particle <= new_top <= c_top
+
+
+def test_bed_exchange_does_not_depend_on_the_step():
+    """Two half steps give the same exchange as one whole step."""
+    volume, top, rate = 0.5, 1.0, 0.2
+    c_p, c_t = 0.1, 0.6
+    q = exchange_volume(volume, top, rate, 2.0)
+    one = c_p + q * (c_t - c_p) / volume
+    for _ in range(2):
+        q = exchange_volume(volume, top, rate, 1.0)
+        d = q * (c_t - c_p)
+        c_p += d / volume
+        c_t -= d / top
+    assert c_p == pytest.approx(one, rel=1e-12)
