@@ -17,7 +17,7 @@ from .particles import REST_TIME, SOIL, VOLUME, VX, VY, X, Y
 from .physics.friction import critical_slope_of
 from .physics.integrate import HALTED, LEFT
 from .physics.mixing import exchange_volume
-from .terrain import node_of, surface_gradient
+from .terrain import downhill_slope, node_of
 
 
 class Bed:
@@ -144,8 +144,11 @@ def exchange_and_entrain(
     column beneath it (:func:`.physics.mixing.exchange_volume`): soil moves
     into the water-rich flow, water into the bed. A top layer whose soil the
     flow has just diluted, and whose critical slope ``i_cr(c_top)`` no longer
-    holds it on the local bed gradient, leaves the bed as a new particle
-    (entrainment), at most one layer per node and step. The new particle takes
+    holds it on the steepest descent from its node, leaves the bed as a new
+    particle (entrainment), at most one layer per node and step. The descent
+    slope, not the local gradient, is what holds a layer: a hollow's floor
+    cannot slide out of it, so erosion cuts back scarps instead of digging
+    pits. The new particle takes
     the mirror position of the mobilising particle in the node's cell and
     shares its momentum. Bedrock (zero thickness) neither mixes nor erodes.
 
@@ -178,8 +181,7 @@ def exchange_and_entrain(
         bed_soil[node] -= moved
         if moved <= 0.0 or entrained_at_step[node] == step_id:
             continue
-        gx, gy = surface_gradient(px, py, elevation, node_code, x0, y0, dx, nrows, ncols)
-        slope = np.sqrt(gx * gx + gy * gy)
+        slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         c_top = top_soil[node] / v_top
         if critical_slope_of(c_top, icr_max_at_node[node], c_max, relation, delta) >= slope:
             continue

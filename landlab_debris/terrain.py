@@ -90,6 +90,33 @@ def surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols):
 
 
 @njit(cache=True)
+def downhill_slope(node, surface, node_code, dx, nrows, ncols):
+    """Steepest descent gradient from a node to its eight neighbours (>= 0).
+
+    Walls are skipped. A node lower than all its neighbours has slope 0: the
+    bottom of a hollow cannot slide out of it.
+    """
+    row = node // ncols
+    col = node % ncols
+    z = surface[node]
+    steepest = 0.0
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr == 0 and dc == 0:
+                continue
+            r = row + dr
+            c = col + dc
+            if r < 0 or r >= nrows or c < 0 or c >= ncols:
+                continue
+            other = r * ncols + c
+            if node_code[other] == WALL:
+                continue
+            distance = dx * math.sqrt(dr * dr + dc * dc)
+            steepest = max(steepest, (z - surface[other]) / distance)
+    return steepest
+
+
+@njit(cache=True)
 def _wall_face(px, py, step_col, step_row, reach, node_code, x0, y0, dx, nrows, ncols):
     """Distance-defining face of the first wall cell along one axis direction.
 
