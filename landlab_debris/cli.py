@@ -1,0 +1,228 @@
+"""The ``landlab-debris`` command.
+
+::
+
+    landlab-debris demo [--output DIR] [--duration S] [--interval S]
+                        [--particle-height H] [--quiet]
+    python -m landlab_debris demo ...
+
+``demo`` releases a landslide in a synthetic valley
+(:func:`landlab_debris.synthetic.valley`), runs
+:class:`~landlab_debris.DebrisFlowParticles` on it, and writes a map of the
+runout (``runout.png``) and the recorded time series (``runout.nc``) into the
+output folder, then prints a short summary.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["main", "demo"]
+
+#: Parameters of the demonstration (terrain, landslide and flow).
+DEMO = {
+    "shape": (120, 60),
+    "spacing": 5.0,
+    "landslide_centre": (147.5, 500.0),
+    "landslide_radius": (50.0, 60.0),
+    "landslide_depth": 5.0,
+    "flow": {"manning_n": 0.1, "critical_slope": 0.15, "particle_height": 0.25},
+}
+
+#: Depth (m) above which a node counts as reached by the flow, for the runout length.
+RUNOUT_DEPTH = 0.1
+
+
+def runout_length(grid, source, depth=RUNOUT_DEPTH):
+    """Horizontal distance from the top of the source to the furthest node reached.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        After a run, with ``debris_flow__max_flow_depth`` and ``topographic__elevation``.
+    source : ndarray of bool
+        The released nodes.
+    depth : float, optional
+        Largest flow depth (m) from which a node counts as reached.
+
+    Returns
+    -------
+    float
+        The distance (m) from the highest released node to the furthest
+        node whose largest flow depth reached ``depth``; zero if none did.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((5, 3), xy_spacing=10.0)
+    >>> _ = grid.add_field("topographic__elevation", grid.y_of_node.copy(), at="node")
+    >>> h = grid.add_zeros("debris_flow__max_flow_depth", at="node")
+    >>> h[[1, 4, 7]] = 1.0
+    >>> source = np.zeros(15, dtype=bool)
+    >>> source[[10, 13]] = True
+    >>> float(runout_length(grid, source))
+    40.0
+    """
+    source = np.asarray(source, dtype=bool)
+    reached = np.flatnonzero(grid.at_node["debris_flow__max_flow_depth"] >= depth)
+    if reached.size == 0 or not np.any(source):
+        return 0.0
+    nodes = np.flatnonzero(source)
+    top = nodes[np.argmax(grid.at_node["topographic__elevation"][nodes])]
+    distance = np.hypot(grid.x_of_node[reached] - grid.x_of_node[top],
+                        grid.y_of_node[reached] - grid.y_of_node[top])
+    return float(distance.max())
+
+
+def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_height=None,
+         progress=None, stream=None):
+    """Run the demonstration and write ``runout.png`` and ``runout.nc`` into ``output``.
+
+    Parameters
+    ----------
+    output : str or path-like, optional
+        Folder for the files (made if missing).
+    duration : float, optional
+        Simulated time (s).
+    interval : float, optional
+        Time between recorded snapshots (s).
+    particle_height : float, optional
+        Nominal particle height h0 (m) of the component; smaller means more
+        particles (about ``released volume / (h0 * 25 m2)``). Defaults to
+        ``DEMO["flow"]["particle_height"]``.
+    progress : bool, optional
+        Show a progress bar on stderr (default: when stderr is a terminal).
+    stream : file-like, optional
+        Where to print the summary; nothing is printed when None.
+
+    Returns
+    -------
+    dict
+        The summary: paths written and the figures printed.
+    """
+    from . import DebrisFlowParticles
+    from .io import run_and_record, write_netcdf
+    from .plot import plot_runout
+    from .synthetic import landslide, valley
+
+    def say(text=""):
+        if stream is not None:
+            print(text, file=stream, flush=True)
+
+    start = time.perf_counter()
+    output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
+
+    grid = valley(DEMO["shape"], DEMO["spacing"])
+    release = landslide(grid, DEMO["landslide_centre"], DEMO["landslide_radius"],
+                        DEMO["landslide_depth"])
+    cell_area = grid.dx * grid.dy
+    source = release > 0.0
+    released = float(release.sum() * cell_area)
+    say(f"Synthetic valley {grid.shape[0]} x {grid.shape[1]} nodes at {grid.dx:g} m; "
+        f"landslide of {released:,.0f} m3 on {int(source.sum())} nodes.")
+    parameters = dict(DEMO["flow"])
+    if particle_height is not None:
+        parameters["particle_height"] = particle_height
+    flow = DebrisFlowParticles(grid, **parameters)
+    say(f"Running {duration:g} s of debris flow (numba compiles its kernels on first use)...")
+    dataset = run_and_record(flow, duration, interval, progress=progress)
+    run_time = time.perf_counter() - start
+
+    png = output / "runout.png"
+    nc = output / "runout.nc"
+    fig = plot_runout(grid, png)
+    del fig
+    write_netcdf(dataset, nc)
+
+    budget = flow.budget
+    summary = {
+        "png": png,
+        "netcdf": nc,
+        "released_volume": released,
+        "runout_length": runout_length(grid, source),
+        "max_flow_depth": float(grid.at_node["debris_flow__max_flow_depth"].max()),
+        "max_speed": float(grid.at_node["debris_flow__max_speed"].max()),
+        "deposited_volume": float(grid.at_node["debris_flow__deposit_thickness"].sum()
+                                  * cell_area),
+        "outflow_volume": budget.soil.outflow + budget.water.outflow,
+        "particles": int(dataset["number_of_particles"].max()),
+        "moving_particles": flow.number_of_particles,
+        "soil_relative_error": budget.soil.relative_error,
+        "water_relative_error": budget.water.relative_error,
+        "wall_time": time.perf_counter() - start,
+        "run_time": run_time,
+    }
+    say(f"Wrote {png}")
+    say(f"Wrote {nc}")
+    say("Summary")
+    say(f"  released volume        {summary['released_volume']:10,.0f} m3")
+    say(f"  runout length          {summary['runout_length']:10,.0f} m  "
+        f"(from the top of the landslide to the furthest node with max depth "
+        f">= {RUNOUT_DEPTH:g} m)")
+    say(f"  particles              {summary['particles']:10d} (peak over the snapshots)")
+    say(f"  max flow depth         {summary['max_flow_depth']:10.2f} m")
+    say(f"  max speed              {summary['max_speed']:10.2f} m/s")
+    say(f"  deposited volume       {summary['deposited_volume']:10,.0f} m3")
+    say(f"  outflow volume         {summary['outflow_volume']:10,.0f} m3")
+    say(f"  still moving           {summary['moving_particles']:10d} particles "
+        f"after {duration:g} s")
+    say(f"  soil budget rel. error {summary['soil_relative_error']:10.1e}")
+    say(f"  wall time              {summary['wall_time']:10.1f} s")
+    return summary
+
+
+def _positive(text):
+    value = float(text)
+    if not value > 0.0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog="landlab-debris",
+        description="Debris-flow runout with depth-integrated particles (Landlab component).",
+    )
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    run = commands.add_parser(
+        "demo",
+        help="run a landslide in a synthetic valley; write runout.png and runout.nc",
+        description="Release a landslide in a synthetic valley, run DebrisFlowParticles, "
+                    "and write a map (runout.png) and the time series (runout.nc).",
+    )
+    run.add_argument("--output", "-o", default="debris_flow_demo", metavar="DIR",
+                     help="output folder (default: %(default)s)")
+    run.add_argument("--duration", type=_positive, default=300.0, metavar="S",
+                     help="simulated time in seconds (default: %(default)g)")
+    run.add_argument("--interval", type=_positive, default=5.0, metavar="S",
+                     help="time between recorded snapshots in seconds (default: %(default)g)")
+    run.add_argument("--particle-height", type=_positive, default=None, metavar="H",
+                     help="nominal particle height in m; smaller means more particles "
+                          f"(default: {DEMO['flow']['particle_height']:g})")
+    run.add_argument("--quiet", "-q", action="store_true",
+                     help="print nothing and show no progress bar")
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the ``landlab-debris`` command; returns the exit status."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return 2
+    if args.command == "demo":
+        demo(args.output, duration=args.duration, interval=min(args.interval, args.duration),
+             particle_height=args.particle_height,
+             progress=False if args.quiet else None,
+             stream=None if args.quiet else sys.stdout)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,81 @@
+"""The ``landlab-debris`` command: a short demo writes a map and a NetCDF time series."""
+
+import contextlib
+import io
+import runpy
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from landlab_debris.cli import main
+
+# A short, coarse variant of the demo: about 1000 particles for 4 s.
+FAST = ["--duration", "4", "--interval", "2", "--particle-height", "1.0"]
+
+
+@pytest.fixture(scope="module")
+def demo_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo")
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        status = main(["demo", "--output", str(out), *FAST])
+    return status, out, printed.getvalue()
+
+
+def test_demo_writes_png_and_netcdf(demo_run):
+    status, out, _ = demo_run
+    assert status == 0
+    png = out / "runout.png"
+    nc = out / "runout.nc"
+    assert png.stat().st_size > 10_000
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert nc.stat().st_size > 0
+    with xr.open_dataset(nc) as ds:
+        np.testing.assert_allclose(ds["time"], [0.0, 2.0, 4.0])
+        assert ds["debris_flow__max_flow_depth"].dims == ("time", "y", "x")
+        assert float(ds["debris_flow__max_flow_depth"][-1].max()) > 0.0
+        assert int(ds["number_of_particles"][-1]) > 0
+        assert float(ds["soil_relative_error"].max()) < 1e-9
+
+
+def test_demo_prints_where_and_summary(demo_run):
+    _, out, text = demo_run
+    assert f"Wrote {out / 'runout.png'}" in text
+    assert f"Wrote {out / 'runout.nc'}" in text
+    for label in ("released volume", "runout length", "max flow depth", "max speed",
+                  "deposited volume", "soil budget rel. error"):
+        assert label in text
+    released = float(text.split("released volume")[1].split()[0].replace(",", ""))
+    assert released > 1000.0
+
+
+def test_quiet_demo_prints_nothing(tmp_path, capsys):
+    assert main(["demo", "-o", str(tmp_path / "quiet"), "--duration", "1",
+                 "--particle-height", "2.0", "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+    assert (tmp_path / "quiet" / "runout.nc").stat().st_size > 0
+    assert (tmp_path / "quiet" / "runout.png").stat().st_size > 0
+
+
+def test_no_command_prints_help(capsys):
+    assert main([]) == 2
+    assert "demo" in capsys.readouterr().err
+
+
+def test_bad_duration_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as error:
+        main(["demo", "--duration", "-3"])
+    assert error.value.code == 2
+    assert "must be > 0" in capsys.readouterr().err
+
+
+def test_python_dash_m(monkeypatch, capsys):
+    monkeypatch.setattr(sys, "argv", ["landlab_debris", "demo", "--help"])
+    with pytest.raises(SystemExit) as error:
+        runpy.run_module("landlab_debris", run_name="__main__")
+    assert error.value.code == 0
+    out = capsys.readouterr().out
+    assert "--output" in out and "--duration" in out

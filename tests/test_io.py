@@ -1,0 +1,220 @@
+"""Recording a run as an xarray Dataset, and writing it to NetCDF."""
+
+import io
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from landlab_debris import DebrisFlowParticles
+from landlab_debris.io import (
+    DEFAULT_FIELDS,
+    ProgressBar,
+    Recorder,
+    run_and_record,
+    write_netcdf,
+)
+from landlab_debris.synthetic import landslide, valley
+
+DURATION = 12.0
+INTERVAL = 4.0
+
+
+def small_run():
+    grid = valley((30, 12), 5.0)
+    landslide(grid, (25.0, 110.0), 12.0, 2.0)
+    flow = DebrisFlowParticles(grid, critical_slope=0.15, particle_height=0.5,
+                               relaxation_steps=50)
+    return grid, flow
+
+
+@pytest.fixture(scope="module")
+def recorded():
+    grid, flow = small_run()
+    ds = run_and_record(flow, DURATION, INTERVAL, progress=False)
+    return grid, flow, ds
+
+
+def test_dims_and_coords(recorded):
+    grid, _, ds = recorded
+    ny, nx = grid.shape
+    for name in DEFAULT_FIELDS:
+        assert ds[name].dims == ("time", "y", "x")
+        assert ds[name].shape == (4, ny, nx)
+    np.testing.assert_array_equal(ds["time"], [0.0, 4.0, 8.0, 12.0])
+    np.testing.assert_array_equal(ds["x"], grid.x_of_node[:nx])
+    np.testing.assert_array_equal(ds["y"], grid.y_of_node[::nx])
+    # (y, x) indexing puts each node value at its coordinates
+    fresh, _ = small_run()
+    node = 7 * nx + 5
+    z = ds["topographic__elevation"].isel(time=0).sel(x=grid.x_of_node[node],
+                                                       y=grid.y_of_node[node])
+    assert float(z) == fresh.at_node["topographic__elevation"][node]
+    assert ds["time"].attrs["units"] == "s"
+    assert ds["x"].attrs["units"] == ds["y"].attrs["units"] == "m"
+    assert ds["status_at_node"].dims == ("y", "x")
+    np.testing.assert_array_equal(ds["status_at_node"].values.ravel(), grid.status_at_node)
+
+
+def test_field_attrs_from_component_info(recorded):
+    _, _, ds = recorded
+    for name in DEFAULT_FIELDS:
+        assert ds[name].attrs["units"] == DebrisFlowParticles.var_units(name)
+        assert ds[name].attrs["long_name"] == DebrisFlowParticles.var_definition(name)
+    assert ds["debris_flow__speed"].attrs["units"] == "m/s"
+    assert ds["soil_moving"].attrs["units"] == "m3"
+    assert ds.attrs["component"] == "DebrisFlowParticles"
+    assert ds.attrs["critical_slope"] == pytest.approx(0.15)
+    assert ds.attrs["particle_height"] == pytest.approx(0.5)
+    assert ds.attrs["pressure_model"] == "sph"
+
+
+def test_snapshots_are_copies_of_the_fields(recorded):
+    grid, _, ds = recorded
+    last = ds.isel(time=-1)
+    for name in DEFAULT_FIELDS:
+        np.testing.assert_array_equal(last[name].values.ravel(), grid.at_node[name])
+    first = ds.isel(time=0)
+    # before the run: the release is in place and nothing has flowed yet
+    assert float(first["debris_flow__release_thickness"].max()) == pytest.approx(2.0)
+    assert float(first["debris_flow__max_flow_depth"].max()) == 0.0
+    assert float(last["debris_flow__release_thickness"].max()) == 0.0
+    assert float(last["debris_flow__max_flow_depth"].max()) > 0.0
+    # the maximum depth never decreases in time
+    peak = ds["debris_flow__max_flow_depth"].values
+    assert np.all(np.diff(peak, axis=0) >= 0.0)
+
+
+def test_particles_and_budget_series(recorded):
+    _, flow, ds = recorded
+    n = ds["number_of_particles"].values
+    assert n[0] == 0 and n[1] > 0
+    assert n[-1] == flow.number_of_particles
+    assert ds["number_of_particles"].dims == ("time",)
+    for material in ("soil", "water"):
+        assert np.all(ds[f"{material}_relative_error"].values < 1e-9)
+        total = (ds[f"{material}_moving"] + ds[f"{material}_bed"] + ds[f"{material}_outflow"])
+        inputs = (ds[f"{material}_initial_bed"] + ds[f"{material}_added"]
+                  + ds[f"{material}_external"])
+        np.testing.assert_allclose(total, inputs, rtol=1e-9)
+    # the soil moved: released at the first step, in the particles afterwards
+    assert ds["soil_released"][0] == 0.0
+    assert ds["soil_released"][1] > 0.0
+    assert ds["soil_moving"][1] > 0.0
+    assert float(ds["soil_released"][-1]) == pytest.approx(flow.budget.soil.released)
+
+
+def test_netcdf_round_trip(recorded, tmp_path):
+    _, _, ds = recorded
+    path = write_netcdf(ds, tmp_path / "run.nc")
+    assert path.stat().st_size > 0
+    with xr.open_dataset(path) as back:
+        xr.testing.assert_identical(back.load(), ds)
+
+
+def test_netcdf_round_trip_scipy(recorded, tmp_path):
+    pytest.importorskip("scipy")
+    _, _, ds = recorded
+    path = write_netcdf(ds, tmp_path / "run3.nc", engine="scipy")
+    with xr.open_dataset(path, engine="scipy") as back:
+        for name in ds.data_vars:
+            np.testing.assert_array_equal(back[name].values, ds[name].values)
+            assert back[name].attrs == ds[name].attrs
+        np.testing.assert_array_equal(back["time"], ds["time"])
+
+
+def test_duration_not_a_multiple_of_interval():
+    _, flow = small_run()
+    ds = run_and_record(flow, 5.0, 2.0, progress=False)
+    np.testing.assert_allclose(ds["time"], [0.0, 2.0, 4.0, 5.0])
+    assert flow.time == pytest.approx(5.0)
+
+
+def test_chosen_fields_only():
+    _, flow = small_run()
+    ds = run_and_record(flow, 1.0, 1.0, fields=["debris_flow__flow_depth"], progress=False)
+    fields = [name for name in ds.data_vars if ds[name].ndim == 3]
+    assert fields == ["debris_flow__flow_depth"]
+
+
+def test_unknown_field_is_refused():
+    _, flow = small_run()
+    with pytest.raises(ValueError, match="no_such_field"):
+        Recorder(flow, fields=["no_such_field"])
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])
+def test_bad_duration_or_interval(bad):
+    _, flow = small_run()
+    with pytest.raises(ValueError):
+        run_and_record(flow, bad, 1.0, progress=False)
+    with pytest.raises(ValueError):
+        run_and_record(flow, 1.0, bad, progress=False)
+    assert flow.time == 0.0  # nothing ran
+
+
+def test_recorder_continues_a_run():
+    _, flow = small_run()
+    recorder = Recorder(flow, interval=1.0)
+    recorder.run(2.0, progress=False)
+    recorder.run(1.0, progress=False)  # no duplicate snapshot at t = 2
+    assert recorder.times == (0.0, 1.0, 2.0, 3.0)
+    assert recorder.to_dataset()["time"].size == 4
+
+
+def test_progress_bar_on_request(capsys):
+    _, flow = small_run()
+    run_and_record(flow, 2.0, 1.0, progress=True)
+    err = capsys.readouterr().err
+    assert "100%" in err and "[" in err and err.endswith("\n")
+
+
+def test_no_progress_bar_by_default_when_not_a_terminal(capsys):
+    _, flow = small_run()
+    run_and_record(flow, 1.0, 1.0)  # pytest's captured stderr is not a TTY
+    assert capsys.readouterr().err == ""
+    run_and_record(flow, 1.0, 1.0, progress=False)
+    assert capsys.readouterr().err == ""
+
+
+def test_progress_bar_text():
+    out = io.StringIO()
+    bar = ProgressBar(4.0, width=8, stream=out)
+    bar.update(1.0, "one")
+    bar.update(4.0)
+    bar.close()
+    text = out.getvalue()
+    assert text.startswith("\r[##      ]  25%")
+    assert "\r[########] 100%" in text
+    assert text.endswith("\n")
+
+
+def test_progress_bar_by_default_on_a_terminal(monkeypatch):
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr("sys.stderr", terminal)
+    _, flow = small_run()
+    run_and_record(flow, 2.0, 1.0)
+    assert "100%" in terminal.getvalue()
+
+
+def test_netcdf_falls_back_to_scipy_without_netcdf4(recorded, tmp_path, monkeypatch):
+    pytest.importorskip("scipy")
+    _, _, ds = recorded
+    monkeypatch.setitem(sys.modules, "netCDF4", None)  # import netCDF4 now fails
+    path = write_netcdf(ds, tmp_path / "fallback.nc")
+    assert path.read_bytes()[:3] == b"CDF"  # NetCDF-3 classic, not HDF5
+    with xr.open_dataset(path, engine="scipy") as back:
+        np.testing.assert_array_equal(back["debris_flow__max_flow_depth"],
+                                      ds["debris_flow__max_flow_depth"])
+
+
+def test_netcdf4_by_default(recorded, tmp_path):
+    pytest.importorskip("netCDF4")
+    _, _, ds = recorded
+    path = write_netcdf(ds, tmp_path / "default.nc")
+    assert path.read_bytes()[:4] == b"\x89HDF"  # NetCDF-4 is HDF5
