@@ -14,10 +14,10 @@ import numpy as np
 from numba import njit
 
 from .particles import REST_TIME, SOIL, VOLUME, VX, VY, X, Y
-from .physics.friction import critical_slope_of
+from .physics.friction import concentration_of, critical_slope_of
 from .physics.integrate import HALTED, LEFT
 from .physics.mixing import exchange_volume
-from .terrain import downhill_slope, node_of
+from .terrain import downhill_slope, node_of, surface_gradient
 
 
 class Bed:
@@ -43,7 +43,6 @@ class Bed:
         self.top_soil = np.zeros_like(self.soil)
         self.reset_top_layer(np.arange(thickness.size), thickness)
         self.last_thickness = thickness.copy()
-        self.entrained_at_step = np.full(thickness.size, -1, dtype=np.int64)
 
     def concentration(self, nodes, thickness):
         """Mean soil concentration of the columns at ``nodes``."""
@@ -117,13 +116,11 @@ def exchange_and_entrain(
     n,
     dt,
     rate,
-    step_id,
     thickness,
     elevation,
     bed_soil,
     top_soil,
     erosion,
-    entrained_at_step,
     cell_area,
     layer_volume,
     icr_max_at_node,
@@ -142,10 +139,13 @@ def exchange_and_entrain(
 
     Each particle swaps equal volumes of mixture with the top layer of the
     column beneath it (:func:`.physics.mixing.exchange_volume`): soil moves
-    into the water-rich flow, water into the bed. A top layer whose soil the
+    into the water-rich flow, water into the bed, until the particle reaches
+    the equilibrium concentration ``i_cr^-1(slope)`` of the bed gradient under
+    it (a saturated flow takes up no more soil; a richer one still gives soil
+    to a poorer bed). A top layer whose soil the
     flow has just diluted, and whose critical slope ``i_cr(c_top)`` no longer
     holds it on the steepest descent from its node, leaves the bed as a new
-    particle (entrainment), at most one layer per node and step. The descent
+    particle (entrainment). The descent
     slope, not the local gradient, is what holds a layer: a hollow's floor
     cannot slide out of it, so erosion cuts back scarps instead of digging
     pits. The new particle takes
@@ -176,10 +176,18 @@ def exchange_and_entrain(
         c_i = data[SOIL, i] / volume
         q = exchange_volume(volume, v_top, rate, dt)
         moved = q * (c_top - c_i)  # soil from the bed into the particle
+        if moved > 0.0:
+            # A flow takes up soil only until it is saturated: past the
+            # concentration whose i_cr equals the slope under it, it could
+            # no longer move (Takahashi's equilibrium concentration).
+            gx, gy = surface_gradient(px, py, elevation, node_code, x0, y0, dx, nrows, ncols)
+            c_eq = concentration_of(np.sqrt(gx * gx + gy * gy), icr_max_at_node[node], c_max,
+                                    relation, delta)
+            moved = min(moved, max(c_eq * volume - data[SOIL, i], 0.0))
         data[SOIL, i] += moved
         top_soil[node] -= moved
         bed_soil[node] -= moved
-        if moved <= 0.0 or entrained_at_step[node] == step_id:
+        if moved <= 0.0:
             continue
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         c_top = top_soil[node] / v_top
@@ -187,7 +195,6 @@ def exchange_and_entrain(
             continue
         # the top layer gives way
         soil = top_soil[node]
-        entrained_at_step[node] = step_id
         node_x = x0 + (node % ncols) * dx
         node_y = y0 + (node // ncols) * dx
         nx = 2.0 * node_x - px

@@ -262,9 +262,9 @@ class ParticleSolver:
         if self.new_particles.shape[1] < n:
             self.new_particles = np.zeros((6, max(n, 2 * self.new_particles.shape[1])))
         n_new, ent_s, ent_w = exchange_and_entrain(
-            particles.data, n, dt, ph.diffusion / ph.particle_spacing**2, self.substeps,
+            particles.data, n, dt, ph.diffusion / ph.particle_spacing**2,
             arrays.thickness, arrays.surface, bed.soil, bed.top_soil, arrays.erosion,
-            bed.entrained_at_step, geo.cell_area, bed.layer_volume, arrays.icr_max,
+            geo.cell_area, bed.layer_volume, arrays.icr_max,
             ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
             *geo.args(), self.new_particles,
         )
@@ -321,7 +321,7 @@ class ParticleSolver:
         return step + 1
 
 
-#: A particle's rest clock restarts only above this fraction of sqrt(g d0).
+#: Below this fraction of sqrt(g d0) a particle with a yield stress counts as at rest.
 RESET_SPEED_FACTOR = 0.1
 FIRE_ALPHA_START = 0.1
 FIRE_DT_GROWTH_LIMIT = 4.0

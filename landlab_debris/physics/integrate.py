@@ -26,7 +26,7 @@ from .friction import basal_update, critical_slope_of
 
 #: Particle states written by :func:`advance`.
 MOVING = 0
-HALTED = 1  # held at rest by the yield term this step
+HALTED = 1  # held at rest by the yield term, or creeping under it
 LEFT = 2  # crossed an outlet
 
 
@@ -68,9 +68,10 @@ def advance(
 ):
     """Advance the first ``n`` particles by one step of length ``dt``.
 
-    ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle;
-    ``rest_time`` accumulates the time a particle has been held at rest and is
-    reset when it moves faster than ``reset_speed`` (m/s). ``gravity_on`` is False and ``damping`` (1/s) > 0
+    ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle.
+    A particle with a yield stress is ``HALTED`` when the yield term holds it
+    or when it creeps slower than ``reset_speed`` (m/s); ``rest_time``
+    accumulates the time it has been so and is reset when it moves faster. ``gravity_on`` is False and ``damping`` (1/s) > 0
     only while freshly seeded particles relax before they join the flow.
     Returns the number of particles that left through an outlet.
     """
@@ -113,15 +114,15 @@ def advance(
         if left:
             state[i] = LEFT
             n_left += 1
-        elif halted:
+        elif halted or (yield_accel > 0.0 and ux * ux + uy * uy < reset_speed * reset_speed):
+            # Held by the yield term, or creeping with it: a particle rattling
+            # in a hollow of the bed (where the bilinear gradient does not
+            # vanish) is as much at rest as one the clamp holds.
             state[i] = HALTED
             rest_time[i] += dt
         else:
             state[i] = MOVING
-            # A particle rattling in a hollow of the bed halts and moves by
-            # turns: only a real flow speed restarts its clock.
-            if ux * ux + uy * uy > reset_speed * reset_speed:
-                rest_time[i] = 0.0
+            rest_time[i] = 0.0
     return n_left
 
 

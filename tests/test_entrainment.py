@@ -1,0 +1,134 @@
+"""Entrainment and deposition: MODEL.md Sections 5-7 and 10, checks 6, 7, 9 and 10."""
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from flume import flume, run_inflow
+from landlab_debris import DebrisFlowParticles
+
+FLUME = dict(length=60, width=3, bed_from=3, bed_to=45, soil=5.0)
+FLOW = dict(diffusion_coefficient=0.1, critical_slope=0.7, max_concentration=0.6,
+            particle_height=0.25, manning_n=0.05, relaxation_steps=20)
+INFLOW = dict(inflow_depth=0.2, inflow_at=(48, 52))
+
+
+@pytest.mark.parametrize("gradient", [0.2, 0.35])
+def test_outflow_tends_to_the_equilibrium_concentration(gradient):
+    """Water over a loose bed leaves the eroding reach at c_eq = i_cr^-1(S) (15 %)."""
+    grid = flume(gradient, **FLUME)
+    flow, out = run_inflow(grid, 32.0, **INFLOW, **FLOW)
+    soil, water = out.sum(axis=0)
+    assert soil + water > 10.0  # a real outflow, not a trickle
+    c_eq = 0.6 * gradient / 0.7
+    assert soil / (soil + water) == pytest.approx(c_eq, rel=0.15)
+    # the flow grew by eating its bed
+    budget = flow.budget
+    assert budget.soil.initial_bed - budget.soil.bed > 5.0
+    assert np.any(grid.at_node["debris_flow__erosion_depth"] > 0.0)
+    assert budget.relative_error < 1e-9
+
+
+def test_eroded_volume_does_not_depend_on_the_time_step():
+    """Halving the internal step changes the eroded volume by less than 5 %."""
+    eroded = []
+    for courant in (0.15, 0.075):
+        grid = flume(0.35, **FLUME)
+        flow, _ = run_inflow(grid, 28.0, **INFLOW, **FLOW, courant_number=courant)
+        budget = flow.budget
+        eroded.append(budget.soil.initial_bed - budget.soil.bed)
+        assert budget.relative_error < 1e-9
+    assert eroded[0] > 5.0
+    assert eroded[1] == pytest.approx(eroded[0], rel=0.05)
+
+
+def test_no_erosion_of_bedrock():
+    grid = flume(0.35, **dict(FLUME, soil=0.0))
+    before = grid.at_node["topographic__elevation"].copy()
+    flow, out = run_inflow(grid, 20.0, **INFLOW, **FLOW)
+    np.testing.assert_array_equal(grid.at_node["topographic__elevation"], before)
+    assert np.all(grid.at_node["soil__depth"] == 0.0)
+    assert np.all(grid.at_node["debris_flow__erosion_depth"] == 0.0)
+    assert out[:, 0].sum() == 0.0  # only water left
+    assert out[:, 1].sum() > 0.0
+    assert flow.budget.relative_error < 1e-9
+
+
+def test_untouched_bed_is_stable_with_mixing_on():
+    """1 m of soil on a 45-degree slope, no release, no water, D > 0: exactly unchanged."""
+    grid = RasterModelGrid((10, 10))
+    grid.add_field("topographic__elevation", grid.x_of_node + 1.0, at="node")
+    grid.add_ones("soil__depth", at="node")
+    before = {k: grid.at_node[k].copy() for k in ("topographic__elevation", "soil__depth")}
+    flow = DebrisFlowParticles(grid, diffusion_coefficient=0.1, critical_slope=0.2)
+    for _ in range(60):
+        flow.run_one_step(1.0)
+    for name, values in before.items():
+        np.testing.assert_array_equal(grid.at_node[name], values)
+
+
+def test_deposition_on_a_slope_break():
+    """Material whose i_cr lies between the two gradients stops on the gentle reach."""
+    steep, gentle, icr = 0.6, 0.1, 0.3
+    grid = RasterModelGrid((8, 90), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    x = grid.x_of_node
+    break_at = 50.0
+    z = np.where(x > break_at, gentle * break_at + steep * (x - break_at), gentle * x)
+    grid.add_field("topographic__elevation", z, at="node")
+    soil = grid.add_zeros("soil__depth", at="node")
+    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    source = (x >= 75) & (x <= 85) & (grid.status_at_node == 0)
+    soil[source] = 1.0
+    grid.at_node["topographic__elevation"][source] += 1.0
+    release[source] = 1.0
+    flow = DebrisFlowParticles(grid, critical_slope=icr, particle_height=0.25, manning_n=0.05)
+    released = 0.6 * source.sum() * 1.0
+    for _ in range(120):
+        flow.run_one_step(1.0)
+        if flow.number_of_particles == 0:
+            break
+    assert flow.number_of_particles == 0
+    deposit = grid.at_node["debris_flow__deposit_thickness"]
+    # it ran past the break and stopped on the gentle reach
+    on_gentle = deposit[x <= break_at + 1].sum() * 1.0
+    assert on_gentle > 0.9 * deposit.sum()
+    budget = flow.budget
+    assert budget.soil.released == pytest.approx(released, rel=1e-12)
+    assert abs(budget.soil.deposited - budget.soil.released) <= 1e-9 * released
+    assert budget.relative_error < 1e-9
+
+
+def test_coupling_with_depth_dependent_diffuser():
+    """Another component's change of soil__depth is the next step's bed, and budgeted."""
+    from landlab.components import DepthDependentDiffuser
+
+    grid = RasterModelGrid((12, 12), xy_spacing=1.0)
+    z = grid.add_field("topographic__elevation", 0.5 * grid.x_of_node, at="node")
+    soil = grid.add_ones("soil__depth", at="node")
+    grid.add_field("bedrock__elevation", z - soil, at="node")
+    grid.add_zeros("soil_production__rate", at="node")
+    z += 0.0
+    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    release[(grid.x_of_node >= 7) & (grid.x_of_node <= 9) & (grid.status_at_node == 0)] = 0.5
+    flow = DebrisFlowParticles(grid, diffusion_coefficient=0.01, critical_slope=0.3,
+                               particle_height=0.25)
+    flow.run_one_step(2.0)
+    diffuser = DepthDependentDiffuser(grid, linear_diffusivity=5.0, soil_transport_decay_depth=0.5)
+    before = soil.copy()
+    diffuser.run_one_step(5.0)
+    changed = soil - before
+    assert np.any(changed != 0.0)
+    external = float(changed.sum()) * 1.0
+    bed_before = flow.budget.soil.bed
+    flow.run_one_step(0.5)
+    budget = flow.budget
+    # the change is reported as an outside change, not as a loss
+    assert budget.soil.external + budget.water.external == pytest.approx(external, abs=1e-9)
+    assert budget.relative_error < 1e-9
+    # the next call started from the changed bed: nodes the flow did not touch
+    # keep the diffuser's values
+    untouched = (grid.at_node["debris_flow__deposit_thickness"] == 0) & (
+        grid.at_node["debris_flow__erosion_depth"] == 0)
+    np.testing.assert_array_equal(soil[untouched], (before + changed)[untouched])
+    assert bed_before != budget.soil.bed
