@@ -76,7 +76,10 @@ class DebrisFlowParticles(Component):
         Critical deposition gradient of the loose deposit i_cr at
         ``max_concentration`` (tan of the repose angle), scalar or per node.
     diffusion_coefficient : float, optional
-        Soil-water mixing coefficient D (m2/s).
+        Soil-water mixing coefficient D (m2/s); the default is the field value
+        of a follow-up study with this model. Its effect scales as D/d0**2, so
+        it must be calibrated with the particle size; 0 turns mixing (and so
+        entrainment) off.
     max_concentration : float, optional
         Soil volume concentration of the loose deposit, c_max.
     critical_slope_relation : {"linear", "takahashi"}, optional
@@ -266,7 +269,7 @@ class DebrisFlowParticles(Component):
         *,
         manning_n=0.1,
         critical_slope=0.7,
-        diffusion_coefficient=0.0,
+        diffusion_coefficient=0.004,
         max_concentration=0.6,
         critical_slope_relation="linear",
         particle_spacing=None,

@@ -17,7 +17,12 @@ INFLOW = dict(inflow_depth=0.2, inflow_at=(48, 52))
 def test_outflow_tends_to_the_equilibrium_concentration(gradient):
     """Water over a loose bed leaves the eroding reach at c_eq = i_cr^-1(S) (15 %)."""
     grid = flume(gradient, **FLUME)
+    base = grid.at_node["topographic__elevation"] - grid.at_node["soil__depth"]
     flow, out = run_inflow(grid, 32.0, **INFLOW, **FLOW)
+    # the grid keeps topographic__elevation = base + soil__depth
+    np.testing.assert_allclose(
+        grid.at_node["topographic__elevation"] - grid.at_node["soil__depth"], base,
+        rtol=0, atol=1e-12)
     soil, water = out.sum(axis=0)
     assert soil + water > 10.0  # a real outflow, not a trickle
     c_eq = 0.6 * gradient / 0.7
