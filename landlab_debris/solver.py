@@ -31,7 +31,7 @@ from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import build_cell_list
 from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
 from .raster import update_maxima
-from .terrain import WALL, count_ghosts, fill_ghosts
+from .terrain import WALL, count_ghosts, fill_ghosts, near_wall_mask
 
 
 @dataclass(frozen=True)
@@ -118,6 +118,8 @@ class ParticleSolver:
         self.particles = ParticleSet()
         self.ghost_source = np.zeros(0, dtype=np.int64)
         self.ghost_counts = np.zeros(0, dtype=np.int64)
+        self._near_wall = None
+        self._near_wall_code = None
         self.n_ghosts = 0
         self.substeps = 0
         self.particle_steps = 0
@@ -137,19 +139,23 @@ class ParticleSolver:
         n = particles.n
         geo = self.geometry
         reach = self.physics.reach
+        if node_code is not self._near_wall_code:
+            self._near_wall = near_wall_mask(node_code, geo.nrows, geo.ncols, geo.dx, reach)
+            self._near_wall_code = node_code
         if self.ghost_counts.size < n:
             self.ghost_counts = np.zeros(max(n, 2 * self.ghost_counts.size), dtype=np.int64)
         counts = self.ghost_counts[:n]
         data = particles.data
-        count_ghosts(data[X], data[Y], n, reach, node_code, *geo.args(), counts)
-        n_ghosts = int(counts.sum())
+        count_ghosts(data[X], data[Y], n, reach, node_code, self._near_wall, *geo.args(), counts)
+        offsets = np.cumsum(counts)
+        n_ghosts = int(offsets[-1]) if n else 0
+        offsets += n - counts
         particles.reserve(n + n_ghosts)
         data = particles.data
         if self.ghost_source.size < n_ghosts:
             self.ghost_source = np.zeros(max(n_ghosts, 2 * self.ghost_source.size), dtype=np.int64)
-        offsets = n + np.cumsum(counts) - counts
-        fill_ghosts(data[X], data[Y], data[VOLUME], n, offsets, reach, node_code, *geo.args(),
-                    self.ghost_source)
+        fill_ghosts(data[X], data[Y], data[VOLUME], n, counts, offsets, reach, node_code,
+                    *geo.args(), self.ghost_source)
         self.n_ghosts = n_ghosts
         return n_ghosts
 

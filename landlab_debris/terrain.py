@@ -146,54 +146,62 @@ def _wall_face(px, py, step_col, step_row, reach, node_code, x0, y0, dx, nrows, 
 
 
 @njit(cache=True)
-def _ghost_images(px, py, reach, node_code, x0, y0, dx, nrows, ncols, out_x, out_y):
-    """Mirror images of one point behind the walls within ``reach``.
+def _wall_faces(px, py, reach, node_code, x0, y0, dx, nrows, ncols):
+    """The wall faces within ``reach`` of a point: west, east, south, north.
 
-    Writes up to 8 images into ``out_x``/``out_y`` and returns their number:
-    one behind the nearest wall face in each of the four axis directions, and
-    one behind each corner formed by an x face and a y face.
+    Each is the coordinate of the nearest wall face in that direction, or NaN.
     """
-    faces_x = np.empty(2)
-    faces_y = np.empty(2)
-    nfx = 0
-    nfy = 0
-    for s in (-1, 1):
-        f = _wall_face(px, py, s, 0, reach, node_code, x0, y0, dx, nrows, ncols)
-        if not np.isnan(f):
-            faces_x[nfx] = f
-            nfx += 1
-        f = _wall_face(px, py, 0, s, reach, node_code, x0, y0, dx, nrows, ncols)
-        if not np.isnan(f):
-            faces_y[nfy] = f
-            nfy += 1
-    count = 0
-    for a in range(nfx):
-        out_x[count] = 2.0 * faces_x[a] - px
-        out_y[count] = py
-        count += 1
-    for b in range(nfy):
-        out_x[count] = px
-        out_y[count] = 2.0 * faces_y[b] - py
-        count += 1
-    for a in range(nfx):
-        for b in range(nfy):
-            out_x[count] = 2.0 * faces_x[a] - px
-            out_y[count] = 2.0 * faces_y[b] - py
-            count += 1
-    return count
+    west = _wall_face(px, py, -1, 0, reach, node_code, x0, y0, dx, nrows, ncols)
+    east = _wall_face(px, py, 1, 0, reach, node_code, x0, y0, dx, nrows, ncols)
+    south = _wall_face(px, py, 0, -1, reach, node_code, x0, y0, dx, nrows, ncols)
+    north = _wall_face(px, py, 0, 1, reach, node_code, x0, y0, dx, nrows, ncols)
+    return west, east, south, north
+
+
+@njit(cache=True)
+def _image_count(west, east, south, north):
+    nfx = (0 if np.isnan(west) else 1) + (0 if np.isnan(east) else 1)
+    nfy = (0 if np.isnan(south) else 1) + (0 if np.isnan(north) else 1)
+    return nfx + nfy + nfx * nfy
+
+
+def near_wall_mask(node_code, nrows, ncols, dx, reach):
+    """Nodes whose cell lies within ``reach`` of a wall face along a row or column.
+
+    Only particles in these cells can have mirror images, so the ghost search
+    skips every other particle in O(1).
+    """
+    wall = (node_code == WALL).reshape(nrows, ncols)
+    near = np.zeros_like(wall)
+    k = int(np.ceil(reach / dx)) + 1
+    for shift in range(1, k + 1):
+        near[:, :-shift] |= wall[:, shift:]
+        near[:, shift:] |= wall[:, :-shift]
+        near[:-shift, :] |= wall[shift:, :]
+        near[shift:, :] |= wall[:-shift, :]
+    return near.ravel() & ~wall.ravel()
 
 
 @njit(parallel=True, cache=True)
-def count_ghosts(x, y, n, reach, node_code, x0, y0, dx, nrows, ncols, counts):
-    """Number of wall images of each of the first ``n`` particles."""
+def count_ghosts(x, y, n, reach, node_code, near_wall, x0, y0, dx, nrows, ncols, counts):
+    """Number of wall images of each of the first ``n`` particles.
+
+    One image behind the nearest wall face in each axis direction within
+    ``reach``, and one behind each corner that an x face and a y face make.
+    """
     for i in prange(n):
-        bx = np.empty(8)
-        by = np.empty(8)
-        counts[i] = _ghost_images(x[i], y[i], reach, node_code, x0, y0, dx, nrows, ncols, bx, by)
+        node = node_of(x[i], y[i], x0, y0, dx, nrows, ncols)
+        if node < 0 or not near_wall[node]:
+            counts[i] = 0
+            continue
+        west, east, south, north = _wall_faces(x[i], y[i], reach, node_code, x0, y0, dx,
+                                               nrows, ncols)
+        counts[i] = _image_count(west, east, south, north)
 
 
 @njit(parallel=True, cache=True)
-def fill_ghosts(x, y, volume, n, offsets, reach, node_code, x0, y0, dx, nrows, ncols, source):
+def fill_ghosts(x, y, volume, n, counts, offsets, reach, node_code, x0, y0, dx, nrows,
+                ncols, source):
     """Append the wall images after the ``n`` particles.
 
     ``offsets[i]`` is where the images of particle ``i`` start (``n`` plus the
@@ -202,15 +210,31 @@ def fill_ghosts(x, y, volume, n, offsets, reach, node_code, x0, y0, dx, nrows, n
     the images.
     """
     for i in prange(n):
-        bx = np.empty(8)
-        by = np.empty(8)
-        m = _ghost_images(x[i], y[i], reach, node_code, x0, y0, dx, nrows, ncols, bx, by)
-        for k in range(m):
-            g = offsets[i] + k
-            x[g] = bx[k]
-            y[g] = by[k]
-            volume[g] = volume[i]
-            source[g - n] = i
+        if counts[i] == 0:
+            continue
+        px = x[i]
+        py = y[i]
+        faces = _wall_faces(px, py, reach, node_code, x0, y0, dx, nrows, ncols)
+        g = offsets[i]
+        for a in range(2):
+            if not np.isnan(faces[a]):
+                x[g] = 2.0 * faces[a] - px
+                y[g] = py
+                g += 1
+        for b in range(2, 4):
+            if not np.isnan(faces[b]):
+                x[g] = px
+                y[g] = 2.0 * faces[b] - py
+                g += 1
+        for a in range(2):
+            for b in range(2, 4):
+                if not (np.isnan(faces[a]) or np.isnan(faces[b])):
+                    x[g] = 2.0 * faces[a] - px
+                    y[g] = 2.0 * faces[b] - py
+                    g += 1
+        for k in range(offsets[i], g):
+            volume[k] = volume[i]
+            source[k - n] = i
 
 
 @njit(cache=True)
