@@ -8,8 +8,8 @@ particles are added; nothing is allocated per time step.
 
 import numpy as np
 
-X, Y, VX, VY, VOLUME, SOIL, DEPTH, AX, AY, REST_TIME = range(10)
-N_QUANTITIES = 10
+X, Y, VX, VY, VOLUME, SOIL, DEPTH, AX, AY, REST_TIME, SOIL_GAIN = range(11)
+N_QUANTITIES = 11
 
 
 class ParticleSet:
@@ -18,7 +18,8 @@ class ParticleSet:
     Each particle has a position and velocity in the horizontal plane (m,
     m/s), a volume of mixture (m3) of which ``soil`` is soil (so that its
     concentration is ``soil / volume``), its kernel depth (m), its pressure
-    acceleration (m/s2) and the time it has been held at rest (s).
+    acceleration (m/s2), the time it has been held at rest (s) and the rate
+    at which mixing with its neighbours brings it soil (m3/s).
 
     Examples
     --------

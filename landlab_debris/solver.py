@@ -24,7 +24,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from .bed import exchange_and_entrain, settle_and_remove
-from .particles import AX, AY, DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y, ParticleSet
+from .particles import (
+    AX,
+    AY,
+    DEPTH,
+    REST_TIME,
+    SOIL,
+    SOIL_GAIN,
+    VOLUME,
+    VX,
+    VY,
+    X,
+    Y,
+    ParticleSet,
+)
 from .physics.friction import LINEAR, TAKAHASHI
 from .physics.integrate import advance, fire_turn, stable_time_step
 from .physics.mixing import MIXING_STABILITY, mix_particles
@@ -130,7 +143,7 @@ class ParticleSolver:
         self.entrained_soil = 0.0
         self.entrained_water = 0.0
         self.mixing_substeps = 0
-        self.scratch = np.zeros(0)
+        self.scratch = np.zeros((2, 0))
         self.new_particles = np.zeros((6, 0))
 
     # -- forces -----------------------------------------------------------------
@@ -163,22 +176,36 @@ class ParticleSolver:
         data = particles.data
         return build_cell_list(data[X], data[Y], n_points, self.physics.reach)
 
-    def compute_forces(self, particles, node_code):
-        """Kernel depth and pressure acceleration of every particle."""
+    def compute_forces(self, particles, node_code, mixing=False):
+        """Kernel depth, pressure acceleration and (if ``mixing``) soil gain rates.
+
+        Returns the cell list used, and the largest mixing rate (1/s).
+        """
         n = particles.n
         if n == 0:
-            return None
+            return None, 0.0
         ph = self.physics
         n_ghosts = self.build_ghosts(particles, node_code)
         data = particles.data
-        ox, oy, ncx, ncy, start, items = self.cell_list(particles, n + n_ghosts)
+        cells = self.cell_list(particles, n + n_ghosts)
+        ox, oy, ncx, ncy, start, items = cells
+        new_depth = self.scratch_row(n, 0)
+        rates = self.scratch_row(n, 1)
         depth_and_pressure(
-            data[X], data[Y], data[VOLUME], n, ox, oy, ncx, ncy, ph.reach, start, items,
-            ph.smoothing_length, ph.grav_accel, ph.pressure_model,
+            data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH], n, ox, oy, ncx, ncy,
+            ph.reach, start, items, ph.smoothing_length, ph.grav_accel, ph.pressure_model,
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
-            ph.particle_spacing, ph.particle_volume, data[DEPTH], data[AX], data[AY],
+            ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
+            new_depth, data[AX], data[AY], data[SOIL_GAIN], rates,
         )
-        return ox, oy, ncx, ncy, start, items
+        data[DEPTH, :n] = new_depth
+        return cells, float(rates.max()) if mixing else 0.0
+
+    def scratch_row(self, n, which=0):
+        """Work vector number ``which`` (0 or 1) of length ``n``, reused between steps."""
+        if self.scratch.shape[1] < n:
+            self.scratch = np.zeros((2, max(n, int(1.25 * self.scratch.shape[1]))))
+        return self.scratch[which, :n]
 
     def time_step(self, particles):
         data = particles.data
@@ -209,10 +236,18 @@ class ParticleSolver:
         p = self.particles
         ph = self.physics
         geo = self.geometry
-        cells = self.compute_forces(p, arrays.node_code)
+        mixing = ph.diffusion > 0.0
+        cells, rate = self.compute_forces(p, arrays.node_code, mixing)
         dt = min(dt_max, self.time_step(p))
-        if ph.diffusion > 0.0:
-            self.mix(p, cells, dt)
+        if mixing:
+            if dt * rate <= MIXING_STABILITY:
+                # the exchange gathered in the force pass, applied over dt
+                gain = self.scratch_row(p.n)
+                np.multiply(p.data[SOIL_GAIN, : p.n], dt, out=gain)
+                p.data[SOIL, : p.n] += gain
+                self.mixing_substeps += 1
+            else:
+                self.mix(p, cells, dt, rate)
         n = p.n
         self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
         if ph.diffusion > 0.0:
@@ -231,32 +266,25 @@ class ParticleSolver:
         self.particle_steps += n
         return dt
 
-    def mix(self, particles, cells, dt):
-        """Soil-water exchange between particles over ``dt``, split if needed.
+    def mix(self, particles, cells, dt, rate):
+        """Soil-water exchange between particles over ``dt``, in shorter steps.
 
-        The first pass measures the largest exchange rate; if ``dt`` exceeds
-        the explicit bound, the exchange is repeated over equal shorter steps
-        on the same neighbours (the particles do not move meanwhile).
+        Used when ``dt`` exceeds the explicit bound of the exchange gathered
+        in the force pass (``rate``, 1/s, is its largest rate): the exchange
+        is repeated over equal steps within the bound, on the same neighbours
+        (the particles do not move meanwhile).
         """
         n = particles.n
         ph = self.physics
         data = particles.data
-        if self.scratch.size < n:
-            self.scratch = np.zeros(max(n, 2 * self.scratch.size))
-        out = self.scratch[:n]
+        out = self.scratch_row(n)
         ox, oy, ncx, ncy, start, items = cells
-        args = (data[X], data[Y], data[VOLUME])
-        soil = data[SOIL]
-        rate = mix_particles(*args, soil, data[DEPTH], n, n, ox, oy, ncx, ncy, ph.reach, start,
-                             items, ph.smoothing_length, ph.diffusion, dt, out)
         parts = max(1, int(math.ceil(dt * rate / MIXING_STABILITY)))
-        if parts > 1:
-            sub = dt / parts
-            for _ in range(parts):
-                mix_particles(*args, soil, data[DEPTH], n, n, ox, oy, ncx, ncy, ph.reach, start,
-                              items, ph.smoothing_length, ph.diffusion, sub, out)
-                soil[:n] = out
-        else:
+        soil = data[SOIL]
+        for _ in range(parts):
+            mix_particles(data[X], data[Y], data[VOLUME], soil, data[DEPTH], n, n, ox, oy,
+                          ncx, ncy, ph.reach, start, items, ph.smoothing_length, ph.diffusion,
+                          dt / parts, out)
             soil[:n] = out
         self.mixing_substeps += parts
 

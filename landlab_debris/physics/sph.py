@@ -107,6 +107,8 @@ def depth_and_pressure(
     x,
     y,
     volume,
+    soil,
+    last_depth,
     n_targets,
     origin_x,
     origin_y,
@@ -121,20 +123,32 @@ def depth_and_pressure(
     paper_stiffness,
     particle_spacing,
     particle_volume,
+    diffusion,
     depth_out,
     ax_out,
     ay_out,
+    gain_out,
+    rate_out,
 ):
-    """Kernel depth and pressure acceleration of the first ``n_targets`` points.
+    """Kernel depth, pressure acceleration and mixing rate of the first ``n_targets`` points.
 
     The neighbours are all points of the cell list (particles and their wall
     ghosts); each target gathers its own sums, so the loop is free of races and
     its result does not depend on the number of threads.
 
+    With ``diffusion`` > 0 the same pass gathers the soil-water exchange of
+    :mod:`.mixing` between the particles (ghosts excluded): ``gain_out[i]``
+    is the rate (m3/s) at which particle ``i`` gains soil, with the pair
+    coefficients built on ``last_depth`` (the depths of the previous pass),
+    so that no second pass over the neighbours is needed.
+
     Parameters
     ----------
     x, y, volume : ndarray of float
         Positions (m) and volumes (m3) of particles followed by ghosts.
+    soil, last_depth : ndarray of float
+        Soil volume (m3) and previous kernel depth (m) of the particles
+        (mixing only).
     n_targets : int
         Number of real particles (the first entries).
     origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items
@@ -149,10 +163,16 @@ def depth_and_pressure(
         K (1/s2 m) of the paper's force; unused for ``SPH``.
     particle_spacing, particle_volume : float
         d0 (m) and V0 (m3), the nominal particle size (paper's force only).
-    depth_out, ax_out, ay_out : ndarray of float
-        Written: depth (m) and pressure acceleration (m/s2) of each target.
+    diffusion : float
+        D (m2/s); 0 skips the mixing sums.
+    depth_out, ax_out, ay_out, gain_out, rate_out : ndarray of float
+        Written: depth (m), pressure acceleration (m/s2), and, only if
+        ``diffusion`` > 0, the soil gain rate (m3/s) and the exchange rate
+        ``sum_j k_ij / V_i`` (1/s) of each target. ``depth_out`` must not be
+        ``last_depth``.
     """
     support2 = (2.0 * smoothing_length) ** 2
+    mixing = diffusion > 0.0
     for i in prange(n_targets):
         xi = x[i]
         yi = y[i]
@@ -161,6 +181,9 @@ def depth_and_pressure(
         depth = 0.0
         ax = 0.0
         ay = 0.0
+        gain = 0.0
+        rate = 0.0
+        ci = soil[i] / volume[i]
         for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
             for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
                 c = jy * ncx + jx
@@ -176,8 +199,9 @@ def depth_and_pressure(
                     depth += volume[j] * wendland(r, smoothing_length)
                     if r <= 1e-12 * smoothing_length:
                         continue  # itself, or a coincident point: no direction
+                    slope = wendland_slope(r, smoothing_length)
                     if pressure_model == SPH:
-                        f = grav_accel * volume[j] * wendland_slope(r, smoothing_length)
+                        f = grav_accel * volume[j] * slope
                     else:
                         f = (
                             paper_stiffness
@@ -187,9 +211,18 @@ def depth_and_pressure(
                         )
                     ax += f * dx / r
                     ay += f * dy / r
+                    if mixing and j < n_targets and slope > 0.0:
+                        h_sum = last_depth[i] + last_depth[j]
+                        if h_sum > 0.0:
+                            k_ij = 4.0 * diffusion * volume[i] * volume[j] * slope / (r * h_sum)
+                            gain += k_ij * (soil[j] / volume[j] - ci)
+                            rate += k_ij
         depth_out[i] = depth
         ax_out[i] = ax
         ay_out[i] = ay
+        if mixing:
+            gain_out[i] = gain
+            rate_out[i] = rate / volume[i]
 
 
 @njit(parallel=True, cache=True)
