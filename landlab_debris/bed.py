@@ -152,7 +152,8 @@ def exchange_and_entrain(
     the mirror position of the mobilising particle in the node's cell and
     shares its momentum. Bedrock (zero thickness) neither mixes nor erodes.
 
-    Serial on purpose: several particles share one top layer.
+    Serial on purpose: several particles share one top layer. When
+    ``new_particles`` is full, the remaining layers stay for the next step.
 
     Returns
     -------
@@ -187,7 +188,7 @@ def exchange_and_entrain(
         data[SOIL, i] += moved
         top_soil[node] -= moved
         bed_soil[node] -= moved
-        if moved <= 0.0:
+        if moved <= 0.0 or n_new == new_particles.shape[1]:
             continue
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         c_top = top_soil[node] / v_top

@@ -7,6 +7,9 @@ particles are added; nothing is allocated per time step.
 """
 
 import numpy as np
+from numba import njit
+
+from .physics.neighbours import build_cell_list
 
 X, Y, VX, VY, VOLUME, SOIL, DEPTH, AX, AY, REST_TIME, SOIL_GAIN = range(11)
 N_QUANTITIES = 11
@@ -59,7 +62,8 @@ class ParticleSet:
         """Grow the arrays to hold at least ``capacity`` particles."""
         if capacity <= self.capacity:
             return
-        new_capacity = max(int(capacity), 2 * self.capacity)
+        # modest growth: the particle arrays are most of the memory
+        new_capacity = max(int(capacity), int(1.25 * self.capacity))
         data = np.zeros((N_QUANTITIES, new_capacity))
         data[:, : self.n] = self._data[:, : self.n]
         state = np.zeros(new_capacity, dtype=np.int8)
@@ -91,6 +95,18 @@ class ParticleSet:
         self._state[self.n : self.n + k] = other._state[:k]
         self.n += k
 
+    def sort_by_cell(self, cell_size, scratch):
+        """Reorder the particles by square cells of ``cell_size`` (m).
+
+        Neighbours then sit close in memory, so the neighbour loops stream
+        through the arrays instead of jumping around them. ``scratch`` is a
+        work vector of at least ``n`` floats.
+        """
+        if self.n < 2:
+            return
+        order = build_cell_list(self._data[X], self._data[Y], self.n, cell_size)[5]
+        _permute(self._data, self._state, self.n, order, scratch)
+
     @property
     def soil_volume(self):
         """Total soil volume of the particles (m3)."""
@@ -113,3 +129,17 @@ class ParticleSet:
         for value in out.values():
             value.flags.writeable = False
         return out
+
+
+@njit(cache=True)
+def _permute(data, state, n, order, scratch):
+    """Apply the permutation ``order`` to the first ``n`` columns, row by row."""
+    for q in range(data.shape[0]):
+        for k in range(n):
+            scratch[k] = data[q, order[k]]
+        for k in range(n):
+            data[q, k] = scratch[k]
+    for k in range(n):
+        scratch[k] = state[order[k]]
+    for k in range(n):
+        state[k] = np.int8(scratch[k])

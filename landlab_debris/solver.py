@@ -144,7 +144,7 @@ class ParticleSolver:
         self.entrained_water = 0.0
         self.mixing_substeps = 0
         self.scratch = np.zeros((2, 0))
-        self.new_particles = np.zeros((6, 0))
+        self.new_particles = np.zeros((6, 256))
 
     # -- forces -----------------------------------------------------------------
     def build_ghosts(self, particles, node_code):
@@ -237,6 +237,8 @@ class ParticleSolver:
         ph = self.physics
         geo = self.geometry
         mixing = ph.diffusion > 0.0
+        if self.substeps % SORT_INTERVAL == 0:
+            p.sort_by_cell(ph.reach, self.scratch_row(p.n))
         cells, rate = self.compute_forces(p, arrays.node_code, mixing)
         dt = min(dt_max, self.time_step(p))
         if mixing:
@@ -293,8 +295,6 @@ class ParticleSolver:
         ph = self.physics
         geo = self.geometry
         n = particles.n
-        if self.new_particles.shape[1] < n:
-            self.new_particles = np.zeros((6, max(n, 2 * self.new_particles.shape[1])))
         n_new, ent_s, ent_w = exchange_and_entrain(
             particles.data, n, dt, ph.diffusion / ph.particle_spacing**2,
             arrays.thickness, arrays.surface, bed.soil, bed.top_soil, arrays.erosion,
@@ -305,6 +305,9 @@ class ParticleSolver:
         if n_new:
             new = self.new_particles[:, :n_new]
             particles.append(new[0], new[1], new[4], new[5], vx=new[2], vy=new[3])
+        if n_new == self.new_particles.shape[1]:
+            # full: the layers that could not leave this step leave at the next
+            self.new_particles = np.zeros((6, 2 * n_new))
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
 
@@ -355,6 +358,9 @@ class ParticleSolver:
         return step + 1
 
 
+#: Sub-steps between two reorderings of the particles by cell (they move less
+#: than 0.2 d0 a step, so the order stays local for many steps).
+SORT_INTERVAL = 20
 #: Below this fraction of sqrt(g d0) a particle with a yield stress counts as at rest.
 RESET_SPEED_FACTOR = 0.1
 FIRE_ALPHA_START = 0.1
