@@ -13,7 +13,7 @@ stop join the column of their node as its new top layer.
 import numpy as np
 from numba import njit
 
-from .particles import REST_TIME, SOIL, VOLUME, VX, VY, X, Y
+from .particles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
 from .physics.friction import concentration_of, critical_slope_of
 from .physics.integrate import HALTED, LEFT
 from .physics.mixing import exchange_volume
@@ -246,6 +246,8 @@ def settle_and_remove(
     bed_soil,
     top_soil,
     deposit,
+    max_depth,
+    max_speed,
     cell_area,
     layer_volume,
     x0,
@@ -254,7 +256,10 @@ def settle_and_remove(
     nrows,
     ncols,
 ):
-    """Remove the particles that left or came to rest, in one ordered pass.
+    """Raise the node maxima, then remove the particles that left or came to rest.
+
+    One ordered pass. The maxima of depth and speed at each node take the
+    depth and speed of the particles in its cell.
 
     A particle that crossed an outlet is tallied as outflow. A particle held at
     rest by the yield term for ``settle_time`` seconds joins the bed column of
@@ -276,13 +281,17 @@ def settle_and_remove(
     dep_water = 0.0
     nq = data.shape[0]
     for i in range(n):
+        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
+        if node >= 0:
+            speed = np.sqrt(data[VX, i] ** 2 + data[VY, i] ** 2)
+            max_depth[node] = max(max_depth[node], data[DEPTH, i])
+            max_speed[node] = max(max_speed[node], speed)
         st = state[i]
         if st == LEFT:
             out_soil += data[SOIL, i]
             out_water += data[VOLUME, i] - data[SOIL, i]
             continue
         if st == HALTED and data[REST_TIME, i] >= settle_time:
-            node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
             volume = data[VOLUME, i]
             soil = data[SOIL, i]
             old_top = _top_volume(thickness[node], cell_area, layer_volume)

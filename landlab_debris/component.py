@@ -34,6 +34,12 @@ _RELEASE = "debris_flow__release_thickness"
 _WATER = "surface_water__depth"
 
 
+def _read_only(array):
+    view = array.view()
+    view.flags.writeable = False
+    return view
+
+
 class DebrisFlowParticles(Component):
     r"""Debris-flow runout, entrainment and deposition with depth-integrated particles.
 
@@ -409,13 +415,13 @@ class DebrisFlowParticles(Component):
     # -- parameters ------------------------------------------------------------
     @property
     def manning_n(self):
-        """Manning coefficient at each node (s m^-1/3)."""
-        return self._manning_n
+        """Manning coefficient at each node (s m^-1/3), read-only."""
+        return _read_only(self._manning_n)
 
     @property
     def critical_slope(self):
-        """Critical deposition gradient at max_concentration, at each node."""
-        return self._critical_slope
+        """Critical deposition gradient at max_concentration, at each node, read-only."""
+        return _read_only(self._critical_slope)
 
     @property
     def diffusion_coefficient(self):

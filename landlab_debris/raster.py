@@ -12,32 +12,18 @@ Speed and concentration are the volume-weighted kernel means of the particles'
 speeds and concentrations. Only nodes within reach of a particle are
 evaluated. The maxima since the event began are kept from the particles
 themselves at every sub-step (the depth and speed of the particles in each
-node's cell), which costs O(N) and no grid work.
+node's cell, :func:`.bed.settle_and_remove`), which costs O(N) and no grid
+work.
 """
 
 import math
 
 import numpy as np
-from numba import njit
 
-from .particles import DEPTH, SOIL, VOLUME, VX, VY, X, Y
+from .particles import SOIL, VOLUME, VX, VY, X, Y
 from .physics.neighbours import build_cell_list
 from .physics.sph import depth_at_points
-from .terrain import WALL, node_of
-
-
-@njit(cache=True)
-def update_maxima(data, n, max_depth, max_speed, x0, y0, dx, nrows, ncols):
-    """Raise the node maxima to the depth and speed of the particles in their cells."""
-    for i in range(n):
-        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
-        if node < 0:
-            continue
-        speed = math.sqrt(data[VX, i] ** 2 + data[VY, i] ** 2)
-        if data[DEPTH, i] > max_depth[node]:
-            max_depth[node] = data[DEPTH, i]
-        if speed > max_speed[node]:
-            max_speed[node] = speed
+from .terrain import WALL
 
 
 def flow_at_nodes(solver, node_code, depth, speed, concentration):

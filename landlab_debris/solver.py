@@ -10,9 +10,9 @@ One sub-step (MODEL.md Section 9):
    (:mod:`.physics.integrate`);
 6. mixing with the bed's top layer and entrainment of what gives way
    (:mod:`.bed`);
-7. the node maxima of depth and speed (:mod:`.raster`);
-8. particles that left are tallied, particles held at rest for the settle
-   time join the bed (:mod:`.bed`).
+7. the node maxima of depth and speed are raised, particles that left are
+   tallied, particles held at rest for the settle time join the bed
+   (:mod:`.bed`).
 
 The solver works on plain arrays handed to it by the component: the surface
 elevation, the bed thickness and the per-node parameters, all updated in place.
@@ -41,9 +41,8 @@ from .particles import (
 from .physics.friction import LINEAR, TAKAHASHI
 from .physics.integrate import advance, fire_turn, stable_time_step
 from .physics.mixing import MIXING_STABILITY, mix_particles
-from .physics.neighbours import build_cell_list
+from .physics.neighbours import fill_cell_list
 from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
-from .raster import update_maxima
 from .terrain import WALL, count_ghosts, fill_ghosts, near_wall_mask
 
 
@@ -144,6 +143,7 @@ class ParticleSolver:
         self.entrained_water = 0.0
         self.mixing_substeps = 0
         self.scratch = np.zeros((2, 0))
+        self.cell_work = np.zeros((2, 0), dtype=np.int64)
         self.new_particles = np.zeros((6, 256))
 
     # -- forces -----------------------------------------------------------------
@@ -173,8 +173,15 @@ class ParticleSolver:
         return n_ghosts
 
     def cell_list(self, particles, n_points):
+        """Cell list of the first ``n_points`` points, in reused work arrays."""
+        if self.cell_work.shape[1] < n_points:
+            self.cell_work = np.zeros((2, max(n_points, int(1.25 * self.cell_work.shape[1]))),
+                                      dtype=np.int64)
         data = particles.data
-        return build_cell_list(data[X], data[Y], n_points, self.physics.reach)
+        items = self.cell_work[1]
+        ox, oy, ncx, ncy, start = fill_cell_list(data[X], data[Y], n_points, self.physics.reach,
+                                                 self.cell_work[0], items)
+        return ox, oy, ncx, ncy, start, items
 
     def compute_forces(self, particles, node_code, mixing=False):
         """Kernel depth, pressure acceleration and (if ``mixing``) soil gain rates.
@@ -254,10 +261,10 @@ class ParticleSolver:
         self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
         if ph.diffusion > 0.0:
             self.exchange_with_bed(p, dt, arrays, bed)
-        update_maxima(p.data, p.n, arrays.max_depth, arrays.max_speed, *geo.args())
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,
-            bed.top_soil, arrays.deposit, geo.cell_area, bed.layer_volume, *geo.args(),
+            bed.top_soil, arrays.deposit, arrays.max_depth, arrays.max_speed, geo.cell_area,
+            bed.layer_volume, *geo.args(),
         )
         p.n = kept
         self.outflow_soil += out_s

@@ -70,6 +70,8 @@ def test_parameters_are_exposed():
     assert flow.gravity_model == "projected"
     with pytest.raises(AttributeError):
         flow.manning_n = 0.2
+    with pytest.raises(ValueError):
+        flow.manning_n[0] = 0.2  # read-only: parameters are validated once
 
 
 def snapshot(grid):

@@ -45,8 +45,22 @@ def build_cell_list(x, y, n, cell_size):
     >>> items[start[0]:start[1]].tolist()
     [0, 2]
     """
+    cell_items = np.empty(n, dtype=np.int64)
+    ox, oy, ncx, ncy, cell_start = fill_cell_list(x, y, n, cell_size,
+                                                  np.empty(n, dtype=np.int64), cell_items)
+    return ox, oy, ncx, ncy, cell_start, cell_items
+
+
+@njit(cache=True)
+def fill_cell_list(x, y, n, cell_size, cell_of, cell_items):
+    """:func:`build_cell_list` into work arrays of at least ``n`` entries.
+
+    ``cell_of`` is scratch; ``cell_items[:n]`` receives the point indices
+    ordered by cell. Only the cell offsets are allocated. Returns
+    ``origin_x, origin_y, ncx, ncy, cell_start``.
+    """
     if n == 0:
-        return 0.0, 0.0, 1, 1, np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        return 0.0, 0.0, 1, 1, np.zeros(2, dtype=np.int64)
     xmin = x[0]
     xmax = x[0]
     ymin = y[0]
@@ -58,24 +72,26 @@ def build_cell_list(x, y, n, cell_size):
         ymax = max(ymax, y[i])
     ncx = int((xmax - xmin) / cell_size) + 1
     ncy = int((ymax - ymin) / cell_size) + 1
-    counts = np.zeros(ncx * ncy + 1, dtype=np.int64)
-    cell_of = np.empty(n, dtype=np.int64)
+    cell_start = np.zeros(ncx * ncy + 1, dtype=np.int64)
     for i in range(n):
         cx = min(int((x[i] - xmin) / cell_size), ncx - 1)
         cy = min(int((y[i] - ymin) / cell_size), ncy - 1)
         c = cy * ncx + cx
         cell_of[i] = c
-        counts[c + 1] += 1
+        cell_start[c + 1] += 1
     for c in range(ncx * ncy):
-        counts[c + 1] += counts[c]
-    cell_start = counts.copy()
-    fill = counts[:-1].copy()
-    cell_items = np.empty(n, dtype=np.int64)
-    for i in range(n):
+        cell_start[c + 1] += cell_start[c]
+    # Fill each cell from its end, walking the points backwards (so the order
+    # within a cell stays ascending): cell_start[c + 1] then ends at the
+    # start of cell c, and one shift restores the offsets without a copy.
+    for i in range(n - 1, -1, -1):
         c = cell_of[i]
-        cell_items[fill[c]] = i
-        fill[c] += 1
-    return xmin, ymin, ncx, ncy, cell_start, cell_items
+        cell_start[c + 1] -= 1
+        cell_items[cell_start[c + 1]] = i
+    for c in range(ncx * ncy):
+        cell_start[c] = cell_start[c + 1]
+    cell_start[ncx * ncy] = n
+    return xmin, ymin, ncx, ncy, cell_start
 
 
 @njit(cache=True)
