@@ -9,10 +9,9 @@ from landlab import Component, NodeStatus
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
-from .particles import ParticleSet
 from .physics.sph import PAPER
 from .raster import flow_at_nodes
-from .seeding import hexagonal_layer, square_layer
+from .seeding import layer_particles
 from .solver import (
     GridArrays,
     ParticleSolver,
@@ -617,24 +616,16 @@ class DebrisFlowParticles(Component):
             self._added_water += float(layer.sum() * self._bed.cell_area)
         values[nodes] = 0.0
         ph = self._physics
-        x_nodes = grid.x_of_node[nodes]
-        y_nodes = grid.y_of_node[nodes]
         if ph.pressure_model == PAPER:
-            x, y, vol, owner = hexagonal_layer(nodes, layer, x_nodes, y_nodes, grid.dx,
-                                               ph.particle_spacing)
+            lattice = {"hexagonal": True, "particle_spacing": ph.particle_spacing}
         else:
-            x, y, vol, owner = square_layer(nodes, layer, x_nodes, y_nodes, grid.dx,
-                                            ph.particle_volume, self._jitter, self._rng)
-        # Soil per particle: the node's soil shared in proportion to volume, so
-        # the batch carries exactly the soil taken from the bed.
-        node_index = np.searchsorted(nodes, owner)
-        share = vol / (layer * self._bed.cell_area)[node_index]
-        soil = soil_taken[node_index] * share
-        batch = ParticleSet(len(x))
-        batch.append(x, y, vol, soil)
+            lattice = {"particle_volume": ph.particle_volume, "jitter": self._jitter,
+                       "rng": self._rng}
+        batch = layer_particles(nodes, layer, soil_taken, grid.x_of_node[nodes],
+                                grid.y_of_node[nodes], grid.dx, **lattice)
         relax_code = np.full_like(self._node_code, WALL)
         relax_code[nodes] = INTERIOR
         self._solver.relax(batch, relax_code, self._relaxation_steps,
                            grid.at_node["topographic__elevation"], self._manning_n,
                            self._critical_slope)
-        self._solver.particles.extend(batch)
+        self._solver.add_particles(batch)

@@ -18,6 +18,69 @@ import math
 
 import numpy as np
 
+from .particles import ParticleSet
+
+#: Lattice sites seeded at once: bounds the seeding's temporary arrays.
+CHUNK_SITES = 1 << 17
+
+
+def layer_particles(nodes, thickness, soil, node_x, node_y, dx, *, particle_volume=None,
+                    jitter=0.15, rng=None, hexagonal=False, particle_spacing=None):
+    """A batch of particles for a layer, carrying exactly the layer's soil.
+
+    Parameters
+    ----------
+    nodes, thickness, soil, node_x, node_y : ndarray
+        The nodes holding the layer (sorted), its thickness (m), its soil
+        volume (m3) and the node coordinates (m).
+    dx : float
+        Node spacing (m).
+    particle_volume, jitter, rng
+        For the square sub-lattice (:func:`square_layer`).
+    hexagonal, particle_spacing
+        For the paper's hexagonal lattice (:func:`hexagonal_layer`).
+
+    Returns
+    -------
+    ParticleSet
+        Each node's soil is shared among its particles in proportion to
+        their volumes. The square lattice is seeded in chunks of nodes, so
+        that the temporary arrays stay small whatever the layer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> batch = layer_particles(np.array([3, 4]), np.array([1.0, 0.5]),
+    ...                         np.array([0.6, 0.3]), np.array([0.0, 1.0]),
+    ...                         np.zeros(2), 1.0, particle_volume=0.25,
+    ...                         rng=np.random.default_rng(0))
+    >>> batch.n, round(batch.soil_volume, 12)
+    (6, 0.9)
+    """
+    area = dx * dx
+    if hexagonal:
+        chunks = [np.arange(nodes.size)]
+    else:
+        count = np.maximum(1, np.rint(thickness * area / particle_volume)).astype(np.int64)
+        sites = np.ceil(np.sqrt(count)) ** 2
+        bounds = np.searchsorted(np.cumsum(sites), np.arange(CHUNK_SITES, sites.sum(),
+                                                            CHUNK_SITES))
+        chunks = np.split(np.arange(nodes.size), np.unique(bounds))
+    batch = ParticleSet(1 if hexagonal else int(count.sum()))
+    for part in chunks:
+        if part.size == 0:
+            continue
+        if hexagonal:
+            x, y, volume, owner = hexagonal_layer(nodes[part], thickness[part], node_x[part],
+                                                  node_y[part], dx, particle_spacing)
+        else:
+            x, y, volume, owner = square_layer(nodes[part], thickness[part], node_x[part],
+                                               node_y[part], dx, particle_volume, jitter, rng)
+        index = part[np.searchsorted(nodes[part], owner)]
+        share = volume / (thickness[index] * area)
+        batch.append(x, y, volume, soil[index] * share)
+    return batch
+
 
 def square_layer(nodes, thickness, node_x, node_y, dx, particle_volume, jitter, rng):
     """Particles for a layer, on a jittered square sub-lattice of each cell.

@@ -318,6 +318,13 @@ class ParticleSolver:
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
 
+    def add_particles(self, batch):
+        """Let a (relaxed) batch join the flow; it becomes the flow if there is none."""
+        if self.particles.n == 0:
+            self.particles = batch
+        else:
+            self.particles.extend(batch)
+
     def relax(self, batch, node_code, max_steps, surface, manning, icr_max, tolerance=1e-5):
         """Let a freshly seeded batch settle into a packing at rest.
 
