@@ -67,17 +67,21 @@ def release_side(n_particles):
     return max(2, int(round(math.sqrt(n_particles / per_cell))))
 
 
-def build_case(n_particles, slope_deg=20.0, soil_elsewhere=0.0):
+def build_case(n_particles, slope_deg=20.0, soil_elsewhere=0.0, grid_particles=None):
     """A tilted valley with a channel and a square release near its top.
 
-    Returns the grid (with ``topographic__elevation``, ``soil__depth`` and
-    ``debris_flow__release_thickness``) and the boolean mask of the release.
+    The grid is sized for ``grid_particles`` (default ``n_particles``), so
+    that runs of several sizes can share one grid and their memory differs by
+    the particles alone. Returns the grid (with ``topographic__elevation``,
+    ``soil__depth`` and ``debris_flow__release_thickness``) and the boolean
+    mask of the release.
     """
     from landlab import RasterModelGrid
 
     side = release_side(n_particles)
-    nrows = side + MARGIN + RUNOUT
-    ncols = side + 2 * MARGIN
+    grid_side = release_side(grid_particles or n_particles)
+    nrows = grid_side + MARGIN + RUNOUT
+    ncols = grid_side + 2 * MARGIN
     grid = RasterModelGrid((nrows, ncols), xy_spacing=DX)
     x, y = grid.x_of_node, grid.y_of_node
     x_mid = 0.5 * (ncols - 1) * DX
@@ -149,7 +153,7 @@ def worker(args):
     rss0 = peak_rss_bytes()
     import numba
 
-    grid, _ = build_case(args.worker, args.slope_deg)
+    grid, _ = build_case(args.worker, args.slope_deg, args.soil, args.grid_for)
     flow = make_flow(grid, args.diffusion, args.relaxation_steps)
     t0 = time.perf_counter()
     flow.run_one_step(args.warmup_dt)
@@ -189,7 +193,8 @@ def run_size(n, args):
     cmd = [sys.executable, os.path.abspath(__file__), "--worker", str(int(n)),
            "--steps", str(args.steps), "--diffusion", repr(args.diffusion),
            "--relaxation-steps", str(args.relaxation_steps),
-           "--warmup-dt", repr(args.warmup_dt), "--slope-deg", repr(args.slope_deg)]
+           "--warmup-dt", repr(args.warmup_dt), "--slope-deg", repr(args.slope_deg),
+           "--soil", repr(args.soil), "--grid-for", str(int(max(args.sizes)))]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.stderr.write(done.stderr)
@@ -204,8 +209,12 @@ def main(argv=None):
                         help="target particle counts (default: 1e4 1e5 1e6)")
     parser.add_argument("--steps", type=int, default=100,
                         help="target number of timed substeps per size (default: 100)")
-    parser.add_argument("--diffusion", type=float, default=0.0,
-                        help="diffusion_coefficient D (m2/s) (default: 0)")
+    parser.add_argument("--soil", type=float, default=0.5,
+                        help="loose soil (m) on the valley outside the release, for the flow "
+                             "to mix with and entrain (default 0.5)")
+    parser.add_argument("--grid-for", type=int, default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--diffusion", type=float, default=0.01,
+                        help="diffusion_coefficient D (m2/s); mixing is on by default (0.01)")
     parser.add_argument("--relaxation-steps", type=int, default=50,
                         help="relaxation_steps of the component, untimed (default: 50)")
     parser.add_argument("--warmup-dt", type=float, default=0.01,

@@ -52,7 +52,7 @@ def worker(args):
     """One thread count, in this process (NUMBA_NUM_THREADS already set)."""
     import numba
 
-    grid, _ = bench_scaling.build_case(args.particles, args.slope_deg)
+    grid, _ = bench_scaling.build_case(args.particles, args.slope_deg, args.soil)
     flow = bench_scaling.make_flow(grid, args.diffusion, args.relaxation_steps, seed=args.seed)
     flow.run_one_step(args.warmup_dt)
     s0, p0 = flow.number_of_substeps, flow.particle_steps
@@ -93,8 +93,10 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=3.0,
                         help="simulated time of the timed step (s) (default: 3, "
                              "about 130 substeps at 1e5)")
-    parser.add_argument("--diffusion", type=float, default=0.0,
-                        help="diffusion_coefficient D (m2/s) (default: 0)")
+    parser.add_argument("--diffusion", type=float, default=0.01,
+                        help="diffusion_coefficient D (m2/s); mixing is on by default (0.01)")
+    parser.add_argument("--soil", type=float, default=0.5,
+                        help="loose soil (m) outside the release (default 0.5)")
     parser.add_argument("--relaxation-steps", type=int, default=50,
                         help="relaxation_steps of the component, untimed (default: 50)")
     parser.add_argument("--warmup-dt", type=float, default=0.01,
@@ -131,7 +133,7 @@ def main(argv=None):
                        "--diffusion", repr(args.diffusion),
                        "--relaxation-steps", str(args.relaxation_steps),
                        "--warmup-dt", repr(args.warmup_dt), "--slope-deg", repr(args.slope_deg),
-                       "--seed", str(args.seed)]
+                       "--seed", str(args.seed), "--soil", repr(args.soil)]
                 done = subprocess.run(cmd, capture_output=True, text=True, env=env)
                 if done.returncode != 0:
                     sys.stderr.write(done.stderr)

@@ -161,6 +161,8 @@ def parse_args(argv=None):
         help="release thickness [m] (slope normal in AvaFrame)",
     )
     parser.add_argument("--manning-n", type=float, default=0.05)
+    parser.add_argument("--diffusion", type=float, default=0.004,
+                        help="our diffusion_coefficient D [m2/s]: mixing on (default 0.004)")
     parser.add_argument("--critical-slope", type=float, default=0.36)
     parser.add_argument(
         "--avaframe-dt", type=float, default=0.1, help="AvaFrame time step [s]"
@@ -374,6 +376,10 @@ def _make_grid(z, x, y, dx, rect, volume):
     return grid, thickness
 
 
+#: Simulated time (s) of our first step, which seeds and relaxes the release.
+SEED_STEP = 0.01
+
+
 def run_ours(args, dem_file, rect, volume, n_target):
     import numba
     from landlab_debris import DebrisFlowParticles
@@ -391,7 +397,7 @@ def run_ours(args, dem_file, rect, volume, n_target):
             critical_slope=args.critical_slope,
             particle_spacing=spacing,
             particle_height=h0,
-            diffusion_coefficient=0.0,
+            diffusion_coefficient=args.diffusion,
         )
         return grid, flow
 
@@ -407,8 +413,14 @@ def run_ours(args, dem_file, rect, volume, n_target):
 
     t0 = time.perf_counter()
     grid, flow = make(z, x, y, volume, n_target)
-    flow.run_one_step(args.end_time)
-    wall = time.perf_counter() - t0
+    # the first short step seeds and relaxes the release; the stepping rate is
+    # measured on the rest, as AvaFrame's time-loop rate is
+    flow.run_one_step(SEED_STEP)
+    t1 = time.perf_counter()
+    s0, p0 = flow.number_of_substeps, flow.particle_steps
+    flow.run_one_step(args.end_time - SEED_STEP)
+    t2 = time.perf_counter()
+    wall = t2 - t0
 
     n_part = int(flow.number_of_particles)
     steps = int(flow.number_of_substeps)
@@ -422,7 +434,8 @@ def run_ours(args, dem_file, rect, volume, n_target):
         "steps": steps,
         "sim_time": args.end_time,
         "wall": wall,
-        "loop_wall": None,
+        "loop_wall": t2 - t1,
+        "loop_particle_steps": int(flow.particle_steps - p0),
         "particle_steps": int(flow.particle_steps),
         "runout": runout,
         "volume": volume,
@@ -510,13 +523,15 @@ def main(argv=None):
         theirs, ours = results
         ps_t = theirs["particle_steps"] / theirs["wall"]
         ps_o = ours["particle_steps"] / ours["wall"]
-        print()
-        ps_loop = theirs["particle_steps"] / theirs["loop_wall"]
+        loop_t = theirs["particle_steps"] / theirs["loop_wall"]
+        loop_o = ours["loop_particle_steps"] / ours["loop_wall"]
         runout_ratio = ours["runout"] / theirs["runout"] if theirs["runout"] else math.nan
+        print()
+        print(f"time loops alone (seeding and set-up excluded): AvaFrame {loop_t:.3g}, "
+              f"ours {loop_o:.3g} particle-steps/s")
         print(
-            f"ratio ours/theirs: wall time {ours['wall'] / theirs['wall']:.3g}, "
-            f"particle-steps/s {ps_o / ps_t:.3g} "
-            f"({ps_o / ps_loop:.3g} against AvaFrame's time loop alone), "
+            f"ratio ours/theirs: particle-steps/s {loop_o / loop_t:.3g} (time loops), "
+            f"{ps_o / ps_t:.3g} (whole runs); wall time {ours['wall'] / theirs['wall']:.3g}; "
             f"runout {runout_ratio:.3g}"
         )
     return results

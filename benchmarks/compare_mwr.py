@@ -60,11 +60,14 @@ The default run takes well under a minute on a 2-core machine.
 import argparse
 import math
 import os
-import platform
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench_scaling  # noqa: E402  (the machine header shared by the benchmarks)
 
 DEM = "sthelens_2021_pre_runout_DEM.asc"
 DEPTH = "sthelens_2021_landslide_depth.asc"
@@ -74,20 +77,6 @@ NODATA = -9999.0
 def default_data():
     # benchmarks/ -> repository root -> its parent, which holds shared/data
     return Path(__file__).resolve().parent.parent.parent / "shared" / "data"
-
-
-def machine_header():
-    import numba
-
-    threads = os.environ.get("NUMBA_NUM_THREADS", "(unset)")
-    print(f"machine : {platform.machine()} {platform.processor() or '?'}, "
-          f"os.cpu_count() = {os.cpu_count()}, {platform.system()} {platform.release()}")
-    print(f"python {platform.python_version()}, numba {numba.__version__}, "
-          f"NUMBA_NUM_THREADS = {threads} (numba.config.NUMBA_NUM_THREADS = "
-          f"{numba.config.NUMBA_NUM_THREADS})")
-    if hasattr(os, "getloadavg"):
-        print("load average (1, 5, 15 min): " + ", ".join(f"{v:.2f}" for v in os.getloadavg())
-              + "  (other work on the machine skews the timings)")
 
 
 def load_site(data, soil_elsewhere):
@@ -260,7 +249,7 @@ def main(argv=None):
         if not (args.data / name).is_file():
             raise SystemExit(f"{name} not found in {args.data} (use --data)")
 
-    machine_header()
+    bench_scaling.machine_header()
     print(f"site    : St. Helens 2021, {DEM} + {DEPTH}")
     print(f"ours    : particle_spacing {args.spacing:g} m, particle_height {args.height:g} m, "
           f"manning_n 0.1, critical_slope {args.critical_slope:g}, D {args.diffusion:g}, "

@@ -9,7 +9,7 @@ particles are added; nothing is allocated per time step.
 import numpy as np
 from numba import njit
 
-from .physics.neighbours import build_cell_list
+from .physics.neighbours import fill_cell_list
 
 X, Y, VX, VY, VOLUME, SOIL, DEPTH, AX, AY, REST_TIME, SOIL_GAIN = range(11)
 N_QUANTITIES = 11
@@ -95,16 +95,18 @@ class ParticleSet:
         self._state[self.n : self.n + k] = other._state[:k]
         self.n += k
 
-    def sort_by_cell(self, cell_size, scratch):
+    def sort_by_cell(self, cell_size, scratch, cell_work):
         """Reorder the particles by square cells of ``cell_size`` (m).
 
         Neighbours then sit close in memory, so the neighbour loops stream
         through the arrays instead of jumping around them. ``scratch`` is a
-        work vector of at least ``n`` floats.
+        work vector of at least ``n`` floats and ``cell_work`` a (2, >= n)
+        integer work array.
         """
         if self.n < 2:
             return
-        order = build_cell_list(self._data[X], self._data[Y], self.n, cell_size)[5]
+        order = cell_work[1]
+        fill_cell_list(self._data[X], self._data[Y], self.n, cell_size, cell_work[0], order)
         _permute(self._data, self._state, self.n, order, scratch)
 
     @property

@@ -21,7 +21,6 @@ import math
 import numpy as np
 
 from .particles import SOIL, VOLUME, VX, VY, X, Y
-from .physics.neighbours import build_cell_list
 from .physics.sph import depth_at_points
 from .terrain import WALL
 
@@ -43,12 +42,17 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     n_ghosts = solver.build_ghosts(p, node_code)
     total = n + n_ghosts
     data = p.data
-    source = np.concatenate([np.arange(n), solver.ghost_source[:n_ghosts]])
+    # The images' columns are free space: give them their particles' soil and
+    # velocity too, so that every weight is a plain row of the particle array.
+    images = slice(n, total)
+    mirrored = solver.ghost_source[:n_ghosts]
+    for q in (SOIL, VX, VY):
+        data[q, images] = data[q, mirrored]
     x = data[X, :total]
     y = data[Y, :total]
-    volume = data[VOLUME, source]
-    speed_p = np.hypot(data[VX, source], data[VY, source])
-    soil = data[SOIL, source]
+    momentum = solver.scratch_row(total)
+    np.hypot(data[VX, :total], data[VY, :total], out=momentum)
+    momentum *= data[VOLUME, :total]
     h_r = max(solver.physics.smoothing_length, geo.dx)
     reach = 2.0 * h_r
     cols = np.arange(
@@ -63,13 +67,11 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     nodes = nodes[node_code[nodes] != WALL]
     px = geo.x0 + (nodes % geo.ncols) * geo.dx
     py = geo.y0 + (nodes // geo.ncols) * geo.dx
-    xc = np.ascontiguousarray(x)
-    yc = np.ascontiguousarray(y)
-    ox, oy, ncx, ncy, start, items = build_cell_list(xc, yc, total, reach)
+    ox, oy, ncx, ncy, start, items = solver.cell_list(p, total, reach)
     sums = np.empty((3, nodes.size))
-    for k, weight in enumerate((volume, volume * speed_p, soil)):
-        depth_at_points(px, py, xc, yc, np.ascontiguousarray(weight), total, ox, oy, ncx, ncy,
-                        reach, start, items, h_r, sums[k])
+    for k, weight in enumerate((data[VOLUME, :total], momentum, data[SOIL, :total])):
+        depth_at_points(px, py, x, y, weight, total, ox, oy, ncx, ncy, reach, start, items,
+                        h_r, sums[k])
     depth[nodes] = sums[0]
     wet = sums[0] > 0.0
     speed[nodes[wet]] = sums[1][wet] / sums[0][wet]

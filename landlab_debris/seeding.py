@@ -22,6 +22,8 @@ from .particles import ParticleSet
 
 #: Lattice sites seeded at once: bounds the seeding's temporary arrays.
 CHUNK_SITES = 1 << 17
+#: Capacity of a new batch, relative to its particles.
+HEADROOM = 1.1
 
 
 def layer_particles(nodes, thickness, soil, node_x, node_y, dx, *, particle_volume=None,
@@ -66,7 +68,10 @@ def layer_particles(nodes, thickness, soil, node_x, node_y, dx, *, particle_volu
         bounds = np.searchsorted(np.cumsum(sites), np.arange(CHUNK_SITES, sites.sum(),
                                                             CHUNK_SITES))
         chunks = np.split(np.arange(nodes.size), np.unique(bounds))
-    batch = ParticleSet(1 if hexagonal else int(count.sum()))
+    # room for the wall images and entrained layers the batch will meet, so
+    # that the arrays need not grow (and be copied) in the first steps
+    expected = count.sum() if not hexagonal else nodes.size * area / particle_spacing**2
+    batch = ParticleSet(int(HEADROOM * expected) + 256)
     for part in chunks:
         if part.size == 0:
             continue

@@ -172,16 +172,24 @@ class ParticleSolver:
         self.n_ghosts = n_ghosts
         return n_ghosts
 
-    def cell_list(self, particles, n_points):
-        """Cell list of the first ``n_points`` points, in reused work arrays."""
-        if self.cell_work.shape[1] < n_points:
-            self.cell_work = np.zeros((2, max(n_points, int(1.25 * self.cell_work.shape[1]))),
+    def cell_work_rows(self, n):
+        """The (2, >= n) integer work array of the cell lists, reused between steps."""
+        if self.cell_work.shape[1] < n:
+            self.cell_work = np.zeros((2, max(n, int(1.25 * self.cell_work.shape[1]))),
                                       dtype=np.int64)
+        return self.cell_work
+
+    def cell_list(self, particles, n_points, cell_size=None):
+        """Cell list of the first ``n_points`` points, in reused work arrays.
+
+        The cells are ``cell_size`` wide, by default the interaction reach.
+        """
+        work = self.cell_work_rows(n_points)
         data = particles.data
-        items = self.cell_work[1]
-        ox, oy, ncx, ncy, start = fill_cell_list(data[X], data[Y], n_points, self.physics.reach,
-                                                 self.cell_work[0], items)
-        return ox, oy, ncx, ncy, start, items
+        ox, oy, ncx, ncy, start = fill_cell_list(data[X], data[Y], n_points,
+                                                 cell_size or self.physics.reach, work[0],
+                                                 work[1])
+        return ox, oy, ncx, ncy, start, work[1]
 
     def compute_forces(self, particles, node_code, mixing=False):
         """Kernel depth, pressure acceleration and (if ``mixing``) soil gain rates.
@@ -245,7 +253,7 @@ class ParticleSolver:
         geo = self.geometry
         mixing = ph.diffusion > 0.0
         if self.substeps % SORT_INTERVAL == 0:
-            p.sort_by_cell(ph.reach, self.scratch_row(p.n))
+            p.sort_by_cell(ph.reach, self.scratch_row(p.n), self.cell_work_rows(p.n))
         cells, rate = self.compute_forces(p, arrays.node_code, mixing)
         dt = min(dt_max, self.time_step(p))
         if mixing:
