@@ -381,8 +381,9 @@ class ParticleSolver:
 
 
 #: Sub-steps between two reorderings of the particles by cell (they move less
-#: than 0.2 d0 a step, so the order stays local for many steps).
-SORT_INTERVAL = 20
+#: than 0.2 d0 a step, so the order stays local for many steps; the reordering
+#: is serial).
+SORT_INTERVAL = 40
 #: Below this fraction of sqrt(g d0) a particle with a yield stress counts as at rest.
 RESET_SPEED_FACTOR = 0.1
 FIRE_ALPHA_START = 0.1

@@ -126,12 +126,12 @@ def advance(
     return n_left
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def stable_time_step(vx, vy, depth, n, grav_accel, particle_spacing, courant_number):
     """CFL bound ``C d0 / (sqrt(g h_max) + |v|_max)`` (s); inf with no particles."""
     h_max = 0.0
     v2_max = 0.0
-    for i in range(n):
+    for i in prange(n):
         h_max = max(h_max, depth[i])
         v2_max = max(v2_max, vx[i] * vx[i] + vy[i] * vy[i])
     signal = math.sqrt(grav_accel * h_max) + math.sqrt(v2_max)
