@@ -21,6 +21,7 @@ elevation, the bed thickness and the per-node parameters, all updated in place.
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from .bed import exchange_and_entrain, settle_and_remove
@@ -248,6 +249,14 @@ class ParticleSolver:
 
         ``arrays`` is a :class:`GridArrays`, ``bed`` the :class:`.bed.Bed`.
         """
+        # Dynamic scheduling in chunks: a spreading flow has thick and thin
+        # parts, and the particles are ordered by place, so equal halves of
+        # the index range are unequal work. Every particle's result is its
+        # own, so the result does not depend on the schedule.
+        with numba.parallel_chunksize(PARALLEL_CHUNK):
+            return self._step(dt_max, arrays, bed)
+
+    def _step(self, dt_max, arrays, bed):
         p = self.particles
         ph = self.physics
         geo = self.geometry
@@ -380,6 +389,8 @@ class ParticleSolver:
         return step + 1
 
 
+#: Particles per chunk of the parallel loops' dynamic schedule.
+PARALLEL_CHUNK = 512
 #: Sub-steps between two reorderings of the particles by cell (they move less
 #: than 0.2 d0 a step, so the order stays local for many steps; the reordering
 #: is serial).
