@@ -101,7 +101,6 @@ import contextlib
 import io
 import logging
 import math
-import os
 import pathlib
 import shutil
 import sys
@@ -417,7 +416,7 @@ def run_ours(args, dem_file, rect, volume, n_target):
     # measured on the rest, as AvaFrame's time-loop rate is
     flow.run_one_step(SEED_STEP)
     t1 = time.perf_counter()
-    s0, p0 = flow.number_of_substeps, flow.particle_steps
+    p0 = flow.particle_steps
     flow.run_one_step(args.end_time - SEED_STEP)
     t2 = time.perf_counter()
     wall = t2 - t0

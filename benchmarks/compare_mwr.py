@@ -58,7 +58,6 @@ The default run takes well under a minute on a 2-core machine.
 """
 
 import argparse
-import math
 import os
 import sys
 import time

@@ -2,10 +2,12 @@
 
 One sub-step (MODEL.md Section 9):
 
-1. wall ghosts and the cell list of particles and ghosts;
-2. kernel depth and pressure acceleration (:mod:`.physics.sph`);
-3. the stable time step;
-4. soil-water mixing between particles (:mod:`.physics.mixing`);
+1. every ``SORT_INTERVAL`` sub-steps, the particles are reordered by place;
+2. wall ghosts and the cell list of particles and ghosts;
+3. one pass over the neighbours: kernel depth, pressure acceleration and the
+   soil-water exchange between particles (:mod:`.physics.sph`);
+4. the stable time step, and the exchange applied over it
+   (:mod:`.physics.mixing`, split into shorter steps past its bound);
 5. gravity, pressure, friction, new positions, walls and outlets
    (:mod:`.physics.integrate`);
 6. mixing with the bed's top layer and entrainment of what gives way
@@ -44,7 +46,7 @@ from .physics.integrate import advance, fire_turn, stable_time_step
 from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import fill_cell_list
 from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
-from .terrain import WALL, count_ghosts, fill_ghosts, near_wall_mask
+from .terrain import count_ghosts, fill_ghosts, near_wall_mask
 
 
 @dataclass(frozen=True)
@@ -229,8 +231,7 @@ class ParticleSolver:
         return stable_time_step(data[VX], data[VY], data[DEPTH], particles.n, ph.grav_accel,
                                 ph.particle_spacing, ph.courant_number)
 
-    def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True,
-             damping=0.0):
+    def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True):
         """One application of :func:`advance` (forces must be current)."""
         ph = self.physics
         data = particles.data
@@ -240,7 +241,7 @@ class ParticleSolver:
             node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
             ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
             ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
-            gravity_on, damping, RESET_SPEED_FACTOR * math.sqrt(ph.grav_accel * ph.particle_spacing),
+            gravity_on, RESET_SPEED_FACTOR * math.sqrt(ph.grav_accel * ph.particle_spacing),
         )
 
     # -- the flow ------------------------------------------------------------------
@@ -409,4 +410,4 @@ def pressure_code(name):
     return {"sph": SPH, "paper": PAPER}[name]
 
 
-__all__ = ["ParticleSolver", "Physics", "RasterGeometry", "WALL"]
+__all__ = ["GridArrays", "ParticleSolver", "Physics", "RasterGeometry"]

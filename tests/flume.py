@@ -13,7 +13,7 @@ def flume(gradient, length=120, width=4, bed_from=10, bed_to=100, soil=1.0, dx=1
     """
     grid = RasterModelGrid((width + 2, length + 2), xy_spacing=dx)
     grid.set_closed_boundaries_at_grid_edges(True, True, False, True)
-    z = grid.add_field("topographic__elevation", gradient * grid.x_of_node, at="node")
+    grid.add_field("topographic__elevation", gradient * grid.x_of_node, at="node")
     depth = grid.add_zeros("soil__depth", at="node")
     loose = (grid.x_of_node >= bed_from) & (grid.x_of_node <= bed_to)
     depth[loose] = soil

@@ -63,7 +63,6 @@ def advance(
     particle_spacing,
     project_on_slope,
     gravity_on,
-    damping,
     reset_speed,
 ):
     """Advance the first ``n`` particles by one step of length ``dt``.
@@ -71,9 +70,10 @@ def advance(
     ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle.
     A particle with a yield stress is ``HALTED`` when the yield term holds it
     or when it creeps slower than ``reset_speed`` (m/s); ``rest_time``
-    accumulates the time it has been so and is reset when it moves faster. ``gravity_on`` is False and ``damping`` (1/s) > 0
-    only while freshly seeded particles relax before they join the flow.
-    Returns the number of particles that left through an outlet.
+    accumulates the time it has been so and is reset when it moves faster.
+    ``gravity_on`` is False only while freshly seeded particles relax (pressure
+    alone, no gravity and no yield). Returns the number of particles that left
+    through an outlet.
     """
     n_left = 0
     for i in prange(n):
@@ -91,9 +91,6 @@ def advance(
             ayi -= grav_accel * gy * projection
         ux = vx[i] + dt * axi
         uy = vy[i] + dt * ayi
-        if damping > 0.0:
-            ux /= 1.0 + damping * dt
-            uy /= 1.0 + damping * dt
         h = depth[i]
         rh = h if hydraulic_radius_is_depth else particle_spacing
         c = soil[i] / volume[i]
