@@ -202,17 +202,11 @@ def run_size(n, args):
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--sizes", nargs="+", type=float, default=[1e4, 1e5, 1e6],
-                        help="target particle counts (default: 1e4 1e5 1e6)")
-    parser.add_argument("--steps", type=int, default=100,
-                        help="target number of timed substeps per size (default: 100)")
+def add_case_arguments(parser):
+    """The options of the valley case, shared with bench_threads.py."""
     parser.add_argument("--soil", type=float, default=0.5,
                         help="loose soil (m) on the valley outside the release, for the flow "
                              "to mix with and entrain (default 0.5)")
-    parser.add_argument("--grid-for", type=int, default=None, help=argparse.SUPPRESS)
     parser.add_argument("--diffusion", type=float, default=0.01,
                         help="diffusion_coefficient D (m2/s); mixing is on by default (0.01)")
     parser.add_argument("--relaxation-steps", type=int, default=50,
@@ -221,6 +215,17 @@ def main(argv=None):
                         help="length of the untimed warm-up step (s) (default: 0.01)")
     parser.add_argument("--slope-deg", type=float, default=20.0,
                         help="valley slope (degrees) (default: 20)")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--sizes", nargs="+", type=float, default=[1e4, 1e5, 1e6],
+                        help="target particle counts (default: 1e4 1e5 1e6)")
+    parser.add_argument("--steps", type=int, default=100,
+                        help="target number of timed substeps per size (default: 100)")
+    parser.add_argument("--grid-for", type=int, default=None, help=argparse.SUPPRESS)
+    add_case_arguments(parser)
     parser.add_argument("--worker", type=int, default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker is not None:

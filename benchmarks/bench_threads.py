@@ -93,16 +93,7 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=3.0,
                         help="simulated time of the timed step (s) (default: 3, "
                              "about 130 substeps at 1e5)")
-    parser.add_argument("--diffusion", type=float, default=0.01,
-                        help="diffusion_coefficient D (m2/s); mixing is on by default (0.01)")
-    parser.add_argument("--soil", type=float, default=0.5,
-                        help="loose soil (m) outside the release (default 0.5)")
-    parser.add_argument("--relaxation-steps", type=int, default=50,
-                        help="relaxation_steps of the component, untimed (default: 50)")
-    parser.add_argument("--warmup-dt", type=float, default=0.01,
-                        help="length of the untimed warm-up step (s) (default: 0.01)")
-    parser.add_argument("--slope-deg", type=float, default=20.0,
-                        help="valley slope (degrees) (default: 20)")
+    bench_scaling.add_case_arguments(parser)
     parser.add_argument("--seed", type=int, default=0, help="seed of the component")
     parser.add_argument("--repeat", type=int, default=3,
                         help="runs per thread count, in fresh processes; the best is "
