@@ -585,7 +585,7 @@ class DebrisFlowParticles(Component):
         while remaining > 0.0 and self._solver.particles.n > 0:
             remaining -= self._solver.step(remaining, arrays, self._bed)
             if remaining <= 1e-12 * dt:
-                break
+                break  # the round-off left by summing the sub-steps
         self._time += dt
         self._bed.remember(thickness)
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
