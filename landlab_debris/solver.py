@@ -132,7 +132,7 @@ class ParticleSolver:
         self.physics = physics
         self.particles = ParticleSet()
         self.ghost_source = np.zeros(0, dtype=np.int64)
-        self.ghost_counts = np.zeros(0, dtype=np.int64)
+        self.ghost_counts = np.zeros((2, 0), dtype=np.int64)  # counts, offsets
         self._near_wall = None
         self._near_wall_code = None
         self.n_ghosts = 0
@@ -158,14 +158,17 @@ class ParticleSolver:
         if node_code is not self._near_wall_code:
             self._near_wall = near_wall_mask(node_code, geo.nrows, geo.ncols, geo.dx, reach)
             self._near_wall_code = node_code
-        if self.ghost_counts.size < n:
-            self.ghost_counts = np.zeros(max(n, 2 * self.ghost_counts.size), dtype=np.int64)
-        counts = self.ghost_counts[:n]
+        if self.ghost_counts.shape[1] < n:
+            self.ghost_counts = np.zeros((2, max(n, int(1.25 * self.ghost_counts.shape[1]))),
+                                         dtype=np.int64)
+        counts = self.ghost_counts[0, :n]
+        offsets = self.ghost_counts[1, :n]
         data = particles.data
         count_ghosts(data[X], data[Y], n, reach, node_code, self._near_wall, *geo.args(), counts)
-        offsets = np.cumsum(counts)
+        np.cumsum(counts, out=offsets)
         n_ghosts = int(offsets[-1]) if n else 0
-        offsets += n - counts
+        offsets += n
+        offsets -= counts
         particles.reserve(n + n_ghosts)
         data = particles.data
         if self.ghost_source.size < n_ghosts:
