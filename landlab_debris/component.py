@@ -68,8 +68,19 @@ class DebrisFlowParticles(Component):
     (c = 0); both fields are then set to zero, so that a coupled water
     component neither loses nor doubles water. Only core nodes release.
 
+    Soil and water mix (``diffusion_coefficient`` D > 0): neighbouring
+    particles swap equal volumes of mixture as :math:`\partial c/\partial t =
+    D \nabla^2 c`, and each particle swaps with the top layer of the bed under
+    it, taking up soil until it reaches the equilibrium concentration
+    :math:`i_{cr}^{-1}(S)` of the slope. A top layer that the flow has diluted
+    below the concentration that holds it on the steepest descent from its
+    node leaves the bed as a particle (entrainment). So a water-rich flow eats
+    its bed, and deposits where the slope no longer carries it.
+
     Closed nodes are walls; particles that reach an open boundary node leave
-    and are tallied in :attr:`budget`.
+    and are tallied in :attr:`budget`. If another component changed
+    ``soil__depth`` between two calls, the next call starts from the changed
+    bed and the budget reports the change as external.
 
     Parameters
     ----------
@@ -116,8 +127,10 @@ class DebrisFlowParticles(Component):
     settle_time : float, optional
         Time (s) a particle must be held at rest before it joins the bed.
     relaxation_steps : int, optional
-        Damped pressure-only steps that relax each new batch of particles
-        inside the cells it was seeded in, before it joins the flow.
+        Largest number of pressure-only steps (FIRE energy minimisation) that
+        relax each new batch of particles inside the cells it was seeded in,
+        before it joins the flow at rest; it stops earlier once the batch is
+        in equilibrium. 0 skips the relaxation.
     seed_jitter : float, optional
         Random displacement of seeded particles, as a fraction of their
         spacing (0 to 0.45).

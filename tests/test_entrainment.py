@@ -34,6 +34,20 @@ def test_outflow_tends_to_the_equilibrium_concentration(gradient):
     assert budget.relative_error < 1e-9
 
 
+def test_takahashi_relation_sets_its_own_equilibrium():
+    """With critical_slope_relation="takahashi" the outflow tends to its inverse."""
+    from landlab_debris.physics.friction import TAKAHASHI, concentration_of
+
+    gradient = 0.35
+    grid = flume(gradient, **FLUME)
+    flow, out = run_inflow(grid, 32.0, **INFLOW, **FLOW, critical_slope_relation="takahashi")
+    soil, water = out.sum(axis=0)
+    c_eq = concentration_of(gradient, 0.7, 0.6, TAKAHASHI, 2650.0 / 1000.0 - 1.0)
+    assert abs(c_eq - 0.6 * gradient / 0.7) > 0.05  # distinct from the linear relation
+    assert soil / (soil + water) == pytest.approx(c_eq, rel=0.15)
+    assert flow.budget.relative_error < 1e-9
+
+
 def test_eroded_volume_does_not_depend_on_the_time_step():
     """Halving the internal step changes the eroded volume by less than 5 %."""
     eroded = []
