@@ -20,6 +20,10 @@ from .physics.mixing import exchange_volume
 from .terrain import downhill_slope, node_of, surface_gradient
 
 
+#: Concentrations closer than this are the same (round-off of soil / volume).
+SAME_CONCENTRATION = 1e-12
+
+
 class Bed:
     """Soil and water bookkeeping of the bed columns.
 
@@ -175,6 +179,10 @@ def exchange_and_entrain(
         volume = data[VOLUME, i]
         c_top = top_soil[node] / v_top
         c_i = data[SOIL, i] / volume
+        if abs(c_top - c_i) <= SAME_CONCENTRATION:
+            # equal up to round-off: nothing to exchange, and a layer that
+            # was not diluted is not entrained
+            continue
         q = exchange_volume(volume, v_top, rate, dt)
         moved = q * (c_top - c_i)  # soil from the bed into the particle
         if moved > 0.0:
