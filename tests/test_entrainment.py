@@ -151,3 +151,27 @@ def test_coupling_with_depth_dependent_diffuser():
         grid.at_node["debris_flow__erosion_depth"] == 0)
     np.testing.assert_array_equal(soil[untouched], (before + changed)[untouched])
     assert bed_before != budget.soil.bed
+
+
+def test_loose_flow_does_not_entrain_an_equally_loose_bed():
+    """A c_max landslide over c_max soil, even steeper than i_cr, mixes nothing away."""
+    grid = RasterModelGrid((8, 40), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, False, True)
+    grid.add_field("topographic__elevation", 0.5 * grid.x_of_node, at="node")
+    soil = grid.add_ones("soil__depth", at="node")
+    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    source = (grid.x_of_node >= 30) & (grid.x_of_node <= 36) & (grid.status_at_node == 0)
+    release[source] = 1.0
+    flow = DebrisFlowParticles(grid, diffusion_coefficient=0.5, critical_slope=0.3,
+                               particle_height=0.25)
+    for _ in range(10):
+        flow.run_one_step(1.0)
+    budget = flow.budget
+    # it ran downhill over the loose bed (released at x = 30-36 m)...
+    travelled = np.concatenate([flow.particles["x"], grid.x_of_node[
+        grid.at_node["debris_flow__deposit_thickness"] > 0]])
+    assert travelled.min() < 20.0
+    # ... and took none of it
+    assert budget.soil.entrained == 0.0
+    assert np.all(soil[~source] >= 1.0)  # the bed outside the source only gained deposits
+    assert budget.relative_error < 1e-9
