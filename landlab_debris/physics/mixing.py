@@ -37,10 +37,23 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .sph import wendland_slope
+from .kernel import wendland_slope
 
 #: Largest explicit mixing step, as a fraction of the inverse exchange rate.
 MIXING_STABILITY = 0.5
+
+
+@njit(cache=True)
+def pair_coefficient(diffusion, volume_i, volume_j, kernel_slope, r, depth_sum):
+    """Exchange coefficient ``k_ij`` (m3/s) of a pair: soil moves at ``k_ij (c_j - c_i)``.
+
+    ``kernel_slope`` is ``-dW/dr`` at the pair's distance ``r`` and
+    ``depth_sum`` is ``h_i + h_j``; symmetric in i and j, zero for a pair
+    without depth.
+    """
+    if depth_sum <= 0.0 or kernel_slope <= 0.0:
+        return 0.0
+    return 4.0 * diffusion * volume_i * volume_j * kernel_slope / (r * depth_sum)
 
 
 @njit(parallel=True, cache=True)
@@ -97,10 +110,9 @@ def mix_particles(
                     if r2 >= support2 or r2 == 0.0:
                         continue
                     r = math.sqrt(r2)
-                    k_ij = (
-                        4.0 * diffusion * volume[i] * volume[j]
-                        * wendland_slope(r, smoothing_length) / (r * (depth[i] + depth[j]))
-                    )
+                    k_ij = pair_coefficient(diffusion, volume[i], volume[j],
+                                            wendland_slope(r, smoothing_length), r,
+                                            depth[i] + depth[j])
                     gain += k_ij * (soil[j] / volume[j] - ci)
                     rate += k_ij
         soil_out[i] = soil[i] + dt * gain

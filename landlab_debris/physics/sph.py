@@ -45,6 +45,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .kernel import wendland, wendland_slope
+from .mixing import pair_coefficient
+
 SPH = 0
 PAPER = 1
 
@@ -53,34 +56,6 @@ PAPER = 1
 PAPER_STIFFNESS = 2.134
 #: Cut-off of the paper's force, in units of d0.
 PAPER_CUTOFF = 1.5
-
-
-@njit(cache=True)
-def wendland(r, smoothing_length):
-    """2-D Wendland C2 kernel ``W(r; H)`` with support ``2H`` (1/m2).
-
-    Examples
-    --------
-    >>> round(wendland(0.0, 1.0) * math.pi * 4 / 7, 12)
-    1.0
-    >>> wendland(2.0, 1.0)
-    0.0
-    """
-    q = r / smoothing_length
-    if q >= 2.0:
-        return 0.0
-    a = 1.0 - 0.5 * q
-    return 7.0 / (4.0 * math.pi * smoothing_length**2) * a**4 * (2.0 * q + 1.0)
-
-
-@njit(cache=True)
-def wendland_slope(r, smoothing_length):
-    """Minus the radial derivative of the kernel, ``-dW/dr`` (1/m3), >= 0."""
-    q = r / smoothing_length
-    if q >= 2.0:
-        return 0.0
-    a = 1.0 - 0.5 * q
-    return 35.0 / (4.0 * math.pi * smoothing_length**3) * q * a**3
 
 
 @njit(cache=True)
@@ -211,12 +186,11 @@ def depth_and_pressure(
                         )
                     ax += f * dx / r
                     ay += f * dy / r
-                    if mixing and j < n_targets and slope > 0.0:
-                        h_sum = last_depth[i] + last_depth[j]
-                        if h_sum > 0.0:
-                            k_ij = 4.0 * diffusion * volume[i] * volume[j] * slope / (r * h_sum)
-                            gain += k_ij * (soil[j] / volume[j] - ci)
-                            rate += k_ij
+                    if mixing and j < n_targets:
+                        k_ij = pair_coefficient(diffusion, volume[i], volume[j], slope, r,
+                                                last_depth[i] + last_depth[j])
+                        gain += k_ij * (soil[j] / volume[j] - ci)
+                        rate += k_ij
         depth_out[i] = depth
         ax_out[i] = ax
         ay_out[i] = ay
