@@ -139,3 +139,28 @@ def test_small_slope_form_overstates_steep_acceleration():
     inside = (x > np.percentile(x, 35)) & (x < np.percentile(x, 65))
     v2 = flow.particles["vx"][inside].mean()
     assert v2 - v1 == pytest.approx(-9.81 * (math.tan(phi) - icr), rel=1e-3)
+
+
+def test_slow_start_on_a_plane_just_steeper_than_critical_is_not_rest():
+    """Soil released on a slope a little above i_cr accelerates slowly, and slides.
+
+    A particle slower than the rest speed counts as at rest only where the bed
+    cannot let it slide away; here it can (slope 0.3 > i_cr 0.25, 5 m cells).
+    """
+    grid = RasterModelGrid((60, 30), xy_spacing=5.0)
+    grid.add_field("topographic__elevation", 0.3 * grid.y_of_node, at="node")
+    grid.add_ones("soil__depth", at="node")
+    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    block = (grid.y_of_node > 220) & (grid.status_at_node == 0)
+    release[block] = 1.0
+    flow = DebrisFlowParticles(grid, manning_n=0.1, critical_slope=0.25)
+    y_start = grid.y_of_node[block].mean()
+    for _ in range(10):
+        flow.run_one_step(1.0)
+    budget = flow.budget.soil
+    # only the tail, where the block's own pressure gradient opposes gravity,
+    # stops; before the rest rule looked at the bed, all of it did within 2 s
+    assert budget.deposited < 0.25 * budget.released
+    assert flow.number_of_particles > 0
+    assert np.average(flow.particles["y"], weights=flow.particles["volume"]) < y_start - 5.0
+    assert flow.budget.relative_error < 1e-9

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..terrain import confine, node_of, surface_gradient
+from ..terrain import confine, downhill_slope, node_of, surface_gradient
 from .friction import basal_update, critical_slope_of
 
 #: Particle states written by :func:`advance`.
@@ -69,8 +69,10 @@ def advance(
 
     ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle.
     A particle with a yield stress is ``HALTED`` when the yield term holds it
-    or when it creeps slower than ``reset_speed`` (m/s); ``rest_time``
-    accumulates the time it has been so and is reset when it moves faster.
+    or when it creeps slower than ``reset_speed`` (m/s) where the steepest
+    descent from its node is no steeper than its ``i_cr``;
+    ``rest_time`` accumulates the time it has been so and is reset when it
+    moves faster than ``reset_speed``.
     ``gravity_on`` is False only while freshly seeded particles relax (pressure
     alone, no gravity and no yield). Returns the number of particles that left
     through an outlet.
@@ -95,6 +97,7 @@ def advance(
         rh = h if hydraulic_radius_is_depth else particle_spacing
         c = soil[i] / volume[i]
         yield_accel = 0.0
+        icr = 0.0
         if gravity_on:
             icr = critical_slope_of(c, icr_max_at_node[node], c_max, relation, delta)
             yield_accel = grav_accel * (rh / h) * icr * projection
@@ -104,22 +107,27 @@ def advance(
         nx = px + dt * ux
         ny = py + dt * uy
         nx, ny, ux, uy, left = confine(nx, ny, ux, uy, px, py, node_code, x0, y0, dx, nrows, ncols)
-        x[i] = nx
-        y[i] = ny
-        vx[i] = ux
-        vy[i] = uy
+        speed2 = ux * ux + uy * uy
         if left:
             state[i] = LEFT
             n_left += 1
-        elif halted or (yield_accel > 0.0 and ux * ux + uy * uy < reset_speed * reset_speed):
-            # Held by the yield term, or creeping with it: a particle rattling
-            # in a hollow of the bed (where the bilinear gradient does not
-            # vanish) is as much at rest as one the clamp holds.
+        elif halted or (yield_accel > 0.0 and speed2 < reset_speed * reset_speed
+                        and downhill_slope(node, surface, node_code, dx, nrows, ncols) <= icr):
+            # Held by the yield term, or creeping where the bed around it
+            # cannot let it slide away: a particle rattling in a hollow of the
+            # bed (where the bilinear gradient does not vanish) is as much at
+            # rest as one the clamp holds. One sliding off a slope steeper
+            # than its i_cr is not, however slow.
             state[i] = HALTED
             rest_time[i] += dt
         else:
             state[i] = MOVING
-            rest_time[i] = 0.0
+            if speed2 > reset_speed * reset_speed:
+                rest_time[i] = 0.0  # a real flow speed restarts the clock
+        x[i] = nx
+        y[i] = ny
+        vx[i] = ux
+        vy[i] = uy
     return n_left
 
 
