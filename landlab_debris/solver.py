@@ -135,7 +135,6 @@ class ParticleSolver:
         self.ghost_counts = np.zeros((2, 0), dtype=np.int64)  # counts, offsets
         self._near_wall = None
         self._near_wall_code = None
-        self.n_ghosts = 0
         self.substeps = 0
         self.particle_steps = 0
         self.outflow_soil = 0.0
@@ -175,7 +174,6 @@ class ParticleSolver:
             self.ghost_source = np.zeros(max(n_ghosts, 2 * self.ghost_source.size), dtype=np.int64)
         fill_ghosts(data[X], data[Y], data[VOLUME], n, counts, offsets, reach, node_code,
                     *geo.args(), self.ghost_source)
-        self.n_ghosts = n_ghosts
         return n_ghosts
 
     def cell_work_rows(self, n):
@@ -280,7 +278,7 @@ class ParticleSolver:
                 self.mix(p, cells, dt, rate)
         n = p.n
         self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
-        if ph.diffusion > 0.0:
+        if mixing:
             self.exchange_with_bed(p, dt, arrays, bed)
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,

@@ -34,10 +34,10 @@ which is stable for any step and independent of its length.
 
 import math
 
-import numpy as np
 from numba import njit, prange
 
 from .kernel import wendland_slope
+from .neighbours import cell_coordinates
 
 #: Largest explicit mixing step, as a fraction of the inverse exchange rate.
 MIXING_STABILITY = 0.5
@@ -93,8 +93,7 @@ def mix_particles(
         xi = x[i]
         yi = y[i]
         ci = soil[i] / volume[i]
-        cx = min(max(int(np.floor((xi - origin_x) / cell_size)), 0), ncx - 1)
-        cy = min(max(int(np.floor((yi - origin_y) / cell_size)), 0), ncy - 1)
+        cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
         gain = 0.0
         rate = 0.0
         for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):

@@ -42,11 +42,11 @@ Both pair terms are antisymmetric in the volumes, so momentum is conserved.
 
 import math
 
-import numpy as np
 from numba import njit, prange
 
 from .kernel import wendland, wendland_slope
 from .mixing import pair_coefficient
+from .neighbours import cell_coordinates
 
 SPH = 0
 PAPER = 1
@@ -151,8 +151,7 @@ def depth_and_pressure(
     for i in prange(n_targets):
         xi = x[i]
         yi = y[i]
-        cx = min(max(int(np.floor((xi - origin_x) / cell_size)), 0), ncx - 1)
-        cy = min(max(int(np.floor((yi - origin_y) / cell_size)), 0), ncy - 1)
+        cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
         depth = 0.0
         ax = 0.0
         ay = 0.0
@@ -224,8 +223,7 @@ def depth_at_points(
     """
     support2 = (2.0 * smoothing_length) ** 2
     for k in prange(px.shape[0]):
-        cx = min(max(int(np.floor((px[k] - origin_x) / cell_size)), 0), ncx - 1)
-        cy = min(max(int(np.floor((py[k] - origin_y) / cell_size)), 0), ncy - 1)
+        cx, cy = cell_coordinates(px[k], py[k], origin_x, origin_y, cell_size, ncx, ncy)
         total = 0.0
         for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
             for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
