@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 
-from .particles import SOIL, VOLUME, VX, VY, X, Y
-from .physics.sph import depth_at_points
+from .particles import AX, SOIL, VOLUME, VX, VY, X, Y
+from .physics.sph import kernel_sums_at_points
 from .terrain import WALL
 
 
@@ -50,7 +50,9 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
         data[q, images] = data[q, mirrored]
     x = data[X, :total]
     y = data[Y, :total]
-    momentum = solver.scratch_row(total)
+    # Momentum (volume times speed) goes into the pressure-acceleration row,
+    # which the next force pass rewrites anyway: no copy of the particles.
+    momentum = data[AX, :total]
     np.hypot(data[VX, :total], data[VY, :total], out=momentum)
     momentum *= data[VOLUME, :total]
     h_r = max(solver.physics.smoothing_length, geo.dx)
@@ -69,9 +71,8 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     py = geo.y0 + (nodes // geo.ncols) * geo.dx
     ox, oy, ncx, ncy, start, items = solver.cell_list(p, total, reach)
     sums = np.empty((3, nodes.size))
-    for k, weight in enumerate((data[VOLUME, :total], momentum, data[SOIL, :total])):
-        depth_at_points(px, py, x, y, weight, total, ox, oy, ncx, ncy, reach, start, items,
-                        h_r, sums[k])
+    kernel_sums_at_points(px, py, x, y, data, np.array([VOLUME, AX, SOIL]), total, ox, oy, ncx,
+                          ncy, reach, start, items, h_r, sums)
     depth[nodes] = sums[0]
     wet = sums[0] > 0.0
     speed[nodes[wet]] = sums[1][wet] / sums[0][wet]

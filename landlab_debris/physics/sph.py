@@ -199,12 +199,13 @@ def depth_and_pressure(
 
 
 @njit(parallel=True, cache=True)
-def depth_at_points(
+def kernel_sums_at_points(
     px,
     py,
     x,
     y,
-    weight,
+    weights,
+    rows,
     n_sources,
     origin_x,
     origin_y,
@@ -216,15 +217,18 @@ def depth_at_points(
     smoothing_length,
     out,
 ):
-    """Kernel sum ``out[k] = sum_j weight[j] W(|p_k - x_j|)`` at query points.
+    """Kernel sums ``out[q, k] = sum_j weights[rows[q], j] W(|p_k - x_j|)`` at points.
 
-    Used to map particle volume (depth), momentum or soil volume to grid nodes.
-    ``cell_size`` must be at least the support 2H.
+    One pass over the neighbours for the chosen rows of ``weights``: used to
+    map particle volume (depth), momentum and soil volume to grid nodes at
+    once. ``cell_size`` must be at least the support 2H.
     """
     support2 = (2.0 * smoothing_length) ** 2
+    n_weights = rows.shape[0]
     for k in prange(px.shape[0]):
         cx, cy = cell_coordinates(px[k], py[k], origin_x, origin_y, cell_size, ncx, ncy)
-        total = 0.0
+        for q in range(n_weights):
+            out[q, k] = 0.0
         for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
             for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
                 c = jy * ncx + jx
@@ -236,5 +240,6 @@ def depth_at_points(
                     dy = py[k] - y[j]
                     r2 = dx * dx + dy * dy
                     if r2 < support2:
-                        total += weight[j] * wendland(math.sqrt(r2), smoothing_length)
-        out[k] = total
+                        w = wendland(math.sqrt(r2), smoothing_length)
+                        for q in range(n_weights):
+                            out[q, k] += weights[rows[q], j] * w
