@@ -93,9 +93,7 @@ class Bed:
         if changed.size == 0:
             return 0.0, 0.0
         d = change[changed]
-        old = self.last_thickness[changed] * self.cell_area
-        safe = np.where(old > 0.0, old, 1.0)
-        c_old = np.where(old > 0.0, self.soil[changed] / safe, self.max_concentration)
+        c_old = self.concentration(changed, self.last_thickness)
         c = np.where(d > 0.0, self.max_concentration, c_old)
         soil = c * d * self.cell_area
         soil = np.maximum(soil, -self.soil[changed])
