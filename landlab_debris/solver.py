@@ -362,7 +362,6 @@ class ParticleSolver:
         if max_steps <= 0 or batch.n == 0:
             return 0
         ph = self.physics
-        no_friction = np.zeros_like(manning)
         alpha = FIRE_ALPHA_START
         since_uphill = 0
         self.compute_forces(batch, node_code)
@@ -382,7 +381,7 @@ class ParticleSolver:
                 if since_uphill > 5:
                     dt = min(1.1 * dt, dt_max)
                     alpha *= 0.99
-            self.move(batch, dt, surface, node_code, no_friction, icr_max, gravity_on=False)
+            self.move(batch, dt, surface, node_code, manning, icr_max, gravity_on=False)
             self.compute_forces(batch, node_code)
         batch.row(VX)[:] = 0.0
         batch.row(VY)[:] = 0.0

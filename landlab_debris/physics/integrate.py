@@ -74,7 +74,7 @@ def advance(
     ``rest_time`` accumulates the time it has been so and is reset when it
     moves faster than ``reset_speed``.
     ``gravity_on`` is False only while freshly seeded particles relax (pressure
-    alone, no gravity and no yield). Returns the number of particles that left
+    alone: no gravity, no yield, no Manning). Returns the number of particles that left
     through an outlet.
     """
     n_left = 0
@@ -101,8 +101,9 @@ def advance(
         if gravity_on:
             icr = critical_slope_of(c, icr_max_at_node[node], c_max, relation, delta)
             yield_accel = grav_accel * (rh / h) * icr * projection
+        manning = manning_at_node[node] if gravity_on else 0.0
         ux, uy, halted = basal_update(
-            ux, uy, dt, yield_accel, manning_at_node[node], grav_accel, h, rh, yield_exponent
+            ux, uy, dt, yield_accel, manning, grav_accel, h, rh, yield_exponent
         )
         nx = px + dt * ux
         ny = py + dt * uy
