@@ -1,31 +1,53 @@
-"""The bed on the grid: columns of static soil-water mixture, one per node.
+r"""The bed on the grid: columns of static soil, one per node.
 
-The bed is stable where it lies (MODEL.md Section 5): it never moves by
+The bed is stable where it lies (docs/model.md Section 5): it never moves by
 itself, whatever the slope. Its thickness is the grid's ``soil__depth`` and
-its top is ``topographic__elevation``. Beside them each node keeps the soil
-volume of its whole column (the water volume is ``thickness * area - soil``)
-and the soil volume of its top layer, which holds at most one particle volume
-and is what a flow mixes with. A static bed costs no particles: material
-becomes particles only when it is released or entrained, and particles that
-stop join the column of their node as its new top layer.
+its top is ``topographic__elevation``. Each column has two parts:
+
+- the **in-situ** bed below, what ``soil__depth`` held before any flow: soil
+  at the concentration it came with, and the free water of its pores
+  (``bed_saturation`` of the pore space; the rest is air, or water held by
+  suction, which no flow can use). Its strength is ``bed_critical_slope``;
+- the **loose deposit** on top, left by flows: saturated (a particle that
+  stops brings its soil and water) and as weak as ``critical_slope``.
+
+Per node the columns keep the soil and free-water volumes of each part, so
+that the budgets are exact. A static bed costs no particles.
+
+Entrainment (docs/model.md Section 6a) is an exchange across the flow depth:
+a moving particle of depth :math:`h` over an erodible bed takes up soil at
+
+.. math::
+
+    \frac{ds}{dt} = \frac{D}{h^2}\, V\, (c_{lim} - c), \qquad c < c_{lim},
+
+i.e. a soil flux of :math:`(D/h)(c_{lim} - c)` per unit bed area under its
+footprint :math:`V/h`, where D is the mixing coefficient (m2/s) and
+:math:`c_{lim}` the most it can carry on the bed's slope :math:`S`: Takahashi's
+equilibrium concentration :math:`i_{cr}^{-1}(S)` of the loose material, or
+less where the bed is stronger, :math:`i_{cr,bed}^{-1}(S)` (a layer gives way
+only when the flow can dilute it below the concentration that holds it).
+What it takes up brings the layer's free water with it and counts against the
+same limit, so the eroded soil is bounded by the flow's own water; the bed
+under it drops by the eroded thickness, and the particle's momentum is shared
+with the material it picked up at rest. Nothing here depends on the particle
+size, the nominal particle height or the node spacing.
 """
+
+import math
 
 import numpy as np
 from numba import njit
 
 from .particles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
-from .physics.friction import concentration_of, critical_slope_of
-from .physics.integrate import HALTED, LEFT
-from .physics.mixing import exchange_volume
-from .terrain import downhill_slope, node_of, surface_gradient
-
-
-#: Concentrations closer than this are the same (round-off of soil / volume).
-SAME_CONCENTRATION = 1e-12
+from .physics.friction import concentration_of
+from .physics.integrate import HALTED, LEFT, MOVING
+from .physics.kernel import wendland
+from .terrain import INTERIOR, downhill_slope, node_of
 
 
 class Bed:
-    """Soil and water bookkeeping of the bed columns.
+    """Soil and free-water bookkeeping of the bed columns.
 
     Parameters
     ----------
@@ -34,73 +56,85 @@ class Bed:
     cell_area : float
         Plan area of a node's cell (m2).
     max_concentration : float
-        Concentration of in-situ soil and of soil added from outside.
-    layer_volume : float
-        Volume of the top layer (m3): one nominal particle volume.
+        Soil concentration of in-situ soil and of soil added from outside.
+    saturation : float
+        Fraction of the in-situ pore space filled with free water.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bed = Bed(np.array([1.0, 2.0]), 4.0, 0.6, 0.5)
+    >>> bed.soil_volume(), round(bed.water_volume(), 12)
+    (7.2, 2.4)
     """
 
-    def __init__(self, thickness, cell_area, max_concentration, layer_volume):
+    def __init__(self, thickness, cell_area, max_concentration, saturation):
         self.cell_area = float(cell_area)
         self.max_concentration = float(max_concentration)
-        self.layer_volume = float(layer_volume)
+        self.saturation = float(saturation)
         self.soil = max_concentration * thickness * cell_area
-        self.top_soil = np.zeros_like(self.soil)
-        self.reset_top_layer(np.arange(thickness.size), thickness)
+        self.water = self.pore_water(thickness) * cell_area
+        self.loose = np.zeros_like(self.soil)  # thickness of loose deposit on top (m)
+        self.loose_soil = np.zeros_like(self.soil)
+        self.loose_water = np.zeros_like(self.soil)
         self.last_thickness = thickness.copy()
 
-    def concentration(self, nodes, thickness):
-        """Mean soil concentration of the columns at ``nodes``."""
-        volume = thickness[nodes] * self.cell_area
-        safe = np.where(volume > 0.0, volume, 1.0)
-        return np.where(volume > 0.0, self.soil[nodes] / safe, self.max_concentration)
-
-    def reset_top_layer(self, nodes, thickness):
-        """Make the top layer at ``nodes`` as rich in soil as the column."""
-        top = np.minimum(self.layer_volume, thickness[nodes] * self.cell_area)
-        self.top_soil[nodes] = self.concentration(nodes, thickness) * top
+    def pore_water(self, thickness):
+        """Free water (m3 per m2 of bed) of in-situ soil ``thickness`` (m) thick."""
+        return self.saturation * (1.0 - self.max_concentration) * thickness
 
     def soil_volume(self):
         """Soil in the bed (m3)."""
         return float(self.soil.sum())
 
-    def water_volume(self, thickness):
-        """Water in the bed (m3)."""
-        return float(thickness.sum() * self.cell_area - self.soil.sum())
+    def water_volume(self):
+        """Free water in the bed (m3)."""
+        return float(self.water.sum())
+
+    def loose_thickness(self):
+        """Thickness of loose deposit at the top of each column (m), read-only."""
+        view = self.loose.view()
+        view.flags.writeable = False
+        return view
 
     def take(self, nodes, depth, thickness, elevation):
-        """Remove ``depth`` (m) of bed at ``nodes``; return its soil volumes (m3).
+        """Remove ``depth`` (m) from the top of the columns at ``nodes``.
 
-        The removed layer has the column's mean concentration, so that no soil
-        is created or lost whatever the column holds.
+        Loose deposit goes first, then in-situ soil at its own concentration.
+        Returns the soil and free-water volumes removed (m3); what the removed
+        volume holds beyond them is pore space without free water.
         """
-        soil = self.concentration(nodes, thickness) * depth * self.cell_area
-        soil = np.minimum(soil, self.soil[nodes])
-        self.soil[nodes] -= soil
-        thickness[nodes] -= depth
-        elevation[nodes] -= depth
-        self.reset_top_layer(nodes, thickness)
-        return soil
+        soil = np.zeros(nodes.size)
+        water = np.zeros(nodes.size)
+        _take_top(nodes, depth, thickness, elevation, self.soil, self.water, self.loose,
+                  self.loose_soil, self.loose_water, self.cell_area, soil, water)
+        return soil, water
 
     def absorb_external_change(self, thickness):
         """Account for changes another component made to the bed since our last write.
 
-        Gains are taken as soil at ``max_concentration`` (regolith); losses
-        remove the column's mean concentration. Returns the soil and water
-        volumes added (negative for a loss).
+        Gains are in-situ soil at ``max_concentration`` with its pore water
+        (regolith); losses are taken from the top of the column. Returns the
+        soil and water volumes added (negative for a loss).
         """
         change = thickness - self.last_thickness
         changed = np.flatnonzero(change)
         if changed.size == 0:
             return 0.0, 0.0
         d = change[changed]
-        c_old = self.concentration(changed, self.last_thickness)
-        c = np.where(d > 0.0, self.max_concentration, c_old)
-        soil = c * d * self.cell_area
-        soil = np.maximum(soil, -self.soil[changed])
-        self.soil[changed] += soil
-        self.reset_top_layer(changed, thickness)
-        total = float(d.sum() * self.cell_area)
-        return float(soil.sum()), total - float(soil.sum())
+        soil_before = self.soil_volume()
+        water_before = self.water_volume()
+        gain = changed[d > 0.0]
+        self.soil[gain] += self.max_concentration * d[d > 0.0] * self.cell_area
+        self.water[gain] += self.pore_water(d[d > 0.0]) * self.cell_area
+        loss = changed[d < 0.0]
+        if loss.size:
+            # undo the change, then take it off the top as the flow would
+            restored = self.last_thickness.copy()
+            restored[gain] = thickness[gain]
+            elevation = np.zeros_like(restored)
+            self.take(loss, -d[d < 0.0], restored, elevation)
+        return self.soil_volume() - soil_before, self.water_volume() - water_before
 
     def remember(self, thickness):
         """Store the thickness we wrote, to detect outside changes next time."""
@@ -108,137 +142,167 @@ class Bed:
 
 
 @njit(cache=True)
-def _top_volume(thickness, cell_area, layer_volume):
-    return min(layer_volume, thickness * cell_area)
+def _take_top(nodes, depth, thickness, elevation, soil, water, loose, loose_soil, loose_water,
+              cell_area, soil_out, water_out):
+    """Remove ``depth`` from the top of each column; write what it held."""
+    for k in range(nodes.size):
+        node = nodes[k]
+        d = min(depth[k], thickness[node])
+        if d <= 0.0:
+            continue
+        from_loose = min(d, loose[node])
+        s = 0.0
+        w = 0.0
+        if from_loose > 0.0:
+            f = from_loose / loose[node]
+            s += f * loose_soil[node]
+            w += f * loose_water[node]
+            loose_soil[node] -= f * loose_soil[node]
+            loose_water[node] -= f * loose_water[node]
+            loose[node] -= from_loose
+            if loose[node] <= 1e-12 * thickness[node]:
+                loose[node] = 0.0
+                loose_soil[node] = 0.0
+                loose_water[node] = 0.0
+        rest = d - from_loose
+        insitu = thickness[node] - loose[node] - from_loose
+        if rest > 0.0 and insitu > 0.0:
+            f = min(rest / insitu, 1.0)
+            s += f * (soil[node] - loose_soil[node] - s)
+            w += f * (water[node] - loose_water[node] - w)
+        s = min(s, soil[node])
+        w = min(w, water[node])
+        soil[node] -= s
+        water[node] -= w
+        thickness[node] -= d
+        elevation[node] -= d
+        if thickness[node] <= 0.0:
+            thickness[node] = 0.0
+            s += soil[node]
+            w += water[node]
+            soil[node] = 0.0
+            water[node] = 0.0
+            loose[node] = 0.0
+            loose_soil[node] = 0.0
+            loose_water[node] = 0.0
+        soil_out[k] = s
+        water_out[k] = w
 
 
 @njit(cache=True)
-def exchange_and_entrain(
-    data,
-    n,
-    dt,
-    rate,
-    thickness,
-    elevation,
-    bed_soil,
-    top_soil,
-    erosion,
-    cell_area,
-    layer_volume,
-    icr_max_at_node,
-    c_max,
-    relation,
-    delta,
-    node_code,
-    x0,
-    y0,
-    dx,
-    nrows,
-    ncols,
-    new_particles,
-):
-    """Mix each particle with its node's top layer, and mobilise what gives way.
+def uptake(deficit, excess, rate, dt):
+    """Soil (m3) a particle takes up in ``dt`` towards its carrying limit.
 
-    Each particle swaps equal volumes of mixture with the top layer of the
-    column beneath it (:func:`.physics.mixing.exchange_volume`): soil moves
-    into the water-rich flow, water into the bed, until the particle reaches
-    the equilibrium concentration ``i_cr^-1(slope)`` of the bed gradient under
-    it (a saturated flow takes up no more soil; a richer one still gives soil
-    to a poorer bed). A top layer whose soil the
-    flow has just diluted, and whose critical slope ``i_cr(c_top)`` no longer
-    holds it on the steepest descent from its node, leaves the bed as a new
-    particle (entrainment). The descent
-    slope, not the local gradient, is what holds a layer: a hollow's floor
-    cannot slide out of it, so erosion cuts back scarps instead of digging
-    pits. The new particle takes
-    the mirror position of the mobilising particle in the node's cell and
-    shares its momentum. Bedrock (zero thickness) neither mixes nor erodes.
+    ``deficit`` is ``c_lim V - s`` (m3), ``excess`` is ``c_lim (1 + p) - 1``
+    for material bringing ``p`` m3 of water per m3 of soil (negative when it
+    is denser than ``c_lim``), ``rate`` is ``D/h**2`` (1/s). Exact solution of
+    ``ds/dt = rate * (c_lim V - s)`` while ``V`` grows by ``(1 + p) ds``:
+    the deficit decays as ``exp(-rate (-excess) t)``, so the uptake tends to
+    the carrying capacity ``deficit / -excess`` and never passes it.
 
-    Serial on purpose: several particles share one top layer. When
-    ``new_particles`` is full, the remaining layers stay for the next step.
+    Examples
+    --------
+    >>> round(uptake(0.6, -0.4, 1e9, 1.0), 12)   # a thin film: all it can carry
+    1.5
+    >>> round(uptake(0.6, 0.0, 0.01, 1.0), 12)   # no limit: linear in time
+    0.006
+    """
+    a = -excess * rate * dt
+    if abs(a) < 1e-9:
+        return deficit * rate * dt
+    return deficit * -math.expm1(-a) / -excess
+
+
+@njit(cache=True)
+def erode(data, state, n, dt, diffusion, thickness, elevation, bed_soil, bed_water, loose,
+          loose_soil, loose_water, erosion, cell_area, icr_loose_at_node, icr_bed_at_node,
+          c_max, relation, delta, node_code, x0, y0, dx, nrows, ncols):
+    """Moving particles take up soil from the bed beneath them (module docstring).
+
+    The slope that sets the carrying limit is the steepest descent from the
+    particle's node: a hollow's floor cannot be carried out of it, so erosion
+    cuts back scarps instead of digging pits. The layer exposed at the top of
+    the column (loose deposit, then in-situ soil) is eroded, one at a time.
+
+    Serial on purpose: several particles share one column.
 
     Returns
     -------
-    n_new : int
-        Rows written to ``new_particles`` (x, y, vx, vy, volume, soil).
     entrained_soil, entrained_water : float
-        Volumes (m3) that left the bed as new particles.
+        Volumes (m3) taken from the bed.
     """
-    n_new = 0
     ent_soil = 0.0
     ent_water = 0.0
     for i in range(n):
-        px = data[X, i]
-        py = data[Y, i]
-        node = node_of(px, py, x0, y0, dx, nrows, ncols)
-        if node < 0 or thickness[node] <= 0.0:
+        if state[i] != MOVING:
             continue
-        v_top = _top_volume(thickness[node], cell_area, layer_volume)
+        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
+        if node < 0 or node_code[node] != INTERIOR or thickness[node] <= 0.0:
+            continue
+        h = data[DEPTH, i]
         volume = data[VOLUME, i]
-        c_top = top_soil[node] / v_top
-        c_i = data[SOIL, i] / volume
-        if abs(c_top - c_i) <= SAME_CONCENTRATION:
-            # equal up to round-off: nothing to exchange, and a layer that
-            # was not diluted is not entrained
-            continue
-        q = exchange_volume(volume, v_top, rate, dt)
-        moved = q * (c_top - c_i)  # soil from the bed into the particle
-        if moved > 0.0:
-            # A flow takes up soil only until it is saturated: past the
-            # concentration whose i_cr equals the slope under it, it could
-            # no longer move (Takahashi's equilibrium concentration).
-            gx, gy = surface_gradient(px, py, elevation, node_code, x0, y0, dx, nrows, ncols)
-            c_eq = concentration_of(np.sqrt(gx * gx + gy * gy), icr_max_at_node[node], c_max,
-                                    relation, delta)
-            moved = min(moved, max(c_eq * volume - data[SOIL, i], 0.0))
-        data[SOIL, i] += moved
-        top_soil[node] -= moved
-        bed_soil[node] -= moved
-        if moved <= 0.0 or n_new == new_particles.shape[1]:
+        soil = data[SOIL, i]
+        if h <= 0.0:
             continue
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
-        c_top = top_soil[node] / v_top
-        if critical_slope_of(c_top, icr_max_at_node[node], c_max, relation, delta) >= slope:
+        on_loose = loose[node] > 0.0
+        if on_loose:
+            strength = icr_loose_at_node[node]
+            layer_soil = loose_soil[node]
+            layer_water = loose_water[node]
+            layer_volume = loose[node] * cell_area
+        else:
+            strength = max(icr_loose_at_node[node], icr_bed_at_node[node])
+            layer_soil = bed_soil[node] - loose_soil[node]
+            layer_water = bed_water[node] - loose_water[node]
+            layer_volume = (thickness[node] - loose[node]) * cell_area
+        if layer_soil <= 0.0:
             continue
-        # the top layer gives way
-        soil = top_soil[node]
-        node_x = x0 + (node % ncols) * dx
-        node_y = y0 + (node // ncols) * dx
-        nx = 2.0 * node_x - px
-        ny = 2.0 * node_y - py
-        if abs(nx - px) + abs(ny - py) < 1e-6 * dx:
-            nx += 0.25 * dx
-        share = volume / (volume + v_top)
-        vx = data[VX, i] * share
-        vy = data[VY, i] * share
-        data[VX, i] = vx
-        data[VY, i] = vy
-        new_particles[0, n_new] = nx
-        new_particles[1, n_new] = ny
-        new_particles[2, n_new] = vx
-        new_particles[3, n_new] = vy
-        new_particles[4, n_new] = v_top
-        new_particles[5, n_new] = soil
-        n_new += 1
-        ent_soil += soil
-        ent_water += v_top - soil
-        whole_column = v_top >= thickness[node] * cell_area
-        if whole_column:
-            erosion[node] += thickness[node]
-            elevation[node] -= thickness[node]
-            thickness[node] = 0.0
-            bed_soil[node] = 0.0
-            top_soil[node] = 0.0
+        c_lim = concentration_of(slope, strength, c_max, relation, delta)
+        deficit = c_lim * volume - soil
+        if deficit <= 0.0:
             continue
-        drop = v_top / cell_area
-        erosion[node] += drop
-        elevation[node] -= drop
+        water_per_soil = layer_water / layer_soil
+        taken = uptake(deficit, c_lim * (1.0 + water_per_soil) - 1.0, diffusion / (h * h), dt)
+        taken = min(taken, layer_soil)
+        if taken <= 0.0:
+            continue
+        fraction = taken / layer_soil
+        water = fraction * layer_water
+        drop = fraction * layer_volume / cell_area
+        if on_loose:
+            loose_soil[node] -= taken
+            loose_water[node] -= water
+            loose[node] -= drop
+            if fraction >= 1.0 - 1e-12:
+                loose[node] = 0.0
+                loose_soil[node] = 0.0
+                loose_water[node] = 0.0
+        bed_soil[node] -= taken
+        bed_water[node] -= water
+        drop = min(drop, thickness[node])
         thickness[node] -= drop
-        bed_soil[node] = max(bed_soil[node] - soil, 0.0)
-        column = thickness[node] * cell_area
-        top_soil[node] = bed_soil[node] / column * _top_volume(thickness[node], cell_area,
-                                                                layer_volume)
-    return n_new, ent_soil, ent_water
+        elevation[node] -= drop
+        erosion[node] += drop
+        if thickness[node] <= 0.0 or bed_soil[node] <= 0.0:
+            # round-off of a column eaten to bedrock
+            thickness[node] = 0.0
+            taken += max(bed_soil[node], 0.0)
+            water += max(bed_water[node], 0.0)
+            bed_soil[node] = 0.0
+            bed_water[node] = 0.0
+            loose[node] = 0.0
+            loose_soil[node] = 0.0
+            loose_water[node] = 0.0
+        # the picked-up material was at rest: momentum is shared
+        grown = volume + taken + water
+        data[VX, i] *= volume / grown
+        data[VY, i] *= volume / grown
+        data[VOLUME, i] = grown
+        data[SOIL, i] = soil + taken
+        ent_soil += taken
+        ent_water += water
+    return ent_soil, ent_water
 
 
 @njit(cache=True)
@@ -250,12 +314,15 @@ def settle_and_remove(
     thickness,
     elevation,
     bed_soil,
-    top_soil,
+    bed_water,
+    loose,
+    loose_soil,
+    loose_water,
     deposit,
     max_depth,
     max_speed,
-    cell_area,
-    layer_volume,
+    node_code,
+    spread_length,
     x0,
     y0,
     dx,
@@ -268,11 +335,11 @@ def settle_and_remove(
     depth and speed of the particles in its cell.
 
     A particle that crossed an outlet is tallied as outflow. A particle held at
-    rest by the yield term for ``settle_time`` seconds joins the bed column of
-    its node: the column thickens by its volume over the cell area, its soil
-    joins the column's, and it becomes the column's top layer (topped up from
-    the old top layer if it is smaller than one layer). The remaining
-    particles are compacted to the front, keeping their order.
+    rest for ``settle_time`` seconds joins the bed as loose deposit, spread
+    over the interior nodes under its kernel (Wendland weights of smoothing
+    length ``spread_length``, normalised to one), so that deposits are smooth
+    and exactly conservative. The remaining particles are compacted to the
+    front, keeping their order.
 
     Returns
     -------
@@ -286,8 +353,12 @@ def settle_and_remove(
     dep_soil = 0.0
     dep_water = 0.0
     nq = data.shape[0]
+    cell_area = dx * dx
+    reach = int(math.ceil(2.0 * spread_length / dx))
     for i in range(n):
-        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
+        px = data[X, i]
+        py = data[Y, i]
+        node = node_of(px, py, x0, y0, dx, nrows, ncols)
         if node >= 0:
             speed = np.sqrt(data[VX, i] ** 2 + data[VY, i] ** 2)
             max_depth[node] = max(max_depth[node], data[DEPTH, i])
@@ -300,18 +371,38 @@ def settle_and_remove(
         if st == HALTED and data[REST_TIME, i] >= settle_time:
             volume = data[VOLUME, i]
             soil = data[SOIL, i]
-            old_top = _top_volume(thickness[node], cell_area, layer_volume)
-            c_old = top_soil[node] / old_top if old_top > 0.0 else 0.0
-            rise = volume / cell_area
-            thickness[node] += rise
-            elevation[node] += rise
-            deposit[node] += rise
-            bed_soil[node] += soil
-            new_top = _top_volume(thickness[node], cell_area, layer_volume)
-            if volume >= new_top:
-                top_soil[node] = soil * new_top / volume
-            else:
-                top_soil[node] = soil + c_old * (new_top - volume)
+            row = node // ncols
+            col = node % ncols
+            total = 0.0
+            for r in range(max(row - reach, 0), min(row + reach + 1, nrows)):
+                for c in range(max(col - reach, 0), min(col + reach + 1, ncols)):
+                    k = r * ncols + c
+                    if node_code[k] == INTERIOR:
+                        total += wendland(math.hypot(x0 + c * dx - px, y0 + r * dx - py),
+                                          spread_length)
+            for r in range(max(row - reach, 0), min(row + reach + 1, nrows)):
+                for c in range(max(col - reach, 0), min(col + reach + 1, ncols)):
+                    k = r * ncols + c
+                    if total > 0.0:
+                        if node_code[k] != INTERIOR:
+                            continue
+                        w = wendland(math.hypot(x0 + c * dx - px, y0 + r * dx - py),
+                                     spread_length) / total
+                        if w <= 0.0:
+                            continue
+                    elif k == node:
+                        w = 1.0
+                    else:
+                        continue
+                    rise = w * volume / cell_area
+                    thickness[k] += rise
+                    elevation[k] += rise
+                    deposit[k] += rise
+                    loose[k] += rise
+                    loose_soil[k] += w * soil
+                    loose_water[k] += w * (volume - soil)
+                    bed_soil[k] += w * soil
+                    bed_water[k] += w * (volume - soil)
             dep_soil += soil
             dep_water += volume - soil
             continue

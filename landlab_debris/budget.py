@@ -21,13 +21,14 @@ class VolumeBudget:
     moving : float
         In moving particles now.
     bed : float
-        In the bed columns now.
+        In the bed columns now (for water: free water only).
     outflow : float
         Left through open boundaries since the start.
     initial_bed : float
         In the bed when the component was created.
     added : float
-        Entered the flow from outside (``surface_water__depth``).
+        Entered the flow from outside: ``surface_water__depth``, and the water
+        that fills the pores of released soil (it moves saturated).
     external : float
         Net change of the bed made by other components between calls.
     released, entrained, deposited : float

@@ -90,12 +90,33 @@ class DebrisFlowParticles(Component):
         Manning coefficient n (s m^-1/3), scalar or one value per node.
     critical_slope : float or array_like, optional
         Critical deposition gradient of the loose deposit i_cr at
-        ``max_concentration`` (tan of the repose angle), scalar or per node.
+        ``max_concentration`` (tan of the repose angle), scalar or per node:
+        the yield of the moving material, and the strength of the deposits
+        that flows leave.
+    bed_critical_slope : float or array_like, optional
+        Strength of the in-situ bed (what ``soil__depth`` held before any
+        flow) as a critical slope, scalar or per node; by default
+        ``critical_slope`` (the paper's model, where the bed is the valley's
+        loose deposit). A flow erodes in-situ soil only while it can dilute it
+        below the concentration whose ``i_cr`` (this relation scaled to
+        ``bed_critical_slope``) holds it on the slope, so a stronger bed loses
+        less, and a bed at least as steep as its slope loses nothing.
+    bed_saturation : float, optional
+        Fraction (0 to 1) of the in-situ soil's pore space that holds free
+        water; the rest is air, or water held by suction, that no flow can
+        use. Eroded in-situ soil brings that water into the flow, so with 0 the
+        soil a flow takes up is bounded by the flow's own water, and with 1 a
+        saturated bed on a slope steeper than its critical slope is eroded
+        without bound (Takahashi). Released soil moves saturated: the water
+        its pores lack is counted as added water (the water that made it
+        fail). Deposits are saturated.
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
-        of a follow-up study with this model. Its effect scales as D/d0**2, so
-        it must be calibrated with the particle size; 0 turns mixing (and so
-        entrainment) off.
+        of a follow-up study with this model. It sets the mixing between
+        particles (:math:`\partial c/\partial t = D \nabla^2 c`) and the
+        uptake of bed soil across the flow depth h, a soil flux of
+        :math:`(D/h)(c_{lim} - c)` per unit bed area; 0 turns mixing and
+        entrainment off.
     max_concentration : float, optional
         Soil volume concentration of the loose deposit, c_max.
     critical_slope_relation : {"linear", "takahashi"}, optional
@@ -287,6 +308,8 @@ class DebrisFlowParticles(Component):
         *,
         manning_n=0.1,
         critical_slope=0.7,
+        bed_critical_slope=None,
+        bed_saturation=0.0,
         diffusion_coefficient=0.004,
         max_concentration=0.6,
         critical_slope_relation="linear",
@@ -315,6 +338,12 @@ class DebrisFlowParticles(Component):
         self._manning_n = node_parameter("manning_n", manning_n, grid, 0.0)
         self._critical_slope = node_parameter("critical_slope", critical_slope, grid, 0.0,
                                               low_open=True)
+        if bed_critical_slope is None:
+            self._bed_critical_slope = self._critical_slope.copy()
+        else:
+            self._bed_critical_slope = node_parameter("bed_critical_slope", bed_critical_slope,
+                                                      grid, 0.0, low_open=True)
+        saturation = require_number("bed_saturation", bed_saturation, low=0.0, high=1.0)
         self._diffusion_coefficient = require_number("diffusion_coefficient",
                                                      diffusion_coefficient, low=0.0)
         c_max = require_number("max_concentration", max_concentration, low=0.0, high=1.0,
@@ -382,10 +411,9 @@ class DebrisFlowParticles(Component):
         self.initialize_output_fields()
         self._node_code = self._build_node_code()
         self._bc_code = grid.bc_set_code
-        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max,
-                        self._physics.particle_volume)
+        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max, saturation)
         self._initial_bed_soil = self._bed.soil_volume()
-        self._initial_bed_water = self._bed.water_volume(grid.at_node["soil__depth"])
+        self._initial_bed_water = self._bed.water_volume()
         self._added_water = 0.0
         self._external_soil = 0.0
         self._external_water = 0.0
@@ -434,6 +462,21 @@ class DebrisFlowParticles(Component):
     def critical_slope(self):
         """Critical deposition gradient at max_concentration, at each node, read-only."""
         return _read_only(self._critical_slope)
+
+    @property
+    def bed_critical_slope(self):
+        """Strength of the in-situ bed as a critical slope, at each node, read-only."""
+        return _read_only(self._bed_critical_slope)
+
+    @property
+    def bed_saturation(self):
+        """Fraction of the in-situ pore space that holds free water."""
+        return self._bed.saturation
+
+    @property
+    def loose_deposit_thickness(self):
+        """Thickness of loose deposit (left by flows) at the top of each column (m)."""
+        return self._bed.loose_thickness()
 
     @property
     def diffusion_coefficient(self):
@@ -542,7 +585,7 @@ class DebrisFlowParticles(Component):
         )
         water = VolumeBudget(
             moving=s.particles.water_volume,
-            bed=self._bed.water_volume(thickness),
+            bed=self._bed.water_volume(),
             outflow=s.outflow_water,
             initial_bed=self._initial_bed_water,
             added=self._added_water,
@@ -593,6 +636,7 @@ class DebrisFlowParticles(Component):
             node_code=self._node_code,
             manning=self._manning_n,
             icr_max=self._critical_slope,
+            icr_bed=self._bed_critical_slope,
         )
         remaining = dt
         while remaining > 0.0 and self._solver.particles.n > 0:
@@ -619,11 +663,14 @@ class DebrisFlowParticles(Component):
         layer = values[nodes].copy()
         thickness = grid.at_node["soil__depth"]
         if name == _RELEASE:
-            soil_taken = self._bed.take(nodes, layer, thickness,
-                                        grid.at_node["topographic__elevation"])
+            soil_taken, water_taken = self._bed.take(nodes, layer, thickness,
+                                                     grid.at_node["topographic__elevation"])
             grid.at_node["debris_flow__erosion_depth"][nodes] += layer
             self._released_soil += float(soil_taken.sum())
-            self._released_water += float((layer * self._bed.cell_area - soil_taken).sum())
+            self._released_water += float(water_taken.sum())
+            # the failed layer moves saturated: the water its pores lacked
+            self._added_water += float((layer * self._bed.cell_area - soil_taken
+                                        - water_taken).sum())
         else:
             soil_taken = np.zeros(nodes.size)
             self._added_water += float(layer.sum() * self._bed.cell_area)

@@ -10,8 +10,8 @@ One sub-step (MODEL.md Section 9):
    (:mod:`.physics.mixing`, split into shorter steps past its bound);
 5. gravity, pressure, friction, new positions, walls and outlets
    (:mod:`.physics.integrate`);
-6. mixing with the bed's top layer and entrainment of what gives way
-   (:mod:`.bed`);
+6. entrainment: moving particles take up soil from the bed beneath them,
+   towards what they can carry (:mod:`.bed`);
 7. the node maxima of depth and speed are raised, particles that left are
    tallied, particles held at rest for the settle time join the bed
    (:mod:`.bed`).
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from .bed import exchange_and_entrain, settle_and_remove
+from .bed import erode, settle_and_remove
 from .particles import (
     AX,
     AY,
@@ -80,6 +80,7 @@ class GridArrays:
     node_code: np.ndarray
     manning: np.ndarray
     icr_max: np.ndarray
+    icr_bed: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -146,7 +147,6 @@ class ParticleSolver:
         self.mixing_substeps = 0
         self.scratch = np.zeros((2, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
-        self.new_particles = np.zeros((6, 256))
 
     # -- forces -----------------------------------------------------------------
     def build_ghosts(self, particles, node_code):
@@ -242,7 +242,7 @@ class ParticleSolver:
             node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
             ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
             ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
-            gravity_on, RESET_SPEED_FACTOR * math.sqrt(ph.grav_accel * ph.particle_spacing),
+            gravity_on, REST_FROUDE,
         )
 
     # -- the flow ------------------------------------------------------------------
@@ -282,8 +282,9 @@ class ParticleSolver:
             self.exchange_with_bed(p, dt, arrays, bed)
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,
-            bed.top_soil, arrays.deposit, arrays.max_depth, arrays.max_speed, geo.cell_area,
-            bed.layer_volume, *geo.args(),
+            bed.water, bed.loose, bed.loose_soil, bed.loose_water, arrays.deposit,
+            arrays.max_depth, arrays.max_speed, arrays.node_code,
+            max(ph.smoothing_length, geo.dx), *geo.args(),
         )
         p.n = kept
         self.outflow_soil += out_s
@@ -317,23 +318,15 @@ class ParticleSolver:
         self.mixing_substeps += parts
 
     def exchange_with_bed(self, particles, dt, arrays, bed):
-        """Mix particles with the bed's top layer; append the entrained layers."""
+        """Moving particles take up soil from the bed beneath them (:func:`.bed.erode`)."""
         ph = self.physics
-        geo = self.geometry
-        n = particles.n
-        n_new, ent_s, ent_w = exchange_and_entrain(
-            particles.data, n, dt, ph.diffusion / ph.particle_spacing**2,
-            arrays.thickness, arrays.surface, bed.soil, bed.top_soil, arrays.erosion,
-            geo.cell_area, bed.layer_volume, arrays.icr_max,
+        ent_s, ent_w = erode(
+            particles.data, particles.state, particles.n, dt, ph.diffusion, arrays.thickness,
+            arrays.surface, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
+            arrays.erosion, self.geometry.cell_area, arrays.icr_max, arrays.icr_bed,
             ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
-            *geo.args(), self.new_particles,
+            *self.geometry.args(),
         )
-        if n_new:
-            new = self.new_particles[:, :n_new]
-            particles.append(new[0], new[1], new[4], new[5], vx=new[2], vy=new[3])
-        if n_new == self.new_particles.shape[1]:
-            # full: the layers that could not leave this step leave at the next
-            self.new_particles = np.zeros((6, 2 * n_new))
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
 
@@ -396,8 +389,10 @@ PARALLEL_CHUNK = 512
 #: than 0.2 d0 a step, so the order stays local for many steps; the reordering
 #: is serial).
 SORT_INTERVAL = 40
-#: Below this fraction of sqrt(g d0) a particle with a yield stress counts as at rest.
-RESET_SPEED_FACTOR = 0.1
+#: Froude number below which a particle with a yield stress, on a node it
+#: cannot slide away from, counts as at rest: it creeps far slower than its
+#: own waves, as a deposit settling does, not a flow.
+REST_FROUDE = 0.1
 FIRE_ALPHA_START = 0.1
 FIRE_DT_GROWTH_LIMIT = 4.0
 

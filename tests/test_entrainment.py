@@ -131,7 +131,7 @@ def test_coupling_with_depth_dependent_diffuser():
     release = grid.add_zeros("debris_flow__release_thickness", at="node")
     release[(grid.x_of_node >= 7) & (grid.x_of_node <= 9) & (grid.status_at_node == 0)] = 0.5
     flow = DebrisFlowParticles(grid, diffusion_coefficient=0.01, critical_slope=0.3,
-                               particle_height=0.25)
+                               particle_height=0.25, bed_saturation=0.5)
     flow.run_one_step(2.0)
     diffuser = DepthDependentDiffuser(grid, linear_diffusivity=5.0, soil_transport_decay_depth=0.5)
     before = soil.copy()
@@ -142,8 +142,10 @@ def test_coupling_with_depth_dependent_diffuser():
     bed_before = flow.budget.soil.bed
     flow.run_one_step(0.5)
     budget = flow.budget
-    # the change is reported as an outside change, not as a loss
-    assert budget.soil.external + budget.water.external == pytest.approx(external, abs=1e-9)
+    # the change is reported as an outside change, not as a loss: in-situ
+    # soil at c_max = 0.6 whose pores are half full of free water
+    assert budget.soil.external == pytest.approx(0.6 * external, abs=1e-9)
+    assert budget.water.external == pytest.approx(0.5 * 0.4 * external, abs=1e-9)
     assert budget.relative_error < 1e-9
     # the next call started from the changed bed: nodes the flow did not touch
     # keep the diffuser's values

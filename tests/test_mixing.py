@@ -7,7 +7,6 @@ import pytest
 
 from landlab_debris.physics.mixing import (
     MIXING_STABILITY,
-    exchange_volume,
     mix_particles,
 )
 from landlab_debris.physics.neighbours import build_cell_list
@@ -83,33 +82,3 @@ def test_step_in_concentration_spreads_like_the_diffusion_equation():
     assert (x25 - x75) == pytest.approx(expected, rel=0.05)
     # the profile is centred on the step
     assert 0.5 * (x25 + x75) == pytest.approx(x0, abs=0.25 * spacing)
-
-
-@pytest.mark.parametrize("volume, top", [(1.0, 1.0), (0.2, 1.0), (1.0, 0.1)])
-def test_bed_exchange_is_exact_relaxation(volume, top):
-    """Equal-volume exchange with the bed relaxes the difference exponentially."""
-    rate, dt = 0.3, 0.7
-    c_particle, c_top = 0.0, 0.6
-    q = exchange_volume(volume, top, rate, dt)
-    moved = q * (c_top - c_particle)
-    new_particle = c_particle + moved / volume
-    new_top = c_top - moved / top
-    expected = (c_top - c_particle) * math.exp(-rate * dt * (1 + volume / top))
-    assert new_top - new_particle == pytest.approx(expected, rel=1e-12)
-    # soil is conserved and neither overshoots the other
-    assert new_particle * volume + new_top * top == pytest.approx(c_top * top, rel=1e-14)
-    assert c_particle <= new_particle <= new_top <= c_top
-
-
-def test_bed_exchange_does_not_depend_on_the_step():
-    """Two half steps give the same exchange as one whole step."""
-    volume, top, rate = 0.5, 1.0, 0.2
-    c_p, c_t = 0.1, 0.6
-    q = exchange_volume(volume, top, rate, 2.0)
-    one = c_p + q * (c_t - c_p) / volume
-    for _ in range(2):
-        q = exchange_volume(volume, top, rate, 1.0)
-        d = q * (c_t - c_p)
-        c_p += d / volume
-        c_t -= d / top
-    assert c_p == pytest.approx(one, rel=1e-12)

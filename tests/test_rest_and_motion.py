@@ -73,7 +73,9 @@ def test_released_layer_moves_only_above_critical_slope(gradient, moves):
         deposit = grid.at_node["debris_flow__deposit_thickness"]
         moved_out = deposit[~block].sum() / deposit.sum()
         assert moved_out < 0.05
-        assert grid.x_of_node[deposit > 0].min() > 10 - 4
+        # (a particle that stops spreads over the nodes under its kernel,
+        # support 2 d0 = 2 m)
+        assert grid.x_of_node[deposit > 0].min() > 10 - 4 - 2
         assert grid.at_node["soil__depth"].sum() == pytest.approx(0.5 * block.sum(), rel=1e-12)
     assert flow.budget.relative_error < 1e-9
 

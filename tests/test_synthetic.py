@@ -190,4 +190,8 @@ def test_released_volume_is_what_the_component_releases():
     flow = DebrisFlowParticles(grid, critical_slope=0.15, relaxation_steps=10)
     flow.run_one_step(0.5)
     budget = flow.budget
-    assert budget.soil.released + budget.water.released == pytest.approx(volume, rel=1e-12)
+    # the soil and pore water taken from the bed, and the water that saturates
+    # the rest of its pores (counted as added) move as the released volume
+    assert budget.soil.released + budget.water.released + budget.water.added == pytest.approx(
+        volume, rel=1e-12)
+    assert budget.soil.moving + budget.water.moving == pytest.approx(volume, rel=1e-12)

@@ -9,11 +9,26 @@ Per particle: driving acceleration (gravity along the bed surface plus
 pressure), then the yield clamp and the implicit Manning term, then the new
 position, then the walls and outlets (MODEL.md Section 9).
 
-Gravity along the terrain is :math:`-g \nabla z_s`. With the default slope
-projection both gravity and the yield term are multiplied by
-:math:`\cos^2\phi = 1/(1 + |\nabla z_s|^2)`, so that a block on a plane of
-angle :math:`\phi` accelerates horizontally at the exact Coulomb value
-:math:`g\cos\phi(\sin\phi - \cos\phi\, i_{cr})` (MODEL.md Section 2).
+Particles move in horizontal coordinates; their depth ``h`` is the vertical
+thickness of the flow. With the default slope projection (docs/model.md
+Sections 2 and 6a) every term is what it is on the inclined bed, seen in the
+horizontal plane. With :math:`G^{-1} = I - \nabla z_s \nabla z_s^T/(1 + |\nabla
+z_s|^2)` (the inverse metric of the bed surface), :math:`\cos^2\phi = 1/(1 +
+|\nabla z_s|^2)` and the speed along the bed :math:`|v_s| = \sqrt{|v|^2 +
+(\nabla z_s \cdot v)^2}`:
+
+- gravity: :math:`-g \cos^2\phi\, \nabla z_s`;
+- pressure, from the normal load :math:`g\cos\phi` and the bed-normal depth
+  :math:`h\cos\phi`: :math:`-g \cos^2\phi\, G^{-1} \nabla h`;
+- Coulomb yield :math:`g \cos\phi\, i_{cr}` and Manning
+  :math:`g n^2 |v_s|^2 / R_h^{1/3} (h \cos\phi)` along the bed, against the
+  velocity; their horizontal parts are those magnitudes times
+  :math:`|v|/|v_s|`.
+
+So a block on a plane of angle :math:`\phi` accelerates horizontally at the
+exact Coulomb value :math:`g\cos\phi(\sin\phi - \cos\phi\, i_{cr})`, and
+a dam break on an incline spreads as Mangeney et al. (2000) found, with waves
+at :math:`\sqrt{g\cos\phi\, h_n}` along the bed.
 """
 
 import math
@@ -63,16 +78,16 @@ def advance(
     particle_spacing,
     project_on_slope,
     gravity_on,
-    reset_speed,
+    rest_froude,
 ):
     """Advance the first ``n`` particles by one step of length ``dt``.
 
     ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle.
     A particle with a yield stress is ``HALTED`` when the yield term holds it
-    or when it creeps slower than ``reset_speed`` (m/s) where the steepest
-    descent from its node is no steeper than its ``i_cr``;
-    ``rest_time`` accumulates the time it has been so and is reset when it
-    moves faster than ``reset_speed``.
+    or when it creeps at a Froude number below ``rest_froude``
+    (``|v| < rest_froude sqrt(g h)``) where the steepest descent from its node
+    is no steeper than its ``i_cr``; ``rest_time`` accumulates the time it has
+    been so and is reset when it moves faster.
     ``gravity_on`` is False only while freshly seeded particles relax (pressure
     alone: no gravity, no yield, no Manning). Returns the number of particles that left
     through an outlet.
@@ -84,35 +99,53 @@ def advance(
         node = node_of(px, py, x0, y0, dx, nrows, ncols)
         axi = ax_pressure[i]
         ayi = ay_pressure[i]
-        projection = 1.0
+        cos2 = 1.0
+        gx = 0.0
+        gy = 0.0
         if gravity_on:
             gx, gy = surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols)
             if project_on_slope:
-                projection = 1.0 / (1.0 + gx * gx + gy * gy)
-            axi -= grav_accel * gx * projection
-            ayi -= grav_accel * gy * projection
+                g2 = gx * gx + gy * gy
+                cos2 = 1.0 / (1.0 + g2)
+                # pressure on the bed: G^-1 grad h, times the normal load's cos^2
+                along = (gx * axi + gy * ayi) * cos2
+                axi = cos2 * (axi - along * gx)
+                ayi = cos2 * (ayi - along * gy)
+            axi -= grav_accel * gx * cos2
+            ayi -= grav_accel * gy * cos2
         ux = vx[i] + dt * axi
         uy = vy[i] + dt * ayi
         h = depth[i]
-        rh = h if hydraulic_radius_is_depth else particle_spacing
+        cos_phi = math.sqrt(cos2)
+        # speed along the bed over horizontal speed (>= 1)
+        stretch = 1.0
+        if project_on_slope and gravity_on:
+            u2 = ux * ux + uy * uy
+            if u2 > 0.0:
+                rise = gx * ux + gy * uy
+                stretch = math.sqrt(1.0 + rise * rise / u2)
+        normal_depth = h * cos_phi
+        rh = normal_depth if hydraulic_radius_is_depth else particle_spacing
         c = soil[i] / volume[i]
         yield_accel = 0.0
         icr = 0.0
         if gravity_on:
             icr = critical_slope_of(c, icr_max_at_node[node], c_max, relation, delta)
-            yield_accel = grav_accel * (rh / h) * icr * projection
+            yield_accel = grav_accel * (rh / normal_depth) * icr * cos_phi / stretch
         manning = manning_at_node[node] if gravity_on else 0.0
         ux, uy, halted = basal_update(
-            ux, uy, dt, yield_accel, manning, grav_accel, h, rh, yield_exponent
+            ux, uy, dt, yield_accel, manning, grav_accel, normal_depth / stretch, rh,
+            yield_exponent
         )
         nx = px + dt * ux
         ny = py + dt * uy
         nx, ny, ux, uy, left = confine(nx, ny, ux, uy, px, py, node_code, x0, y0, dx, nrows, ncols)
         speed2 = ux * ux + uy * uy
+        rest_speed2 = rest_froude * rest_froude * grav_accel * h
         if left:
             state[i] = LEFT
             n_left += 1
-        elif halted or (yield_accel > 0.0 and speed2 < reset_speed * reset_speed
+        elif halted or (yield_accel > 0.0 and speed2 < rest_speed2
                         and downhill_slope(node, surface, node_code, dx, nrows, ncols) <= icr):
             # Held by the yield term, or creeping where the bed around it
             # cannot let it slide away: a particle rattling in a hollow of the
@@ -123,7 +156,7 @@ def advance(
             rest_time[i] += dt
         else:
             state[i] = MOVING
-            if speed2 > reset_speed * reset_speed:
+            if speed2 > rest_speed2:
                 rest_time[i] = 0.0  # a real flow speed restarts the clock
         x[i] = nx
         y[i] = ny

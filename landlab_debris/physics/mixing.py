@@ -20,16 +20,8 @@ and water are each conserved exactly (the pair terms are antisymmetric). The
 explicit update keeps every c within the range of its neighbours when
 :math:`dt \sum_j k_{ij}/V_i \le 1/2`; longer steps are split.
 
-**With the bed** each particle exchanges with the top layer of its node's
-column (volume :math:`V_t`, at most one particle volume) at the rate
-:math:`\lambda = D/d_0^2`, the scale of the neighbour exchange: the pair is
-relaxed exactly over the step,
-
-.. math::
-
-    \Delta c(t + dt) = \Delta c(t)\, e^{-\lambda\, dt\, (1 + V_i/V_t)},
-
-which is stable for any step and independent of its length.
+Between a particle and the bed (entrainment) the same D sets an exchange across
+the flow depth; it lives with the bed columns in :mod:`landlab_debris.bed`.
 """
 
 import math
@@ -117,22 +109,3 @@ def mix_particles(
         soil_out[i] = soil[i] + dt * gain
         rate_max = max(rate_max, rate / volume[i])
     return rate_max
-
-
-@njit(cache=True)
-def exchange_volume(volume, top_volume, rate, dt):
-    """Volume swapped (each way) by a particle and the bed top layer in ``dt``.
-
-    Chosen so that their concentration difference decays exactly as
-    ``exp(-rate dt (1 + V/V_t))``.
-
-    Examples
-    --------
-    >>> q = exchange_volume(1.0, 1.0, 1.0, 1e9)   # long enough to equilibrate
-    >>> round(q, 12)                               # half of each, swapped
-    0.5
-    """
-    if top_volume <= 0.0 or rate <= 0.0:
-        return 0.0
-    decay = math.exp(-rate * dt * (1.0 + volume / top_volume))
-    return (1.0 - decay) / (1.0 / volume + 1.0 / top_volume)
