@@ -151,7 +151,10 @@ class DebrisFlowParticles(Component):
         Largest number of pressure-only steps (FIRE energy minimisation) that
         relax each new batch of particles inside the cells it was seeded in,
         before it joins the flow at rest; it stops earlier once the batch is
-        in equilibrium. 0 skips the relaxation.
+        in equilibrium (every pressure acceleration below 1e-6 g; a 20 x 20
+        cell lake takes about 1,800 steps). Fewer steps cost less and leave
+        a little sloshing (below 500, a lake at 2 or 3 particles per cell
+        moves at about 1e-2 m/s). 0 skips the relaxation.
     seed_jitter : float, optional
         Random displacement of seeded particles, as a fraction of their
         spacing (0 to 0.45).
@@ -325,7 +328,7 @@ class DebrisFlowParticles(Component):
         kernel_support=2.0,
         yield_exponent=0.01,
         settle_time=1.0,
-        relaxation_steps=500,
+        relaxation_steps=2000,
         seed_jitter=0.15,
         seed=0,
     ):

@@ -3,17 +3,23 @@
 A layer of thickness ``T`` on a node's cell of area ``A`` becomes
 ``k = max(1, round(T A / V0))`` particles sharing its volume exactly, so that
 no volume is lost to rounding and the particle volume stays close to the
-nominal ``V0 = h0 d0**2``. They sit on a square sub-lattice of the cell
-(``ceil(sqrt(k))`` sites a side, ``k`` of them taken at random) with a random
-jitter of a fraction of the sub-spacing: never perfectly aligned rows, which
-stick in a dam break (MODEL.md Section 3). Every particle stays inside the
-cell it came from.
+nominal ``V0 = h0 d0**2``. They sit on a lattice of ``k`` sites per cell that
+tiles the plane when neighbouring cells hold the same number: a square
+sub-lattice where ``k`` is a square, otherwise the rank-1 lattice
+``((j + 1/2)/k, (j g mod k + 1/2)/k)`` whose generator ``g`` keeps the sites
+furthest apart. So a uniform layer is one regular packing, close to an
+equilibrium of its pressure at any number of particles per cell (a random pick
+of sites did not relax in time at 2 and 3 per cell, and the lake sloshed). A
+random jitter of a fraction of the sub-spacing is added: never perfectly
+aligned rows, which stick in a dam break (docs/model.md Section 3). Every
+particle stays inside the cell it came from.
 
 For the paper's pair force the particles sit on one hexagonal lattice of one
 particle per ``d0**2`` (the only packing on which that force is stable), and a
 cell's volume is shared among the lattice points that fall in it.
 """
 
+import functools
 import math
 
 import numpy as np
@@ -64,8 +70,7 @@ def layer_particles(nodes, thickness, soil, node_x, node_y, dx, *, particle_volu
         chunks = [np.arange(nodes.size)]
     else:
         count = np.maximum(1, np.rint(thickness * area / particle_volume)).astype(np.int64)
-        sites = np.ceil(np.sqrt(count)) ** 2
-        bounds = np.searchsorted(np.cumsum(sites), np.arange(CHUNK_SITES, sites.sum(),
+        bounds = np.searchsorted(np.cumsum(count), np.arange(CHUNK_SITES, count.sum(),
                                                             CHUNK_SITES))
         chunks = np.split(np.arange(nodes.size), np.unique(bounds))
     # room for the wall images and entrained layers the batch will meet, so
@@ -126,25 +131,61 @@ def square_layer(nodes, thickness, node_x, node_y, dx, particle_volume, jitter, 
     """
     volume = thickness * dx * dx
     count = np.maximum(1, np.rint(volume / particle_volume)).astype(np.int64)
-    side = np.ceil(np.sqrt(count)).astype(np.int64)
-    sites = side * side
-    owner = np.repeat(np.arange(len(nodes)), sites)
-    first = np.repeat(np.cumsum(sites) - sites, sites)
-    site = np.arange(owner.size) - first
-    m = side[owner]
-    col = site % m
-    row = site // m
-    keys = rng.random(owner.size)
-    order = np.lexsort((keys, owner))
-    rank = np.empty(owner.size, dtype=np.int64)
-    rank[order] = np.arange(owner.size) - first[order]
-    chosen = rank < count[owner]
-    owner = owner[chosen]
-    spacing = dx / m[chosen]
+    owner = np.repeat(np.arange(len(nodes)), count)
+    site = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    fx, fy = _cell_sites(count[owner], site)
+    spacing = dx / np.sqrt(count[owner])
     shift = jitter * spacing * (2.0 * rng.random((2, owner.size)) - 1.0)
-    x = node_x[owner] - 0.5 * dx + (col[chosen] + 0.5) * spacing + shift[0]
-    y = node_y[owner] - 0.5 * dx + (row[chosen] + 0.5) * spacing + shift[1]
+    x = node_x[owner] - 0.5 * dx + fx * dx + shift[0]
+    y = node_y[owner] - 0.5 * dx + fy * dx + shift[1]
     return x, y, (volume / count)[owner], nodes[owner]
+
+
+def _cell_sites(k, j):
+    """Position in the unit cell (0-1, 0-1) of site ``j`` of a cell with ``k`` sites.
+
+    Examples
+    --------
+    >>> fx, fy = _cell_sites(np.array([2, 2, 4]), np.array([0, 1, 3]))
+    >>> fx.tolist(), fy.tolist()
+    ([0.25, 0.75, 0.75], [0.25, 0.75, 0.75])
+    """
+    side = np.rint(np.sqrt(k)).astype(np.int64)
+    square = side * side == k
+    fx = np.empty(k.size)
+    fy = np.empty(k.size)
+    fx[square] = (j[square] % side[square] + 0.5) / side[square]
+    fy[square] = (j[square] // side[square] + 0.5) / side[square]
+    other = ~square
+    if np.any(other):
+        g = np.array([_rank1_generator(int(m)) for m in k[other]])
+        fx[other] = (j[other] + 0.5) / k[other]
+        fy[other] = ((j[other] * g) % k[other] + 0.5) / k[other]
+    return fx, fy
+
+
+@functools.lru_cache(maxsize=None)
+def _rank1_generator(k):
+    """Generator g of the rank-1 lattice of k points per unit cell with the widest spacing.
+
+    Examples
+    --------
+    >>> _rank1_generator(2), _rank1_generator(5)
+    (1, 2)
+    """
+    if k <= 2:
+        return 1
+    j = np.arange(1, k)
+    best, best_gap = 1, -1.0
+    for g in range(1, k):
+        dxs = j / k
+        dys = (j * g % k) / k
+        dxs = np.minimum(dxs, 1.0 - dxs)
+        dys = np.minimum(dys, 1.0 - dys)
+        gap = float(np.min(dxs * dxs + dys * dys))
+        if gap > best_gap + 1e-12:
+            best, best_gap = g, gap
+    return best
 
 
 def hexagonal_layer(nodes, thickness, node_x, node_y, dx, particle_spacing):

@@ -337,7 +337,7 @@ class ParticleSolver:
         else:
             self.particles.extend(batch)
 
-    def relax(self, batch, node_code, max_steps, surface, manning, icr_max, tolerance=1e-5):
+    def relax(self, batch, node_code, max_steps, surface, manning, icr_max, tolerance=1e-6):
         """Let a freshly seeded batch settle into a packing at rest.
 
         The batch moves alone under its pressure only, inside the cells it was

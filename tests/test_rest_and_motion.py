@@ -31,11 +31,17 @@ def release_block(grid, x_lo, x_hi, thickness):
     return block
 
 
-def test_lake_at_rest_stays_at_rest():
+@pytest.mark.parametrize("per_cell", [1, 1.6, 2, 3, 4])
+def test_lake_at_rest_stays_at_rest(per_cell):
+    """A 1 m lake at rest stays so, whatever the number of particles per cell.
+
+    (1.6 per cell rounds to 2 particles of 0.5 m3 each: particle volumes are
+    set so that each cell's volume is exact.)
+    """
     grid = flat_grid((22, 22))
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes] = 1.0
-    flow = DebrisFlowParticles(grid, particle_height=0.25)
+    flow = DebrisFlowParticles(grid, particle_height=1.0 / per_cell)
     for _ in range(6):
         flow.run_one_step(10.0)
     p = flow.particles
@@ -60,7 +66,9 @@ def test_released_layer_moves_only_above_critical_slope(gradient, moves):
     flow.run_one_step(3.0)
     p = flow.particles
     if not moves:
-        flow.run_one_step(7.0)
+        # (edge particles pushed out by the pressure creep a few seconds over
+        # the deposit's rim, whose surface is near i_cr)
+        flow.run_one_step(12.0)
     if moves:
         assert flow.number_of_particles > 0
         x_now = np.average(p["x"], weights=p["volume"])
