@@ -1,10 +1,10 @@
-"""Entrainment and deposition: MODEL.md Sections 5-7 and 10, checks 6, 7, 9 and 10."""
+"""Entrainment and deposition: docs/model.md Sections 5-7 and 6a, checks 6, 7, 9-11."""
 
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from flume import flume, run_inflow
+from flume import flume, loose_channel, pour, run_inflow
 from landlab_debris import DebrisFlowParticles
 
 FLUME = dict(length=60, width=3, bed_from=3, bed_to=45, soil=5.0)
@@ -15,7 +15,13 @@ INFLOW = dict(inflow_depth=0.2, inflow_at=(48, 52))
 
 @pytest.mark.parametrize("gradient", [0.2, 0.35])
 def test_outflow_tends_to_the_equilibrium_concentration(gradient):
-    """Water over a loose bed leaves the eroding reach at c_eq = i_cr^-1(S) (15 %)."""
+    """Water over a loose bed leaves the eroding reach at c_eq = i_cr^-1(S) (15 %).
+
+    A check of the closure, not an emergent result: the uptake law tends to
+    c_eq by construction (docs/model.md Section 6a). What it tests is that
+    the flow gets there within the reach, and that nothing else (deposition,
+    mixing, the slope the flow reads) moves it off; the tests below can fail.
+    """
     grid = flume(gradient, **FLUME)
     base = grid.at_node["topographic__elevation"] - grid.at_node["soil__depth"]
     flow, out = run_inflow(grid, 32.0, **INFLOW, **FLOW)
@@ -176,4 +182,128 @@ def test_loose_flow_does_not_entrain_an_equally_loose_bed():
     # ... and took none of it
     assert budget.soil.entrained == 0.0
     assert np.all(soil[~source] >= 1.0)  # the bed outside the source only gained deposits
+    assert budget.relative_error < 1e-9
+
+
+def channel_uptake(dx, d0, courant):
+    """Bed soil taken up per m3 of water poured into the loose channel."""
+    grid = loose_channel(dx)
+    flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant)
+    per_water = pour(grid, flow, 4.0, 30, 45)
+    assert flow.budget.relative_error < 1e-9
+    return per_water
+
+
+@pytest.fixture(scope="module")
+def reference_uptake():
+    return channel_uptake(2.0, 2.0, 0.15)
+
+
+@pytest.mark.parametrize("dx, d0, courant", [(4.0, 4.0, 0.15), (1.0, 1.0, 0.15),
+                                              (2.0, 1.0, 0.15), (2.0, 2.0, 0.075)],
+                         ids=["d0=dx=4", "d0=dx=1", "d0=dx/2", "half-step"])
+def test_uptake_does_not_depend_on_the_particle_size(dx, d0, courant, reference_uptake):
+    """The same inflow over the same loose channel takes up the same bed soil (15 %).
+
+    4 m3/s of water for 30 s on a 0.25 channel of 2 m loose soil
+    (critical_slope 0.7, so c_eq = 0.214 and at most 0.27 m3 of soil per m3
+    of water). The reference is d0 = dx = 2 m at courant 0.15 (measured
+    0.201 m3/m3; 0.206, 0.199, 0.205 and 0.203 in the four cases here); the
+    first build took up 4x more per halving of d0.
+    """
+    assert 0.1 < reference_uptake <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
+    assert channel_uptake(dx, d0, courant) == pytest.approx(reference_uptake, rel=0.15)
+
+
+def hillside_with_film(film, gradient, **kwargs):
+    """1 m of soil on a plane of ``gradient``, open at its foot, under a water film."""
+    grid = RasterModelGrid((12, 40), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, False, True)
+    grid.add_field("topographic__elevation", gradient * grid.x_of_node + 1.0, at="node")
+    grid.add_ones("soil__depth", at="node")
+    water = grid.add_zeros("surface_water__depth", at="node")
+    water[grid.core_nodes] = film
+    flow = DebrisFlowParticles(grid, critical_slope=0.15, **kwargs)
+    return grid, flow
+
+
+@pytest.mark.parametrize("film", [0.002, 0.005, 0.02])
+@pytest.mark.parametrize("gradient", [0.3, 0.6])
+def test_a_film_takes_up_no_more_soil_than_its_water_carries(film, gradient):
+    """Films of 2-20 mm over 1 m of soil: soil lost <= W c_eq / (1 - c_eq).
+
+    critical_slope 0.15 on slopes of 0.3-0.6: c_eq = c_max = 0.6, so the
+    film's water W can carry 1.5 W of (dry, in-situ) soil; the first build
+    stripped such a slope to bedrock. The bound is the uptake law's
+    capacity, exact up to round-off (1e-9 relative); each node loses at most
+    a few film depths (here 2.5 film depths, the capacity over c_max, plus
+    the water that runs on to the nodes below: at most 3).
+    """
+    grid, flow = hillside_with_film(film, gradient)
+    water = film * grid.core_nodes.size
+    soil_before = flow.budget.soil.bed
+    for _ in range(30):
+        flow.run_one_step(2.0)
+    budget = flow.budget
+    lost = soil_before - budget.soil.bed
+    assert lost > 0.5 * water  # it did take up soil...
+    assert lost <= water * 0.6 / 0.4 * (1.0 + 1e-9)  # ...no more than its water carries
+    assert grid.at_node["debris_flow__erosion_depth"].max() <= 3.0 * film
+    assert budget.relative_error < 1e-9
+
+
+def test_bed_strength_apart_from_runout_friction():
+    """A long-runout landslide and a stable wetted hillside at once.
+
+    critical_slope 0.15 lets a landslide on a 0.4 slope run out onto the 0.1
+    fan below; bed_critical_slope 0.7 keeps the soil beside its path, under
+    a 1 cm film, within 1 % of its volume (the film can dilute it only below
+    c = 0.6 x 0.4 / 0.7 = 0.34: 5.2 mm of soil out of 600 mm). With the bed
+    as weak as the deposit (the default, the paper's model), the same film
+    takes up to its c_eq = 0.6: 2.5 % of that soil.
+    """
+    def run(bed_critical_slope):
+        grid = RasterModelGrid((32, 90), xy_spacing=1.0)
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+        x = grid.x_of_node
+        y = grid.y_of_node
+        z = np.where(x > 40, 0.1 * 40 + 0.4 * (x - 40), 0.1 * x)
+        grid.add_field("topographic__elevation", z + 1.0, at="node")
+        soil = grid.add_ones("soil__depth", at="node")
+        core = grid.status_at_node == 0
+        release = grid.add_zeros("debris_flow__release_thickness", at="node")
+        slide = core & (np.abs(y - 15.5) <= 3.5) & (x >= 70) & (x <= 80)
+        release[slide] = 1.0
+        water = grid.add_zeros("surface_water__depth", at="node")
+        beside = core & (np.abs(y - 15.5) >= 8) & (x > 42)
+        water[beside] = 0.01
+        flow = DebrisFlowParticles(grid, critical_slope=0.15,
+                                   bed_critical_slope=bed_critical_slope)
+        for _ in range(60):
+            flow.run_one_step(1.0)
+        deposit = grid.at_node["debris_flow__deposit_thickness"]
+        untouched = beside & (deposit == 0.0)
+        assert untouched.sum() > 0.8 * beside.sum()
+        assert flow.budget.relative_error < 1e-9
+        on_fan = deposit[x < 40].sum()
+        return soil[untouched].mean(), on_fan / slide.sum()
+
+    kept, runout = run(0.7)
+    assert kept >= 0.99
+    assert runout > 0.5  # most of the landslide (1 m x its area) lies on the fan
+    kept_weak, runout_weak = run(None)
+    assert kept_weak < 0.99
+    assert kept_weak == pytest.approx(1.0 - 0.01 * 1.5 / 0.6, abs=0.005)
+    assert runout_weak == pytest.approx(runout, rel=0.1)
+
+
+@pytest.mark.parametrize("gradient", [0.2, 0.35])
+def test_a_steady_flow_does_not_churn_its_bed(gradient):
+    """Gross entrained soil <= 1.5 x the net soil the bed lost, over a minute of inflow."""
+    grid = flume(gradient, **FLUME)
+    flow, out = run_inflow(grid, 60.0, **INFLOW, **FLOW)
+    budget = flow.budget
+    net = budget.soil.initial_bed - budget.soil.bed
+    assert net > 10.0
+    assert budget.soil.entrained <= 1.5 * net
     assert budget.relative_error < 1e-9

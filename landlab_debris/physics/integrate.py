@@ -86,7 +86,8 @@ def advance(
     A particle with a yield stress is ``HALTED`` when the yield term holds it
     or when it creeps at a Froude number below ``rest_froude``
     (``|v| < rest_froude sqrt(g h)``) where the steepest descent from its node
-    is no steeper than its ``i_cr``; ``rest_time`` accumulates the time it has
+    is no steeper than its ``i_cr`` and its pressure acceleration is below
+    the yield deceleration; ``rest_time`` accumulates the time it has
     been so and is reset when it moves faster.
     ``gravity_on`` is False only while freshly seeded particles relax (pressure
     alone: no gravity, no yield, no Manning). Returns the number of particles that left
@@ -111,6 +112,8 @@ def advance(
                 along = (gx * axi + gy * ayi) * cos2
                 axi = cos2 * (axi - along * gx)
                 ayi = cos2 * (ayi - along * gy)
+        pressure2 = axi * axi + ayi * ayi
+        if gravity_on:
             axi -= grav_accel * gx * cos2
             ayi -= grav_accel * gy * cos2
         ux = vx[i] + dt * axi
@@ -146,12 +149,14 @@ def advance(
             state[i] = LEFT
             n_left += 1
         elif halted or (yield_accel > 0.0 and speed2 < rest_speed2
+                        and pressure2 <= yield_accel * yield_accel
                         and downhill_slope(node, surface, node_code, dx, nrows, ncols) <= icr):
-            # Held by the yield term, or creeping where the bed around it
-            # cannot let it slide away: a particle rattling in a hollow of the
-            # bed (where the bilinear gradient does not vanish) is as much at
-            # rest as one the clamp holds. One sliding off a slope steeper
-            # than its i_cr is not, however slow.
+            # Held by the yield term, or creeping where neither the bed around
+            # it nor the flow's own depth can push it away: a particle
+            # rattling in a hollow of the bed (where the bilinear gradient
+            # does not vanish) is as much at rest as one the clamp holds. One
+            # sliding off a slope steeper than its i_cr, or at the front of a
+            # pile still slumping, is not, however slow.
             state[i] = HALTED
             rest_time[i] += dt
         else:

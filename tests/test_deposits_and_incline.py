@@ -1,0 +1,142 @@
+"""Deposits and steep slopes: docs/model.md Section 6a and checks 10.13.
+
+A block that slides down a 30-degree plane and stops on the flat below must
+leave a smooth deposit no steeper than its critical slope, conserving its
+volume exactly; a dam break on an incline with Coulomb friction must follow
+Mangeney et al. (2000).
+"""
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from cases import G, contour_position
+from landlab_debris import DebrisFlowParticles
+
+TAN30 = np.tan(np.radians(30.0))
+
+
+def plane_onto_flat(dx, slope=TAN30, length=80.0, width=20.0, foot=40.0):
+    """A closed box: a plane of ``slope`` above x = ``foot`` m, flat below it."""
+    grid = RasterModelGrid((int(round(width / dx)) + 2, int(round(length / dx)) + 2),
+                           xy_spacing=dx, xy_of_lower_left=(-dx, -dx))
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    x = grid.x_of_node
+    grid.add_field("topographic__elevation", np.where(x > foot, slope * (x - foot), 0.0),
+                   at="node")
+    grid.add_zeros("soil__depth", at="node")
+    return grid
+
+
+def release(grid, where, thickness):
+    soil = grid.at_node["soil__depth"]
+    soil[where] += thickness
+    grid.at_node["topographic__elevation"][where] += thickness
+    field = grid.add_zeros("debris_flow__release_thickness", at="node")
+    field[where] = thickness
+
+
+def slide_and_settle(dx, d0, courant=0.15, critical_slope=0.3, particle_height=0.1):
+    grid = plane_onto_flat(dx)
+    x, y = grid.x_of_node, grid.y_of_node
+    block = (grid.status_at_node == 0) & (x >= 55) & (x <= 65) & (np.abs(y - 10) <= 4)
+    release(grid, block, 1.0)
+    flow = DebrisFlowParticles(grid, critical_slope=critical_slope, particle_spacing=d0,
+                               particle_height=particle_height, courant_number=courant)
+    for _ in range(200):
+        flow.run_one_step(1.0)
+        if flow.number_of_particles == 0:
+            break
+    assert flow.number_of_particles == 0
+    return grid, flow, block.sum() * dx * dx
+
+
+@pytest.mark.parametrize("dx, d0, courant", [(1.0, 1.0, 0.15), (2.0, 2.0, 0.15),
+                                              (1.0, 1.0, 0.075)],
+                         ids=["d0=dx=1", "d0=dx=2", "half-step"])
+def test_a_block_settles_into_a_smooth_deposit(dx, d0, courant):
+    """Thickness takes many values; surface <= critical_slope + 10 %; volume to 1e-9.
+
+    The slope is the centred difference of the surface on the flat (x < 39 m,
+    clear of the plane's foot); the first build deposited in steps of one
+    particle volume.
+    """
+    grid, flow, released = slide_and_settle(dx, d0, courant)
+    deposit = grid.at_node["debris_flow__deposit_thickness"]
+    assert np.unique(np.round(deposit[deposit > 0], 6)).size > 40
+    assert abs(deposit.sum() * dx * dx - released) <= 1e-9 * released
+    assert flow.budget.relative_error < 1e-9
+    surface = grid.at_node["topographic__elevation"].reshape(grid.shape)
+    gy, gx = np.gradient(surface, dx)
+    slope = np.hypot(gx, gy).ravel()
+    on_flat = (deposit > 0) & (grid.status_at_node == 0) & (grid.x_of_node < 39)
+    assert on_flat.sum() > 20
+    assert slope[on_flat].max() <= 1.1 * 0.3
+
+
+def test_runout_and_deposit_area_converge():
+    """The same release, d0 = dx and d0 = dx/2: runout and deposit area within 5 %."""
+    results = []
+    for d0 in (1.0, 0.5):
+        grid, _, _ = slide_and_settle(1.0, d0)
+        deposit = grid.at_node["debris_flow__deposit_thickness"]
+        reached = deposit > 0.01
+        results.append((grid.x_of_node[reached].min(), reached.sum()))
+    (x1, a1), (x2, a2) = results
+    # runout measured from the block's lower edge (x = 55 m)
+    assert 55.0 - x2 == pytest.approx(55.0 - x1, rel=0.05)
+    assert a2 == pytest.approx(a1, rel=0.05)
+
+
+def mangeney_contour(dx, d0, phi_deg, times, courant=0.15, delta_deg=15.0, h0n=1.0):
+    """Dam break on an incline: the 0.1 h0 contour along the slope, beside its exact value.
+
+    A 26 m (horizontal) reservoir of bed-normal depth ``h0n`` sits on a plane
+    of ``phi_deg`` degrees in an 8 m channel and is released at t = 0; the
+    friction is Coulomb, ``tan(delta) = critical_slope``, no Manning, no
+    mixing. Mangeney et al. (2000): along the slope the depth is
+    ``(2 c0 - (s - m0 t**2 / 2) / t)**2 / (9 g cos(phi))``, so the 0.1 h0
+    contour is at ``1.051 c0 t + m0 t**2 / 2`` past the dam, with
+    ``c0 = sqrt(g cos(phi) h0n)`` and ``m0 = g cos(phi) (tan(phi) - tan(delta))``,
+    while the reservoir's far end (a rarefaction from t = 0, met after
+    L / (2 c0) = 5 s) has not reached it.
+    """
+    phi = np.radians(phi_deg)
+    cos_phi = np.cos(phi)
+    icr = np.tan(np.radians(delta_deg))
+    grid = RasterModelGrid((int(round(8 / dx)) + 2, int(round(100 / dx)) + 2), xy_spacing=dx,
+                           xy_of_lower_left=(-dx, -dx))
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    x = grid.x_of_node
+    grid.add_field("topographic__elevation", np.tan(phi) * x, at="node")
+    grid.add_zeros("soil__depth", at="node")
+    dam = 60.0
+    release(grid, (grid.status_at_node == 0) & (x >= dam) & (x < dam + 26.0), h0n / cos_phi)
+    flow = DebrisFlowParticles(grid, critical_slope=icr, manning_n=0.0, particle_spacing=d0,
+                               diffusion_coefficient=0.0, courant_number=courant)
+    depth = grid.at_node["debris_flow__flow_depth"].reshape(grid.shape)
+    along = (dam - 0.5 * dx - grid.x_of_node[1:-1][: depth.shape[1] - 2]) / cos_phi
+    order = np.argsort(along)
+    c0 = np.sqrt(G * cos_phi * h0n)
+    m0 = G * cos_phi * (np.tan(phi) - icr)
+    out = []
+    elapsed = 0.0
+    for t in times:
+        flow.run_one_step(t - elapsed)
+        elapsed = t
+        normal = depth[1:-1, 1:-1].mean(axis=0) * cos_phi  # depths normal to the bed
+        found = contour_position(along[order], normal[order], 0.1 * h0n)
+        out.append((found, 1.051 * c0 * t + 0.5 * m0 * t * t))
+    assert flow.budget.relative_error < 1e-9
+    return out
+
+
+@pytest.mark.parametrize("dx, d0, courant, phi", [(1.0, 1.0, 0.15, 30.0),
+                                                   (0.5, 0.5, 0.15, 30.0),
+                                                   (1.0, 1.0, 0.075, 30.0),
+                                                   (1.0, 1.0, 0.15, 35.0)],
+                         ids=["d0=1", "d0=0.5", "half-step", "35deg"])
+def test_incline_dam_break_follows_mangeney(dx, d0, courant, phi):
+    """The 0.1 h0 contour within 5 % of Mangeney et al. (2000) at t = 3 and 4 s."""
+    for found, exact in mangeney_contour(dx, d0, phi, (3.0, 4.0), courant):
+        assert found == pytest.approx(exact, rel=0.05)
