@@ -64,7 +64,7 @@ class Bed:
     --------
     >>> import numpy as np
     >>> bed = Bed(np.array([1.0, 2.0]), 4.0, 0.6, 0.5)
-    >>> bed.soil_volume(), round(bed.water_volume(), 12)
+    >>> round(bed.soil_volume(), 12), round(bed.water_volume(), 12)
     (7.2, 2.4)
     """
 

@@ -70,12 +70,20 @@ class DebrisFlowParticles(Component):
 
     Soil and water mix (``diffusion_coefficient`` D > 0): neighbouring
     particles swap equal volumes of mixture as :math:`\partial c/\partial t =
-    D \nabla^2 c`, and each particle swaps with the top layer of the bed under
-    it, taking up soil until it reaches the equilibrium concentration
-    :math:`i_{cr}^{-1}(S)` of the slope. A top layer that the flow has diluted
-    below the concentration that holds it on the steepest descent from its
-    node leaves the bed as a particle (entrainment). So a water-rich flow eats
-    its bed, and deposits where the slope no longer carries it.
+    D \nabla^2 c`, and a moving particle of depth h takes up bed soil at a
+    flux of :math:`(D/h)(c_{lim} - c)` per unit bed area, towards the most it
+    can carry on the slope: Takahashi's equilibrium concentration
+    :math:`i_{cr}^{-1}(S)`, or less where the in-situ bed is stronger
+    (``bed_critical_slope``). What it takes up counts against that limit
+    with the water it brings, so a thin film takes up a skin of soil, not a
+    hillside, and the uptake does not depend on the particle size. Particles
+    that come to rest join the bed as loose deposit, spread over the nodes
+    under their kernel; a flow erodes loose deposit before in-situ soil.
+
+    Thicknesses: every field holds vertical thicknesses (m), as Landlab's
+    ``soil__depth`` does; on slopes the model uses the bed-normal depth
+    (vertical times :math:`\cos\phi`) for the pressure and the friction
+    itself.
 
     Closed nodes are walls; particles that reach an open boundary node leave
     and are tallied in :attr:`budget`. If another component changed
@@ -688,7 +696,16 @@ class DebrisFlowParticles(Component):
                                 grid.y_of_node[nodes], grid.dx, **lattice)
         relax_code = np.full_like(self._node_code, WALL)
         relax_code[nodes] = INTERIOR
+        # Water has no yield, so any imbalance left would slosh: relax it to
+        # 1e-6 g. Soil is held by its yield: an imbalance of 1 % of the
+        # weakest yield in the batch is held where the slope lets it rest.
+        weakest = 0.0
+        if name == _RELEASE:
+            weakest = float(self._critical_slope[nodes].min()) * float(
+                (soil_taken / (layer * self._bed.cell_area)).min()) / ph.max_concentration
+        seeded = np.zeros(grid.number_of_nodes)
+        seeded[nodes] = layer
         self._solver.relax(batch, relax_code, self._relaxation_steps,
                            grid.at_node["topographic__elevation"], self._manning_n,
-                           self._critical_slope)
+                           self._critical_slope, seeded, tolerance=max(1e-6, 0.01 * weakest))
         self._solver.add_particles(batch)

@@ -42,7 +42,7 @@ from .particles import (
     ParticleSet,
 )
 from .physics.friction import LINEAR, TAKAHASHI
-from .physics.integrate import advance, fire_turn, stable_time_step
+from .physics.integrate import advance, fire_turn, stable_time_step, subtract_layer_pressure
 from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import fill_cell_list
 from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
@@ -337,33 +337,54 @@ class ParticleSolver:
         else:
             self.particles.extend(batch)
 
-    def relax(self, batch, node_code, max_steps, surface, manning, icr_max, tolerance=1e-6):
+    def relax(self, batch, node_code, max_steps, surface, manning, icr_max, layer,
+              tolerance=1e-6):
         """Let a freshly seeded batch settle into a packing at rest.
 
-        The batch moves alone under its pressure only, inside the cells it was
-        seeded in (all other cells act as walls, so the free edges of the layer
-        do not spread before the flow starts), and is driven to a minimum of
-        its energy with FIRE (Bitzek et al. 2006, Phys. Rev. Lett. 97,
-        170201): inertial steps whose velocity is turned towards the force and
-        reset whenever it points uphill. It stops once every particle's
-        pressure acceleration is below ``tolerance * g``, or after
-        ``max_steps``; velocities are then zero (MODEL.md Section 3: the
-        seeding noise must not slosh through the flow).
+        The batch moves alone under what its pressure has beyond that of the
+        layer it was seeded from (``layer``, the thickness per node: its own
+        slope is physics for the flow to keep, the rest is seeding noise),
+        inside the cells it was seeded in (all other cells act as walls, so
+        the free edges of the layer do not spread before the flow starts),
+        and is driven to a minimum of that residual with FIRE (Bitzek et al.
+        2006, Phys. Rev. Lett. 97, 170201): inertial steps whose velocity is
+        turned towards the force and reset whenever it points uphill. It
+        stops once every particle's residual acceleration is below
+        ``tolerance * g`` (the component asks 1e-6 for water, 1 % of the
+        weakest yield for soil), once the largest residual has not fallen by
+        5 % in ``FIRE_PATIENCE`` steps, or after ``max_steps``; velocities are then
+        zero (docs/model.md Section 3: the seeding noise must not slosh
+        through the flow).
 
         Returns the number of steps taken.
         """
         if max_steps <= 0 or batch.n == 0:
             return 0
         ph = self.physics
+        geo = self.geometry
         alpha = FIRE_ALPHA_START
         since_uphill = 0
-        self.compute_forces(batch, node_code)
+
+        def residual_forces():
+            self.compute_forces(batch, node_code)
+            data = batch.data
+            subtract_layer_pressure(data[X], data[Y], data[AX], data[AY], batch.n, layer,
+                                    node_code, *geo.args(), ph.grav_accel)
+
+        residual_forces()
         dt = self.time_step(batch)
         dt_max = FIRE_DT_GROWTH_LIMIT * dt
+        best, best_step = np.inf, 0
         for step in range(max_steps):
             uphill, a_max = fire_turn(batch.data[VX], batch.data[VY], batch.data[AX],
                                       batch.data[AY], batch.n, alpha)
             if a_max < tolerance * ph.grav_accel:
+                break
+            if a_max < FIRE_PROGRESS * best:
+                best, best_step = a_max, step
+            elif step - best_step > FIRE_PATIENCE:
+                # no progress: what is left is not noise (the mirror images at
+                # the inner corners of a ragged release are approximate)
                 break
             if uphill:
                 dt *= 0.5
@@ -375,7 +396,7 @@ class ParticleSolver:
                     dt = min(1.1 * dt, dt_max)
                     alpha *= 0.99
             self.move(batch, dt, surface, node_code, manning, icr_max, gravity_on=False)
-            self.compute_forces(batch, node_code)
+            residual_forces()
         batch.row(VX)[:] = 0.0
         batch.row(VY)[:] = 0.0
         batch.row(REST_TIME)[:] = 0.0
@@ -394,6 +415,11 @@ SORT_INTERVAL = 40
 #: own waves, as a deposit settling does, not a flow.
 REST_FROUDE = 0.1
 FIRE_ALPHA_START = 0.1
+#: Relaxation steps without progress (the largest residual falling below
+#: FIRE_PROGRESS of its best) after which it stops. A lake's relaxation stalls
+#: for up to about 500 steps before it goes on converging.
+FIRE_PATIENCE = 600
+FIRE_PROGRESS = 0.95
 FIRE_DT_GROWTH_LIMIT = 4.0
 
 

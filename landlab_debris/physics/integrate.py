@@ -214,3 +214,19 @@ def fire_turn(vx, vy, ax, ay, n, alpha):
             vx[i] = (1.0 - alpha) * vx[i] + scale * ax[i]
             vy[i] = (1.0 - alpha) * vy[i] + scale * ay[i]
     return uphill, math.sqrt(a_max2)
+
+
+@njit(parallel=True, cache=True)
+def subtract_layer_pressure(x, y, ax, ay, n, layer, node_code, x0, y0, dx, nrows, ncols,
+                            grav_accel):
+    """Take the seeded layer's own pressure out of the pressure accelerations.
+
+    ``layer`` is the thickness (m) the batch was seeded from, per node. Its
+    pressure, ``-g grad(layer)`` (the bilinear gradient, none into walls), is
+    physics that the flow must keep; what remains is the seeding noise that a
+    relaxation removes. A uniform layer keeps all of its acceleration.
+    """
+    for i in prange(n):
+        gx, gy = surface_gradient(x[i], y[i], layer, node_code, x0, y0, dx, nrows, ncols)
+        ax[i] += grav_accel * gx
+        ay[i] += grav_accel * gy
