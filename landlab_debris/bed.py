@@ -254,6 +254,10 @@ def settle_and_remove(
     deposit,
     max_depth,
     max_speed,
+    max_flux,
+    arrival,
+    arrival_depth,
+    time,
     cell_area,
     layer_volume,
     x0,
@@ -264,8 +268,11 @@ def settle_and_remove(
 ):
     """Raise the node maxima, then remove the particles that left or came to rest.
 
-    One ordered pass. The maxima of depth and speed at each node take the
-    depth and speed of the particles in its cell.
+    One ordered pass. The maxima of depth, speed and momentum flux
+    (depth * speed**2) at each node take those of the particles in its cell,
+    and a node whose ``arrival`` is still NaN takes ``time`` (the end of this
+    sub-step, in event time) once a particle in its cell is at least
+    ``arrival_depth`` deep.
 
     A particle that crossed an outlet is tallied as outflow. A particle held at
     rest by the yield term for ``settle_time`` seconds joins the bed column of
@@ -292,6 +299,9 @@ def settle_and_remove(
             speed = np.sqrt(data[VX, i] ** 2 + data[VY, i] ** 2)
             max_depth[node] = max(max_depth[node], data[DEPTH, i])
             max_speed[node] = max(max_speed[node], speed)
+            max_flux[node] = max(max_flux[node], data[DEPTH, i] * speed * speed)
+            if np.isnan(arrival[node]) and data[DEPTH, i] >= arrival_depth:
+                arrival[node] = time
         st = state[i]
         if st == LEFT:
             out_soil += data[SOIL, i]

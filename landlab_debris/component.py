@@ -136,6 +136,23 @@ class DebrisFlowParticles(Component):
         spacing (0 to 0.45).
     seed : int, optional
         Seed of the random numbers used for seeding.
+    arrival_depth : float, optional
+        Flow depth (m, vertical) at which a node counts as reached by the
+        flow, for ``debris_flow__arrival_time``.
+
+    Notes
+    -----
+    An *event* begins when the component is created and again at each call
+    of :meth:`start_event`. The maxima (``debris_flow__max_flow_depth``,
+    ``__max_speed``, ``__max_momentum_flux``), ``debris_flow__arrival_time``,
+    ``debris_flow__deposit_thickness``, ``debris_flow__erosion_depth`` and
+    ``debris_flow__net_bed_change`` describe the event so far: they
+    accumulate over every call of :meth:`run_one_step` until
+    :meth:`start_event` resets them. To map each of several events, call
+    :meth:`start_event` before each one. The budget (:attr:`budget`) always
+    counts from the creation of the component. :attr:`is_moving` and
+    :attr:`moving_volume` say whether anything still moves;
+    :meth:`run_until_rest` runs until nothing does.
 
     Examples
     --------
@@ -255,6 +272,32 @@ class DebrisFlowParticles(Component):
             "mapping": "node",
             "doc": "Largest debris-flow speed since the event began",
         },
+        "debris_flow__max_momentum_flux": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m3/s2",
+            "mapping": "node",
+            "doc": "Largest debris-flow momentum flux h v**2 since the event began",
+        },
+        "debris_flow__arrival_time": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "s",
+            "mapping": "node",
+            "doc": "Time since the event began at which the flow depth first reached "
+                   "arrival_depth (NaN where it never did)",
+        },
+        "debris_flow__net_bed_change": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Deposit minus erosion since the event began (vertical; > 0 where the "
+                   "bed rose)",
+        },
         "debris_flow__deposit_thickness": {
             "dtype": float,
             "intent": "out",
@@ -305,6 +348,7 @@ class DebrisFlowParticles(Component):
         relaxation_steps=500,
         seed_jitter=0.15,
         seed=0,
+        arrival_depth=0.1,
     ):
         require_raster(grid)
         for name in ("topographic__elevation", "soil__depth"):
@@ -344,6 +388,8 @@ class DebrisFlowParticles(Component):
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
             raise TypeError("seed: expected an integer")
         self._relaxation_steps = int(relaxation_steps)
+        self._arrival_depth = require_number("arrival_depth", arrival_depth, low=0.0,
+                                             low_open=True)
         self._check_boundaries()
         self._check_bed()
         for name in (_RELEASE, _WATER):
@@ -379,7 +425,10 @@ class DebrisFlowParticles(Component):
                                   float(grid.dx), grid.shape[0], grid.shape[1])
         self._solver = ParticleSolver(geometry, self._physics)
 
+        new_arrival = "debris_flow__arrival_time" not in grid.at_node
         self.initialize_output_fields()
+        if new_arrival:
+            grid.at_node["debris_flow__arrival_time"].fill(np.nan)
         self._node_code = self._build_node_code()
         self._bc_code = grid.bc_set_code
         self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max,
@@ -392,6 +441,8 @@ class DebrisFlowParticles(Component):
         self._released_soil = 0.0
         self._released_water = 0.0
         self._time = 0.0
+        self._event_start = 0.0
+        self._clock = np.zeros(1)
 
     # -- checks ------------------------------------------------------------------
     def _active_nodes(self):
@@ -489,6 +540,11 @@ class DebrisFlowParticles(Component):
     def gravity_model(self):
         """"projected" or "small_slope"."""
         return self._options["gravity_model"]
+
+    @property
+    def arrival_depth(self):
+        """Flow depth (m) at which a node counts as reached, for the arrival time."""
+        return self._arrival_depth
 
     @property
     def critical_slope_relation(self):
@@ -590,10 +646,15 @@ class DebrisFlowParticles(Component):
             erosion=fields["debris_flow__erosion_depth"],
             max_depth=fields["debris_flow__max_flow_depth"],
             max_speed=fields["debris_flow__max_speed"],
+            max_flux=fields["debris_flow__max_momentum_flux"],
+            arrival=fields["debris_flow__arrival_time"],
             node_code=self._node_code,
             manning=self._manning_n,
             icr_max=self._critical_slope,
+            arrival_depth=self._arrival_depth,
+            clock=self._clock,
         )
+        self._clock[0] = self._time - self._event_start
         remaining = dt
         while remaining > 0.0 and self._solver.particles.n > 0:
             remaining -= self._solver.step(remaining, arrays, self._bed)
@@ -607,6 +668,117 @@ class DebrisFlowParticles(Component):
                    out=fields["debris_flow__max_flow_depth"])
         np.maximum(fields["debris_flow__max_speed"], fields["debris_flow__speed"],
                    out=fields["debris_flow__max_speed"])
+        np.maximum(fields["debris_flow__max_momentum_flux"],
+                   fields["debris_flow__flow_depth"] * fields["debris_flow__speed"] ** 2,
+                   out=fields["debris_flow__max_momentum_flux"])
+        arrival = fields["debris_flow__arrival_time"]
+        reached = np.isnan(arrival) & (fields["debris_flow__flow_depth"] >= self._arrival_depth)
+        arrival[reached] = self._time - self._event_start
+        np.subtract(fields["debris_flow__deposit_thickness"],
+                    fields["debris_flow__erosion_depth"],
+                    out=fields["debris_flow__net_bed_change"])
+
+    # -- events ------------------------------------------------------------------
+    @property
+    def is_moving(self):
+        """True while any particle is left: moving, or halted but not yet settled."""
+        return self._solver.particles.n > 0
+
+    @property
+    def moving_volume(self):
+        """Volume of soil and water in the particles (m3); zero once all is at rest."""
+        p = self._solver.particles
+        return float(p.soil_volume + p.water_volume)
+
+    @property
+    def event_time(self):
+        """Simulated time since the event began (s): since creation or :meth:`start_event`."""
+        return self._time - self._event_start
+
+    def start_event(self):
+        """Begin a new event: reset the event maps, keep the bed and the budget.
+
+        The maxima of depth, speed and momentum flux, the deposit, the
+        erosion and the net bed change are set to zero and the arrival time
+        to NaN, and :attr:`event_time` restarts from zero. Particles still
+        moving carry on. Without this call the maps accumulate over every
+        run since the component was created.
+
+        Examples
+        --------
+        >>> from landlab_debris import DebrisFlowParticles
+        >>> from landlab_debris.synthetic import landslide, valley
+        >>> grid = valley((30, 12), 5.0)
+        >>> _ = landslide(grid, (25.0, 110.0), 12.0, 2.0)
+        >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)
+        >>> flow.run_one_step(2.0)
+        >>> float(grid.at_node["debris_flow__max_flow_depth"].max()) > 0.0
+        True
+        >>> flow.start_event()
+        >>> float(grid.at_node["debris_flow__max_flow_depth"].max()), flow.event_time
+        (0.0, 0.0)
+        """
+        fields = self._grid.at_node
+        for name in ("debris_flow__max_flow_depth", "debris_flow__max_speed",
+                     "debris_flow__max_momentum_flux", "debris_flow__deposit_thickness",
+                     "debris_flow__erosion_depth", "debris_flow__net_bed_change"):
+            fields[name].fill(0.0)
+        fields["debris_flow__arrival_time"].fill(np.nan)
+        self._event_start = self._time
+
+    def run_until_rest(self, max_time, speed=None, dt=1.0):
+        """Run in steps of ``dt`` until the flow is at rest, or for ``max_time`` seconds.
+
+        Parameters
+        ----------
+        max_time : float
+            Longest time to run (s), > 0.
+        speed : float, optional
+            Count the flow as at rest once no particle is faster than this
+            (m/s). By default the flow is at rest when every particle has
+            joined the bed or left the grid (:attr:`is_moving` is False).
+        dt : float, optional
+            Duration of each call of :meth:`run_one_step` (s); the run stops
+            after the first call at whose end the flow is at rest, and the
+            last call is shortened so as not to pass ``max_time``.
+
+        Returns
+        -------
+        float
+            The time run (s).
+
+        Examples
+        --------
+        >>> from landlab_debris import DebrisFlowParticles
+        >>> from landlab_debris.synthetic import landslide, valley
+        >>> grid = valley((30, 12), 5.0)
+        >>> _ = landslide(grid, (25.0, 60.0), 10.0, 1.0)
+        >>> flow = DebrisFlowParticles(grid, critical_slope=0.5)
+        >>> elapsed = flow.run_until_rest(200.0, dt=5.0)
+        >>> flow.is_moving, elapsed < 200.0
+        (False, True)
+        """
+        max_time = require_number("max_time", max_time, low=0.0, low_open=True)
+        dt = require_number("dt", dt, low=0.0, low_open=True)
+        if speed is not None:
+            speed = require_number("speed", speed, low=0.0)
+        elapsed = 0.0
+        while elapsed < max_time * (1.0 - 1e-12):
+            step = min(dt, max_time - elapsed)
+            self.run_one_step(step)
+            elapsed += step
+            if self.at_rest(speed):
+                break
+        return elapsed
+
+    def at_rest(self, speed=None):
+        """Whether the flow is at rest: no particle left, or none faster than ``speed`` (m/s)."""
+        if not self.is_moving:
+            return True
+        if speed is None:
+            return False
+        p = self._solver.particles.views()
+        return bool(np.all(np.hypot(p["vx"], p["vy"]) <= speed))
 
     def _seed(self, name):
         """Turn a source field into particles at core nodes, and zero it there."""

@@ -77,9 +77,13 @@ class GridArrays:
     erosion: np.ndarray
     max_depth: np.ndarray
     max_speed: np.ndarray
+    max_flux: np.ndarray
+    arrival: np.ndarray
     node_code: np.ndarray
     manning: np.ndarray
     icr_max: np.ndarray
+    arrival_depth: float = 0.0
+    clock: np.ndarray = None  # [event time (s) at the start of the next sub-step]
 
 
 @dataclass(frozen=True)
@@ -282,9 +286,11 @@ class ParticleSolver:
             self.exchange_with_bed(p, dt, arrays, bed)
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,
-            bed.top_soil, arrays.deposit, arrays.max_depth, arrays.max_speed, geo.cell_area,
+            bed.top_soil, arrays.deposit, arrays.max_depth, arrays.max_speed, arrays.max_flux,
+            arrays.arrival, arrays.arrival_depth, arrays.clock[0] + dt, geo.cell_area,
             bed.layer_volume, *geo.args(),
         )
+        arrays.clock[0] += dt
         p.n = kept
         self.outflow_soil += out_s
         self.outflow_water += out_w
