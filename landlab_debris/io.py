@@ -8,25 +8,48 @@ time, the number of moving particles and the soil and water budgets
 for a given duration and records it every ``interval`` seconds;
 :func:`write_netcdf` stores the result.
 
+The dataset follows the CF conventions 1.8 (``Conventions = "CF-1.8"``):
+units in UDUNITS spelling (``"1"`` for dimensionless values), a
+``standard_name`` where CF has one (``surface_altitude`` for
+``topographic__elevation``; ``projection_x_coordinate`` and
+``projection_y_coordinate`` when the CRS is projected), closed nodes as
+missing values (NaN, the ``_FillValue``) rather than the DEM's NODATA
+elevations, ``status_at_node`` as a flag variable and, when the grid's CRS is
+given, a grid-mapping variable ``spatial_ref`` (CF attributes and the WKT that
+GDAL reads) named by every map's ``grid_mapping``. Time is in seconds since
+the component was created, or ``seconds since`` a ``reference_time`` given to
+the :class:`Recorder`; ``debris_flow__arrival_time`` is in seconds since the
+event began.
+
 Budget variables are named ``<material>_<term>``, e.g. ``soil_moving``,
 ``soil_bed``, ``soil_outflow``, ``water_relative_error``; the terms are those
 of :class:`~landlab_debris.budget.VolumeBudget`.
 """
 
 import dataclasses
+import datetime
 import math
 import numbers
 import sys
-import time as _time
 
 import numpy as np
 import xarray as xr
-from landlab import Component
+from landlab import Component, NodeStatus
+from tqdm import tqdm
 
 from .budget import VolumeBudget
 from .component import DebrisFlowParticles
 
-__all__ = ["Recorder", "run_and_record", "write_netcdf", "ProgressBar", "DEFAULT_FIELDS"]
+__all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING"]
+
+#: Name of the CF grid-mapping variable written when a CRS is known.
+GRID_MAPPING = "spatial_ref"
+
+#: CF standard names of the node fields that have one.
+STANDARD_NAMES = {"topographic__elevation": "surface_altitude"}
+
+#: Landlab-style units that CF (UDUNITS) spells otherwise.
+_CF_UNITS = {"-": "1", "": "1"}
 
 #: The node fields recorded by default (those present on the grid).
 DEFAULT_FIELDS = (
@@ -55,69 +78,49 @@ _BUDGET_DOC = {
 }
 
 
-class ProgressBar:
-    """A one-line text progress bar, redrawn in place on a stream (stderr by default).
-
-    Parameters
-    ----------
-    total : float
-        The value at 100 %.
-    width : int, optional
-        Number of characters of the bar.
-    stream : file-like, optional
-        Where to write; ``sys.stderr`` by default.
-
-    Examples
-    --------
-    >>> import io
-    >>> out = io.StringIO()
-    >>> bar = ProgressBar(10.0, width=10, stream=out)
-    >>> bar.update(5.0, "n = 3")
-    >>> bar.close()
-    >>> out.getvalue().splitlines()[-1].startswith("[#####     ]  50%")
-    True
-    """
-
-    def __init__(self, total, width=30, stream=None):
-        self.total = float(total)
-        self.width = int(width)
-        self.stream = sys.stderr if stream is None else stream
-        self._start = _time.perf_counter()
-        self._last_length = 0
-
-    def update(self, value, message=""):
-        """Redraw the bar at ``value`` (of ``total``), with an optional message."""
-        fraction = 1.0 if self.total <= 0.0 else min(max(value / self.total, 0.0), 1.0)
-        filled = int(round(fraction * self.width))
-        elapsed = _time.perf_counter() - self._start
-        line = (f"[{'#' * filled}{' ' * (self.width - filled)}] {100 * fraction:3.0f}%"
-                f"  {elapsed:6.1f} s")
-        if message:
-            line += f"  {message}"
-        pad = max(self._last_length - len(line), 0)
-        self.stream.write("\r" + line + " " * pad)
-        self.stream.flush()
-        self._last_length = len(line)
-
-    def close(self):
-        """End the line."""
-        self.stream.write("\n")
-        self.stream.flush()
-
-
 def _field_attrs(grid, name):
     """Units and long name of a node field: from the component's _info, else the grid."""
     if name in DebrisFlowParticles._info:
-        return {
-            "units": DebrisFlowParticles.var_units(name),
+        units = DebrisFlowParticles.var_units(name)
+        attrs = {
+            "units": _CF_UNITS.get(units, units),
             "long_name": DebrisFlowParticles.var_definition(name),
         }
-    attrs = {}
-    units = grid.at_node.units.get(name) if hasattr(grid.at_node, "units") else None
-    if units and units != "?":
-        attrs["units"] = str(units)
-    attrs["long_name"] = name.replace("__", " ").replace("_", " ")
+    else:
+        attrs = {}
+        units = grid.at_node.units.get(name) if hasattr(grid.at_node, "units") else None
+        if units and units != "?":
+            attrs["units"] = _CF_UNITS.get(str(units), str(units))
+        attrs["long_name"] = name.replace("__", " ").replace("_", " ")
+    if name in STANDARD_NAMES:
+        attrs["standard_name"] = STANDARD_NAMES[name]
+    if name == "debris_flow__arrival_time":
+        attrs["comment"] = ("seconds since the event began (the creation of the component "
+                            "or its last start_event); NaN where the flow never arrived")
     return attrs
+
+
+def _cf_crs(crs):
+    """The CF grid-mapping attributes of a CRS (anything pyproj understands)."""
+    from pyproj import CRS
+
+    if hasattr(crs, "to_wkt") and not isinstance(crs, CRS):
+        crs = crs.to_wkt()
+    crs = CRS.from_user_input(crs)
+    attrs = {key: value for key, value in crs.to_cf().items()
+             if isinstance(value, (str, int, float))}
+    attrs["spatial_ref"] = crs.to_wkt()  # what GDAL reads
+    return crs, attrs
+
+
+def _reference_time(value):
+    """An ISO 8601 string of a reference time, from a string or a datetime."""
+    if isinstance(value, str):
+        value = datetime.datetime.fromisoformat(value)
+    if not isinstance(value, datetime.datetime):
+        raise TypeError(f"reference_time: expected an ISO 8601 string or a datetime, got "
+                        f"{type(value).__name__}")
+    return value.isoformat(sep=" ")
 
 
 def _attr_value(value):
@@ -147,6 +150,14 @@ class Recorder:
         component, ``topographic__elevation`` and ``soil__depth``).
     interval : float, optional
         Time between snapshots (s) for :meth:`run`.
+    crs : optional
+        Coordinate reference system of the grid's x and y (a pyproj or
+        rasterio CRS, an EPSG code, a WKT or PROJ string): written as the
+        CF grid-mapping variable ``spatial_ref``.
+    reference_time : str or datetime, optional
+        Date and time of the component's time zero; the time coordinate is
+        then in ``seconds since`` it (CF), else in plain seconds since the
+        component was created.
 
     Examples
     --------
@@ -158,6 +169,7 @@ class Recorder:
     >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)
     >>> recorder = Recorder(flow, interval=2.0)
     >>> recorder.run(4.0, progress=False)
+    4.0
     >>> ds = recorder.to_dataset()
     >>> ds["debris_flow__flow_depth"].dims
     ('time', 'y', 'x')
@@ -169,7 +181,7 @@ class Recorder:
     True
     """
 
-    def __init__(self, flow, fields=None, interval=None):
+    def __init__(self, flow, fields=None, interval=None, crs=None, reference_time=None):
         if not isinstance(flow, Component):
             raise TypeError(f"flow: expected a Landlab component, got {type(flow).__name__}")
         self._flow = flow
@@ -185,6 +197,9 @@ class Recorder:
         if interval is not None:
             _require_positive("interval", interval)
         self._interval = interval
+        self._crs = None if crs is None else _cf_crs(crs)
+        self._reference_time = None if reference_time is None else _reference_time(
+            reference_time)
         self._times = []
         self._snapshots = {name: [] for name in self._fields}
         self._particles = []
@@ -220,7 +235,7 @@ class Recorder:
             for term in _BUDGET_TERMS:
                 self._budget[f"{material}_{term}"].append(float(getattr(part, term)))
 
-    def run(self, duration, interval=None, progress=None):
+    def run(self, duration, interval=None, progress=None, until_rest=False, speed=None):
         """Run the component for ``duration`` seconds, recording every ``interval``.
 
         A snapshot is taken first unless one exists at the current time, then
@@ -230,13 +245,24 @@ class Recorder:
         Parameters
         ----------
         duration : float
-            Time to run (s), > 0.
+            Time to run (s), > 0; with ``until_rest``, the longest time.
         interval : float, optional
             Time between snapshots (s); defaults to the recorder's interval,
             else to ``duration``.
         progress : bool, optional
-            Show a text progress bar on stderr; by default, when stderr is a
-            terminal.
+            Show a progress bar (simulated time, particles, moving volume) on
+            stderr; by default, when stderr is a terminal.
+        until_rest : bool, optional
+            Stop after the first snapshot at which the flow is at rest
+            (``flow.at_rest(speed)``).
+        speed : float, optional
+            With ``until_rest``: the speed (m/s) below which the flow counts
+            as at rest; see :meth:`DebrisFlowParticles.at_rest`.
+
+        Returns
+        -------
+        float
+            The time run (s).
         """
         _require_positive("duration", duration)
         if interval is None:
@@ -247,20 +273,26 @@ class Recorder:
             self.record()
         if progress is None:
             progress = _is_tty(sys.stderr)
-        bar = ProgressBar(duration) if progress else None
-        if bar is not None:
-            bar.update(0.0, f"t = 0 s  {flow.number_of_particles} particles")
+        bar = tqdm(total=float(duration), unit="s", disable=not progress, file=sys.stderr,
+                   dynamic_ncols=True, leave=True,
+                   bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
+                              "{postfix}]")
         steps = max(1, math.ceil(duration / interval - 1e-9))
         done = 0.0
-        for k in range(1, steps + 1):
-            target = duration if k == steps else k * interval
-            flow.run_one_step(target - done)
-            done = target
-            self.record()
-            if bar is not None:
-                bar.update(done, f"t = {done:g} s  {flow.number_of_particles} particles")
-        if bar is not None:
+        try:
+            for k in range(1, steps + 1):
+                target = duration if k == steps else k * interval
+                flow.run_one_step(target - done)
+                bar.update(target - done)
+                done = target
+                self.record()
+                bar.set_postfix_str(f"{flow.number_of_particles} particles, "
+                                    f"{_moving_volume(flow):.4g} m3 moving")
+                if until_rest and _at_rest(flow, speed):
+                    break
+        finally:
             bar.close()
+        return done
 
     def to_dataset(self):
         """The snapshots as an :class:`xarray.Dataset`.
@@ -278,18 +310,35 @@ class Recorder:
         shape = grid.shape
         x = grid.x_of_node.reshape(shape)[0, :].copy()
         y = grid.y_of_node.reshape(shape)[:, 0].copy()
+        if self._reference_time is None:
+            time_attrs = {"units": "s", "long_name": "time since the component was created",
+                          "axis": "T"}
+        else:
+            time_attrs = {"units": f"seconds since {self._reference_time}",
+                          "standard_name": "time", "calendar": "standard",
+                          "long_name": "time", "axis": "T"}
+        x_attrs = {"units": "m", "long_name": "x of node", "axis": "X"}
+        y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y"}
+        if self._crs is not None and self._crs[0].is_projected:
+            x_attrs["standard_name"] = "projection_x_coordinate"
+            y_attrs["standard_name"] = "projection_y_coordinate"
         coords = {
-            "time": ("time", np.array(self._times, dtype=float),
-                     {"units": "s", "long_name": "time since the component was created"}),
-            "y": ("y", y, {"units": "m", "long_name": "y of node"}),
-            "x": ("x", x, {"units": "m", "long_name": "x of node"}),
+            "time": ("time", np.array(self._times, dtype=float), time_attrs),
+            "y": ("y", y, y_attrs),
+            "x": ("x", x, x_attrs),
         }
         n = len(self._times)
+        closed = (np.asarray(grid.status_at_node) == NodeStatus.CLOSED).reshape(shape)
         data = {}
         for name in self._fields:
             values = (np.stack(self._snapshots[name]) if n
                       else np.empty((0,) + tuple(shape)))
-            data[name] = (("time", "y", "x"), values, _field_attrs(grid, name))
+            if values.dtype.kind == "f":
+                values = np.where(closed, np.nan, values)  # missing, not -9999 elevations
+            attrs = _field_attrs(grid, name)
+            if self._crs is not None:
+                attrs["grid_mapping"] = GRID_MAPPING
+            data[name] = (("time", "y", "x"), values, attrs)
         data["number_of_particles"] = (
             "time", np.array(self._particles, dtype=np.int32),
             {"units": "1", "long_name": "number of moving particles"},
@@ -299,13 +348,27 @@ class Recorder:
             units = "1" if term == "relative_error" else "m3"
             data[key] = ("time", np.array(values, dtype=float),
                          {"units": units, "long_name": f"{material} {_BUDGET_DOC[term]}"})
+        status_attrs = {
+            "long_name": "Landlab node status",
+            "flag_values": np.array([0, 1, 2, 3, 4], dtype=np.int8),
+            "flag_meanings": "core fixed_value fixed_gradient looped closed",
+        }
+        if self._crs is not None:
+            status_attrs["grid_mapping"] = GRID_MAPPING
         data["status_at_node"] = (
             ("y", "x"), np.asarray(grid.status_at_node, dtype=np.int8).reshape(shape),
-            {"long_name": "Landlab node status (0 core, 1 fixed value, 2 fixed gradient, "
-                          "3 looped, 4 closed)"},
+            status_attrs,
         )
+        if self._crs is not None:
+            data[GRID_MAPPING] = ((), np.int32(0), self._crs[1])
         attrs = {
+            "Conventions": "CF-1.8",
             "title": "Debris-flow run recorded by landlab_debris",
+            "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} "
+                       f"recorded by landlab_debris {_version()}",
+            "references": "Zhang et al. (2016), Simulation of rainfall-induced debris flow "
+                          "considering material entrainment, Engineering Geology; the "
+                          "model: docs/model.md of landlab-debris",
             "component": type(flow).__name__,
             "node_spacing": float(grid.dx),
             "source": f"landlab_debris {_version()}",
@@ -335,6 +398,17 @@ def _version():
     return __version__
 
 
+def _moving_volume(flow):
+    volume = getattr(flow, "moving_volume", None)
+    return float(volume) if volume is not None else float("nan")
+
+
+def _at_rest(flow, speed):
+    if hasattr(flow, "at_rest"):
+        return bool(flow.at_rest(speed))
+    return False
+
+
 def _is_tty(stream):
     try:
         return bool(stream.isatty())
@@ -342,7 +416,8 @@ def _is_tty(stream):
         return False
 
 
-def run_and_record(flow, duration, interval, fields=None, progress=None):
+def run_and_record(flow, duration, interval, fields=None, progress=None, *, until_rest=False,
+                   speed=None, crs=None, reference_time=None):
     """Run ``flow`` for ``duration`` seconds and return snapshots every ``interval``.
 
     Parameters
@@ -358,8 +433,12 @@ def run_and_record(flow, duration, interval, fields=None, progress=None):
     fields : sequence of str, optional
         Node fields to record; see :class:`Recorder`.
     progress : bool, optional
-        Show a text progress bar on stderr; by default, when stderr is a
-        terminal.
+        Show a progress bar on stderr; by default, when stderr is a terminal.
+    until_rest, speed : optional
+        Stop at the first snapshot at which the flow is at rest; see
+        :meth:`Recorder.run`.
+    crs, reference_time : optional
+        See :class:`Recorder`.
 
     Returns
     -------
@@ -380,8 +459,10 @@ def run_and_record(flow, duration, interval, fields=None, progress=None):
     >>> int(ds["number_of_particles"][0]), bool(ds["number_of_particles"][1] > 0)
     (0, True)
     """
-    recorder = Recorder(flow, fields=fields, interval=interval)
-    recorder.run(duration, interval=interval, progress=progress)
+    recorder = Recorder(flow, fields=fields, interval=interval, crs=crs,
+                        reference_time=reference_time)
+    recorder.run(duration, interval=interval, progress=progress, until_rest=until_rest,
+                 speed=speed)
     return recorder.to_dataset()
 
 

@@ -10,7 +10,6 @@ import xarray as xr
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.io import (
     DEFAULT_FIELDS,
-    ProgressBar,
     Recorder,
     run_and_record,
     write_netcdf,
@@ -52,6 +51,7 @@ def test_dims_and_coords(recorded):
                                                        y=grid.y_of_node[node])
     assert float(z) == fresh.at_node["topographic__elevation"][node]
     assert ds["time"].attrs["units"] == "s"
+    assert "since the component was created" in ds["time"].attrs["long_name"]
     assert ds["x"].attrs["units"] == ds["y"].attrs["units"] == "m"
     assert ds["status_at_node"].dims == ("y", "x")
     np.testing.assert_array_equal(ds["status_at_node"].values.ravel(), grid.status_at_node)
@@ -60,7 +60,8 @@ def test_dims_and_coords(recorded):
 def test_field_attrs_from_component_info(recorded):
     _, _, ds = recorded
     for name in DEFAULT_FIELDS:
-        assert ds[name].attrs["units"] == DebrisFlowParticles.var_units(name)
+        units = DebrisFlowParticles.var_units(name)
+        assert ds[name].attrs["units"] == ("1" if units == "-" else units)
         assert ds[name].attrs["long_name"] == DebrisFlowParticles.var_definition(name)
     assert ds["debris_flow__speed"].attrs["units"] == "m/s"
     assert ds["soil_moving"].attrs["units"] == "m3"
@@ -73,8 +74,11 @@ def test_field_attrs_from_component_info(recorded):
 def test_snapshots_are_copies_of_the_fields(recorded):
     grid, _, ds = recorded
     last = ds.isel(time=-1)
+    open_ = grid.status_at_node != 4
     for name in DEFAULT_FIELDS:
-        np.testing.assert_array_equal(last[name].values.ravel(), grid.at_node[name])
+        np.testing.assert_array_equal(last[name].values.ravel()[open_],
+                                      grid.at_node[name][open_])
+        assert np.all(np.isnan(last[name].values.ravel()[~open_]))  # closed: missing
     first = ds.isel(time=0)
     # before the run: the release is in place and nothing has flowed yet
     assert float(first["debris_flow__release_thickness"].max()) == pytest.approx(2.0)
@@ -82,7 +86,7 @@ def test_snapshots_are_copies_of_the_fields(recorded):
     assert float(last["debris_flow__release_thickness"].max()) == 0.0
     assert float(last["debris_flow__max_flow_depth"].max()) > 0.0
     # the maximum depth never decreases in time
-    peak = ds["debris_flow__max_flow_depth"].values
+    peak = ds["debris_flow__max_flow_depth"].values[:, open_.reshape(grid.shape)]
     assert np.all(np.diff(peak, axis=0) >= 0.0)
 
 
@@ -120,7 +124,9 @@ def test_netcdf_round_trip_scipy(recorded, tmp_path):
     with xr.open_dataset(path, engine="scipy") as back:
         for name in ds.data_vars:
             np.testing.assert_array_equal(back[name].values, ds[name].values)
-            assert back[name].attrs == ds[name].attrs
+            assert back[name].attrs.keys() == ds[name].attrs.keys()
+            for key, value in ds[name].attrs.items():
+                np.testing.assert_array_equal(back[name].attrs[key], value)
         np.testing.assert_array_equal(back["time"], ds["time"])
 
 
@@ -178,18 +184,6 @@ def test_no_progress_bar_by_default_when_not_a_terminal(capsys):
     assert capsys.readouterr().err == ""
 
 
-def test_progress_bar_text():
-    out = io.StringIO()
-    bar = ProgressBar(4.0, width=8, stream=out)
-    bar.update(1.0, "one")
-    bar.update(4.0)
-    bar.close()
-    text = out.getvalue()
-    assert text.startswith("\r[##      ]  25%")
-    assert "\r[########] 100%" in text
-    assert text.endswith("\n")
-
-
 def test_progress_bar_by_default_on_a_terminal(monkeypatch):
     class Terminal(io.StringIO):
         def isatty(self):
@@ -218,3 +212,86 @@ def test_netcdf4_by_default(recorded, tmp_path):
     _, _, ds = recorded
     path = write_netcdf(ds, tmp_path / "default.nc")
     assert path.read_bytes()[:4] == b"\x89HDF"  # NetCDF-4 is HDF5
+
+
+def test_cf_attributes(recorded):
+    _, _, ds = recorded
+    assert ds.attrs["Conventions"] == "CF-1.8"
+    assert "history" in ds.attrs and "docs/model.md" in ds.attrs["references"]
+    assert ds["topographic__elevation"].attrs["standard_name"] == "surface_altitude"
+    assert ds["debris_flow__soil_concentration"].attrs["units"] == "1"
+    assert ds["number_of_particles"].attrs["units"] == "1"
+    assert ds["debris_flow__arrival_time"].attrs["units"] == "s"
+    assert ds["debris_flow__max_momentum_flux"].attrs["units"] == "m3/s2"
+    for name in ds.data_vars:
+        assert ds[name].attrs.get("units") != "-", name
+    assert ds["status_at_node"].attrs["flag_meanings"].split()[-1] == "closed"
+    assert "spatial_ref" not in ds  # no CRS given
+
+
+def test_closed_nodes_are_missing_values_in_the_file(recorded, tmp_path):
+    grid, _, ds = recorded
+    path = write_netcdf(ds, tmp_path / "cf.nc")
+    netCDF4 = pytest.importorskip("netCDF4")
+    with netCDF4.Dataset(path) as nc:
+        var = nc.variables["topographic__elevation"]
+        assert np.isnan(var._FillValue)
+        z = var[-1]
+        closed = (grid.status_at_node == 4).reshape(grid.shape)
+        assert np.all(np.ma.getmaskarray(z)[closed])
+        assert not np.any(np.ma.getmaskarray(z)[~closed])
+        assert float(z.min()) > -9999.0
+
+
+def test_crs_as_grid_mapping_and_reference_time(tmp_path):
+    _, flow = small_run()
+    ds = run_and_record(flow, 2.0, 1.0, progress=False, crs="EPSG:32610",
+                        reference_time="2021-12-01T06:00:00")
+    assert ds["spatial_ref"].attrs["grid_mapping_name"] == "transverse_mercator"
+    assert "UTM zone 10N" in ds["spatial_ref"].attrs["spatial_ref"]
+    assert ds["debris_flow__max_flow_depth"].attrs["grid_mapping"] == "spatial_ref"
+    assert ds["x"].attrs["standard_name"] == "projection_x_coordinate"
+    assert ds["time"].attrs["units"] == "seconds since 2021-12-01 06:00:00"
+    assert ds["time"].attrs["standard_name"] == "time"
+    path = write_netcdf(ds, tmp_path / "crs.nc")
+    with xr.open_dataset(path) as back:  # times decoded as dates
+        assert str(back["time"].values[1])[:19] == "2021-12-01T06:00:01"
+    with xr.open_dataset(path, decode_times=False) as back:
+        xr.testing.assert_identical(back.load(), ds)
+
+
+def test_netcdf_readable_by_gdal(tmp_path):
+    rasterio = pytest.importorskip("rasterio")
+    grid, flow = small_run()
+    ds = run_and_record(flow, 2.0, 2.0, progress=False, crs="EPSG:32610")
+    path = write_netcdf(ds, tmp_path / "gdal.nc")
+    try:
+        src = rasterio.open(f'netcdf:"{path}":debris_flow__max_flow_depth')
+    except rasterio.errors.RasterioIOError:
+        pytest.skip("this GDAL has no netCDF driver")
+    with src:
+        assert src.crs.to_epsg() == 32610
+        assert src.count == 2  # one band per time
+        assert src.res == (grid.dx, grid.dx)
+        band = src.read(2)[::-1]  # GDAL puts north up
+        expected = ds["debris_flow__max_flow_depth"].values[-1]
+        open_ = np.isfinite(expected)
+        np.testing.assert_allclose(band[open_], expected[open_])
+
+
+def test_run_until_rest_stops_the_recording():
+    grid = valley((30, 12), 5.0)
+    landslide(grid, (25.0, 60.0), 10.0, 1.0)
+    flow = DebrisFlowParticles(grid, critical_slope=0.5, relaxation_steps=50)
+    recorder = Recorder(flow, interval=5.0)
+    done = recorder.run(300.0, progress=False, until_rest=True)
+    assert done < 300.0 and not flow.is_moving
+    assert recorder.times[-1] == pytest.approx(done)
+    assert int(recorder.to_dataset()["number_of_particles"][-2]) > 0  # moving one snapshot before
+
+
+def test_progress_shows_particles_and_moving_volume(capsys):
+    _, flow = small_run()
+    run_and_record(flow, 2.0, 1.0, progress=True)
+    err = capsys.readouterr().err
+    assert "particles" in err and "m3 moving" in err and "2/2 s" in err
