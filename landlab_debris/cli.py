@@ -2,9 +2,18 @@
 
 ::
 
+    landlab-debris run CASE.toml [--output DIR] [--quiet]
     landlab-debris demo [--output DIR] [--duration S] [--interval S]
                         [--particle-height H] [--quiet]
-    python -m landlab_debris demo ...
+    landlab-debris --version
+    python -m landlab_debris ...
+
+``run`` runs a case file (:mod:`landlab_debris.case`): a DEM of one's own,
+soil, release and water as rasters or constants, the component's
+parameters, and the outputs to write. A case file that does not check out
+(unknown key, missing raster, wrong shape, bad value) makes the command exit
+with status 2 and one line on stderr that names the key, before anything is
+written.
 
 ``demo`` releases a landslide in a synthetic valley
 (:func:`landlab_debris.synthetic.valley`), runs
@@ -20,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["main", "demo"]
+__all__ = ["main", "demo", "runout_length"]
 
 #: Parameters of the demonstration (terrain, landslide and flow).
 DEMO = {
@@ -32,50 +41,7 @@ DEMO = {
     "flow": {"manning_n": 0.1, "critical_slope": 0.15, "particle_height": 0.25},
 }
 
-#: Depth (m) above which a node counts as reached by the flow, for the runout length.
-RUNOUT_DEPTH = 0.1
-
-
-def runout_length(grid, source, depth=RUNOUT_DEPTH):
-    """Horizontal distance from the top of the source to the furthest node reached.
-
-    Parameters
-    ----------
-    grid : RasterModelGrid
-        After a run, with ``debris_flow__max_flow_depth`` and ``topographic__elevation``.
-    source : ndarray of bool
-        The released nodes.
-    depth : float, optional
-        Largest flow depth (m) from which a node counts as reached.
-
-    Returns
-    -------
-    float
-        The distance (m) from the highest released node to the furthest
-        node whose largest flow depth reached ``depth``; zero if none did.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from landlab import RasterModelGrid
-    >>> grid = RasterModelGrid((5, 3), xy_spacing=10.0)
-    >>> _ = grid.add_field("topographic__elevation", grid.y_of_node.copy(), at="node")
-    >>> h = grid.add_zeros("debris_flow__max_flow_depth", at="node")
-    >>> h[[1, 4, 7]] = 1.0
-    >>> source = np.zeros(15, dtype=bool)
-    >>> source[[10, 13]] = True
-    >>> float(runout_length(grid, source))
-    40.0
-    """
-    source = np.asarray(source, dtype=bool)
-    reached = np.flatnonzero(grid.at_node["debris_flow__max_flow_depth"] >= depth)
-    if reached.size == 0 or not np.any(source):
-        return 0.0
-    nodes = np.flatnonzero(source)
-    top = nodes[np.argmax(grid.at_node["topographic__elevation"][nodes])]
-    distance = np.hypot(grid.x_of_node[reached] - grid.x_of_node[top],
-                        grid.y_of_node[reached] - grid.y_of_node[top])
-    return float(distance.max())
+from .summary import RUNOUT_DEPTH, runout_length  # noqa: E402,F401  (kept here for callers)
 
 
 def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_height=None,
@@ -184,11 +150,27 @@ def _positive(text):
 
 
 def _parser():
+    from . import __version__
+
     parser = argparse.ArgumentParser(
         prog="landlab-debris",
         description="Debris-flow runout with depth-integrated particles (Landlab component).",
     )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    case = commands.add_parser(
+        "run",
+        help="run a case file (TOML): your DEM, inputs, parameters and outputs",
+        description="Run the case described by a TOML file and write a NetCDF time series, "
+                    "peak rasters in the DEM's format, maps and a summary. See "
+                    "docs/parameters.md and examples/ for the keys.",
+    )
+    case.add_argument("case", metavar="CASE.toml", help="the case file")
+    case.add_argument("--output", "-o", default=None, metavar="DIR",
+                      help="output folder (default: output.folder of the case, else "
+                           "<case>_output beside it)")
+    case.add_argument("--quiet", "-q", action="store_true",
+                      help="print nothing and show no progress bar")
     run = commands.add_parser(
         "demo",
         help="run a landslide in a synthetic valley; write runout.png and runout.nc",
@@ -216,6 +198,17 @@ def main(argv=None):
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
+    if args.command == "run":
+        from .case import CaseError, load_case, run_case
+
+        try:
+            case = load_case(args.case, output=args.output)
+        except CaseError as error:
+            print(f"landlab-debris: error: {args.case}: {error}", file=sys.stderr)
+            return 2
+        run_case(case, progress=False if args.quiet else None,
+                 stream=None if args.quiet else sys.stdout)
+        return 0
     if args.command == "demo":
         demo(args.output, duration=args.duration, interval=min(args.interval, args.duration),
              particle_height=args.particle_height,

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["GeoRaster", "read_raster", "grid_from_dem", "values_at_nodes", "write_raster",
-           "DRIVERS", "NODATA"]
+__all__ = ["GeoRaster", "read_raster", "grid_from_dem", "raster_of_grid", "values_at_nodes",
+           "write_raster", "DRIVERS", "NODATA"]
 
 #: Driver (GDAL name) of each file suffix written; other suffixes are read if GDAL can.
 DRIVERS = {".asc": "AAIGrid", ".tif": "GTiff", ".tiff": "GTiff"}
@@ -163,7 +163,7 @@ def grid_from_dem(dem, *, edges="open"):
     >>> values = np.array([[1.0, 2.0, 3.0], [4.0, np.nan, 6.0], [7.0, 8.0, 9.0]])
     >>> dem = GeoRaster(values, Affine(10.0, 0, 0, 0, -10.0, 30.0), None, "GTiff", None)
     >>> grid = grid_from_dem(dem)
-    >>> grid.x_of_node[0], grid.y_of_node[0]
+    >>> float(grid.x_of_node[0]), float(grid.y_of_node[0])
     (5.0, 5.0)
     >>> bool(grid.status_at_node[4] == NodeStatus.CLOSED)
     True
@@ -187,6 +187,55 @@ def grid_from_dem(dem, *, edges="open"):
         grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
     grid.status_at_node[missing] = NodeStatus.CLOSED
     return grid
+
+
+def raster_of_grid(grid, name="topographic__elevation", *, crs=None, driver="AAIGrid"):
+    """A node field of a raster grid as a :class:`GeoRaster`: the template to write rasters.
+
+    The inverse of :func:`grid_from_dem`: each node becomes the centre of a
+    pixel, closed nodes become NODATA.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With square cells.
+    name : str, optional
+        The node field.
+    crs : optional
+        Coordinate reference system (anything rasterio's ``CRS.from_user_input``
+        takes, e.g. ``"EPSG:32610"``).
+    driver : {"AAIGrid", "GTiff"}, optional
+        The format that :attr:`GeoRaster.suffix` names.
+
+    Returns
+    -------
+    GeoRaster
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0, xy_of_lower_left=(5.0, 5.0))
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> raster = raster_of_grid(grid, driver="GTiff")
+    >>> raster.transform.c, raster.transform.f, raster.suffix
+    (0.0, 30.0, '.tif')
+    >>> grid_from_dem(raster).x_of_node[:2]
+    array([  5.,  15.])
+    """
+    from affine import Affine
+    from landlab import NodeStatus
+    from rasterio.crs import CRS
+
+    nrows, ncols = grid.shape
+    dx = float(grid.dx)
+    x0 = float(grid.x_of_node[0]) - 0.5 * dx
+    top = float(grid.y_of_node[-1]) + 0.5 * dx
+    values = np.array(grid.at_node[name], dtype=float)
+    values[grid.status_at_node == NodeStatus.CLOSED] = np.nan
+    return GeoRaster(values=values.reshape(nrows, ncols), transform=Affine(dx, 0.0, x0, 0.0,
+                                                                           -dx, top),
+                     crs=None if crs is None else CRS.from_user_input(crs), driver=driver,
+                     path=None)
 
 
 def values_at_nodes(raster, dem):
@@ -244,7 +293,8 @@ def write_raster(path, values, dem, *, closed=None):
         data[np.asarray(closed, dtype=bool).reshape(nrows, ncols)] = np.nan
     data = np.where(np.isfinite(data), data, NODATA)[::-1]
     driver = DRIVERS.get(path.suffix.lower(), "GTiff")
-    options = {"compress": "deflate"} if driver == "GTiff" else {}
+    options = ({"compress": "deflate"} if driver == "GTiff"
+               else {"SIGNIFICANT_DIGITS": "8"})
     with rasterio.open(path, "w", driver=driver, height=nrows, width=ncols, count=1,
                        dtype="float32" if driver == "GTiff" else "float64", crs=dem.crs,
                        transform=dem.transform, nodata=NODATA, **options) as dst:

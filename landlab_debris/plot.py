@@ -1,16 +1,24 @@
-"""Maps of a debris-flow run: the largest flow depth and the deposit over the terrain.
+"""Pictures of a debris-flow run: maps over the terrain, particles, time series, animation.
 
 :func:`plot_runout` draws two panels, each over a hillshade of
 ``topographic__elevation`` with elevation contours: the largest flow depth
 (``debris_flow__max_flow_depth``) and the deposit thickness
 (``debris_flow__deposit_thickness``). The outline of the ground that was
 released or entrained (``debris_flow__erosion_depth > 0``) is drawn on both.
+:func:`plot_maps` maps any node fields the same way (one panel each),
+:func:`plot_particles` draws the particles coloured by their soil
+concentration, :func:`plot_time_series` the volumes and the front of a
+recorded run against time, and :func:`animate` writes a recorded run as an
+animated GIF (through Pillow) or MP4 (when ffmpeg is installed).
+
+Every function that is given a ``path`` draws with matplotlib's Agg renderer
+and needs no display.
 """
 
 import numpy as np
 from landlab import NodeStatus
 
-__all__ = ["plot_runout"]
+__all__ = ["plot_runout", "plot_maps", "plot_particles", "plot_time_series", "animate"]
 
 _PANELS = (
     ("debris_flow__max_flow_depth", "Largest flow depth", "viridis"),
@@ -174,3 +182,287 @@ def _nice_interval(step):
         if step <= factor * power:
             return factor * power
     return 10.0 * power
+
+
+_STYLE = {
+    "debris_flow__max_speed": ("Largest speed", "plasma", False),
+    "debris_flow__max_momentum_flux": ("Largest momentum flux", "inferno_r", False),
+    "debris_flow__arrival_time": ("Arrival time", "viridis_r", False),
+    "debris_flow__net_bed_change": ("Net bed change", "RdBu", True),
+    "debris_flow__flow_depth": ("Flow depth", "viridis", False),
+}
+
+
+def _new_figure(path, size):
+    if path is not None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=size, layout="constrained")
+        FigureCanvasAgg(fig)
+        return fig
+    import matplotlib.pyplot as plt
+
+    return plt.figure(figsize=size, layout="constrained")
+
+
+def _hillshade(axis, grid, closed, extent):
+    from matplotlib.colors import LightSource
+
+    z = np.asarray(grid.at_node["topographic__elevation"], dtype=float).reshape(grid.shape)
+    shade = LightSource(azdeg=315, altdeg=50).hillshade(_fill_closed(z, closed),
+                                                        vert_exag=1.0, dx=grid.dx, dy=grid.dy)
+    axis.imshow(np.ma.masked_array(shade, mask=closed), cmap="gray", origin="lower",
+                extent=extent, vmin=-0.5, vmax=1.3, interpolation="nearest")
+
+
+def _extent(grid):
+    half = 0.5 * grid.dx
+    return (grid.x_of_node.min() - half, grid.x_of_node.max() + half,
+            grid.y_of_node.min() - half, grid.y_of_node.max() + half)
+
+
+def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120):
+    """Map node fields over a hillshade, one panel each.
+
+    Values whose magnitude is below ``threshold`` and NaN values (an
+    arrival time where the flow never came) are left transparent. A field
+    that changes sign (``debris_flow__net_bed_change``) gets a diverging
+    colour map centred on zero.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With ``topographic__elevation`` and the fields to map.
+    names : sequence of str
+        Node fields.
+    path : str or path-like, optional
+        Save the figure there as PNG.
+    threshold : float, optional
+        Smallest magnitude drawn.
+    columns : int, optional
+        Panels per row.
+    dpi : int, optional
+        Resolution of the saved PNG.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> from landlab_debris.synthetic import valley
+    >>> grid = valley((30, 12), 5.0)
+    >>> speed = grid.add_zeros("debris_flow__max_speed", at="node")
+    >>> speed[100:110] = 3.0
+    >>> fig = plot_maps(grid, ["debris_flow__max_speed", "soil__depth"])
+    >>> len(fig.axes)  # two maps and their colour bars
+    4
+    >>> import matplotlib.pyplot as plt
+    >>> plt.close(fig)
+    """
+    names = list(names)
+    for name in ["topographic__elevation"] + names:
+        if name not in grid.at_node:
+            raise ValueError(f"{name}: required node field is missing from the grid")
+    rows = -(-len(names) // columns)
+    cols = min(columns, len(names))
+    width, height = _figure_size(grid, width=5.0 * cols)
+    fig = _new_figure(path, (width, height * rows))
+    axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, sharey=True, squeeze=False)
+                         ).ravel()
+    closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
+    extent = _extent(grid)
+    for axis, name in zip(axes, names):
+        title, cmap, diverging = _STYLE.get(name, (name.split("__")[-1].replace("_", " ")
+                                                   .capitalize(), "viridis", False))
+        _hillshade(axis, grid, closed, extent)
+        values = np.asarray(grid.at_node[name], dtype=float).reshape(grid.shape)
+        hidden = closed | ~np.isfinite(values) | (np.abs(np.nan_to_num(values)) < threshold)
+        shown = values[~hidden]
+        if diverging:
+            top = float(np.abs(shown).max()) if shown.size else 1.0
+            limits = (-top, top)
+        else:
+            limits = ((float(shown.min()), float(shown.max())) if shown.size else (0.0, 1.0))
+            if limits[0] == limits[1]:
+                limits = (limits[0], limits[0] + 1.0)
+        image = axis.imshow(np.ma.masked_array(values, mask=hidden), cmap=cmap, origin="lower",
+                            extent=extent, vmin=limits[0], vmax=limits[1],
+                            interpolation="nearest")
+        units = _field_units(grid, name)
+        fig.colorbar(image, ax=axis, label=f"{title.lower()} ({units})", shrink=0.85)
+        axis.set_title(title)
+        axis.set_aspect("equal")
+        axis.ticklabel_format(useOffset=False, style="plain")
+    for axis in axes[len(names):]:
+        axis.set_visible(False)
+    if path is not None:
+        fig.savefig(path, dpi=dpi, format="png")
+    return fig
+
+
+def _field_units(grid, name):
+    from .component import DebrisFlowParticles
+
+    if name in DebrisFlowParticles._info:
+        return DebrisFlowParticles.var_units(name)
+    units = grid.at_node.units.get(name) if hasattr(grid.at_node, "units") else None
+    return units if units and units != "?" else "-"
+
+
+def plot_particles(flow, path=None, *, size=4.0, dpi=120):
+    """Draw the moving particles over a hillshade, coloured by soil concentration.
+
+    Parameters
+    ----------
+    flow : DebrisFlowParticles
+        A component (its grid gives the terrain).
+    path : str or path-like, optional
+        Save the figure there as PNG.
+    size : float, optional
+        Marker size (points squared).
+    dpi : int, optional
+        Resolution of the saved PNG.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    grid = flow.grid
+    fig = _new_figure(path, _figure_size(grid, width=6.0))
+    axis = fig.subplots()
+    closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
+    extent = _extent(grid)
+    _hillshade(axis, grid, closed, extent)
+    p = flow.particles
+    points = axis.scatter(p["x"], p["y"], c=p["c"], s=size, cmap="copper_r", vmin=0.0,
+                          vmax=flow.max_concentration, linewidths=0)
+    fig.colorbar(points, ax=axis, label="soil concentration (1)", shrink=0.85)
+    axis.set_xlim(extent[:2])
+    axis.set_ylim(extent[2:])
+    axis.set_aspect("equal")
+    axis.set_title(f"{flow.number_of_particles} particles at t = {flow.time:g} s")
+    axis.ticklabel_format(useOffset=False, style="plain")
+    if path is not None:
+        fig.savefig(path, dpi=dpi, format="png")
+    return fig
+
+
+def plot_time_series(dataset, path=None, *, front=None, dpi=120):
+    """Volumes (moving, deposited, out) and the flow front of a recorded run against time.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`landlab_debris.io.run_and_record` (budget variables).
+    path : str or path-like, optional
+        Save the figure there as PNG.
+    front : array_like, optional
+        Distance of the front at each snapshot (m), e.g. from
+        :func:`landlab_debris.summary.front_distance`: drawn on a second axis.
+    dpi : int, optional
+        Resolution of the saved PNG.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _new_figure(path, (7.0, 4.0))
+    axis = fig.subplots()
+    t = np.asarray(dataset["time"].values, dtype=float)
+    for label, terms in (("moving", ("moving",)), ("deposited", ("deposited",)),
+                         ("out of the grid", ("outflow",)), ("entrained", ("entrained",))):
+        volume = sum(dataset[f"{m}_{term}"].values for m in ("soil", "water") for term in terms)
+        axis.plot(t, volume, label=label)
+    axis.set_xlabel("time (s)")
+    axis.set_ylabel("volume of mixture (m3)")
+    lines = axis.get_legend_handles_labels()
+    if front is not None:
+        other = axis.twinx()
+        other.plot(t, np.asarray(front, dtype=float), "k--", label="front (runout so far)")
+        other.set_ylabel("distance from the top of the source (m)")
+        more = other.get_legend_handles_labels()
+        lines = (lines[0] + more[0], lines[1] + more[1])
+    axis.legend(*lines, loc="best", fontsize="small")
+    axis.set_title("Volumes and front")
+    if path is not None:
+        fig.savefig(path, dpi=dpi, format="png")
+    return fig
+
+
+def animate(dataset, path, *, field="debris_flow__flow_depth", threshold=0.01, fps=5, dpi=80):
+    """Write a recorded run as an animation: one frame per snapshot of ``field``.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`landlab_debris.io.run_and_record`, with
+        ``topographic__elevation`` and ``field``.
+    path : str or path-like
+        ``.gif`` (Pillow) or ``.mp4`` (needs ffmpeg; a GIF beside it is
+        written instead when ffmpeg is missing).
+    field : str, optional
+        The field drawn over the hillshade.
+    threshold : float, optional
+        Values below this are left transparent.
+    fps : int, optional
+        Frames per second.
+    dpi : int, optional
+        Resolution.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    from pathlib import Path
+
+    from matplotlib import animation
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.colors import LightSource
+    from matplotlib.figure import Figure
+
+    path = Path(path)
+    values = np.asarray(dataset[field].values, dtype=float)
+    z = np.asarray(dataset["topographic__elevation"].values[0], dtype=float)
+    closed = ~np.isfinite(z)
+    x = dataset["x"].values
+    y = dataset["y"].values
+    dx = float(x[1] - x[0]) if x.size > 1 else 1.0
+    extent = (x[0] - dx / 2, x[-1] + dx / 2, y[0] - dx / 2, y[-1] + dx / 2)
+    shade = LightSource(azdeg=315, altdeg=50).hillshade(_fill_closed(z, closed),
+                                                        vert_exag=1.0, dx=dx, dy=dx)
+    aspect = (y[-1] - y[0] + dx) / (x[-1] - x[0] + dx)
+    fig = Figure(figsize=(5.0, float(np.clip(5.0 * aspect, 3.0, 9.0)) + 0.6),
+                 layout="constrained")
+    FigureCanvasAgg(fig)
+    axis = fig.subplots()
+    axis.imshow(np.ma.masked_array(shade, mask=closed), cmap="gray", origin="lower",
+                extent=extent, vmin=-0.5, vmax=1.3, interpolation="nearest")
+    top = float(np.nanmax(values)) if np.any(np.isfinite(values)) else 1.0
+    image = axis.imshow(np.ma.masked_less(np.nan_to_num(values[0]), threshold),
+                        cmap=_STYLE.get(field, (None, "viridis"))[1], origin="lower",
+                        extent=extent, vmin=0.0, vmax=max(top, threshold),
+                        interpolation="nearest")
+    units = dataset[field].attrs.get("units", "")
+    fig.colorbar(image, ax=axis, label=f"{field} ({units})", shrink=0.85)
+    axis.set_aspect("equal")
+    title = axis.set_title("")
+    times = dataset["time"].values
+
+    def draw(k):
+        image.set_data(np.ma.masked_less(np.nan_to_num(values[k]), threshold))
+        title.set_text(f"t = {float(np.asarray(times[k], dtype=float)):g} s"
+                       if np.issubdtype(np.asarray(times).dtype, np.number)
+                       else f"{times[k]}")
+        return image, title
+
+    movie = animation.FuncAnimation(fig, draw, frames=len(times), blit=False)
+    if path.suffix.lower() == ".mp4":
+        if animation.writers.is_available("ffmpeg"):
+            movie.save(path, writer=animation.FFMpegWriter(fps=fps), dpi=dpi)
+            return path
+        path = path.with_suffix(".gif")
+    movie.save(path, writer=animation.PillowWriter(fps=fps), dpi=dpi)
+    return path
