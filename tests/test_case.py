@@ -1,0 +1,363 @@
+"""``landlab-debris run CASE.toml``: case files, rasters in and out, bad cases refused."""
+
+import contextlib
+import io
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rasterio
+import xarray as xr
+
+from landlab_debris import __version__
+from landlab_debris.case import RASTER_NAMES, CaseError, load_case, run_case
+from landlab_debris.cli import main
+from landlab_debris.georaster import (
+    NODATA,
+    grid_from_dem,
+    raster_of_grid,
+    read_raster,
+    write_raster,
+)
+from landlab_debris.synthetic import landslide, valley
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "valley" / "case.toml"
+SHARED_DATA = ROOT.parent / "shared" / "data"
+
+FAST_FLOW = """
+[flow]
+critical_slope = 0.15
+particle_height = 1.0
+relaxation_steps = 30
+"""
+
+
+def write_inputs(folder, suffix=".asc", crs=None, hole=False):
+    """A small valley, its soil and a landslide as rasters; returns the grid."""
+    grid = valley((30, 12), 5.0)
+    landslide(grid, (27.5, 110.0), 12.0, 2.0)
+    closed = np.asarray(grid.status_at_node) == 4
+    if hole:  # NODATA pixels inside the DEM: closed nodes
+        closed[[5 * 12 + 3, 5 * 12 + 4]] = True
+    template = raster_of_grid(grid, crs=crs, driver="GTiff" if suffix == ".tif" else "AAIGrid")
+    for stem, name in (("dem", "topographic__elevation"), ("soil", "soil__depth"),
+                       ("release", "debris_flow__release_thickness")):
+        write_raster(folder / f"{stem}{suffix}", grid.at_node[name], template, closed=closed)
+    return grid
+
+
+def case_text(suffix=".asc", run="duration = 4.0\ninterval = 2.0", output="animation = true",
+              flow=FAST_FLOW, extra=""):
+    return f"""
+[dem]
+path = "dem{suffix}"
+
+[soil]
+depth = "soil{suffix}"
+
+[release]
+thickness = "release{suffix}"
+{flow}
+[run]
+{run}
+
+[output]
+folder = "out"
+{output}
+{extra}"""
+
+
+def run_cli(*args):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = main(list(args))
+    return status, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def asc_case(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("asc")
+    write_inputs(folder)
+    (folder / "case.toml").write_text(case_text())
+    status, out, err = run_cli("run", str(folder / "case.toml"))
+    return folder, status, out, err
+
+
+@pytest.fixture(scope="module")
+def tif_case(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("tif")
+    write_inputs(folder, ".tif", crs="EPSG:32610", hole=True)
+    (folder / "case.toml").write_text(case_text(".tif", output="maps = false"))
+    status, out, err = run_cli("run", str(folder / "case.toml"), "--quiet")
+    return folder, status, out, err
+
+
+EVERY_OUTPUT = ["run.nc", "runout.png", "hazard.png", "timeseries.png", "animation.gif",
+                "summary.txt", "summary.json"]
+
+
+def test_ascii_case_writes_every_output(asc_case):
+    folder, status, out, err = asc_case
+    assert status == 0, err
+    names = EVERY_OUTPUT + [f"{stem}.asc" for stem in RASTER_NAMES]
+    for name in names:
+        path = folder / "out" / name
+        assert path.stat().st_size > 0, name
+        assert f"Wrote {path}" in out
+    assert (folder / "out" / "runout.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "growth factor" in out and "runout length" in out
+
+
+def test_peak_rasters_match_the_netcdf(asc_case):
+    folder, _, _, _ = asc_case
+    dem = read_raster(folder / "dem.asc")
+    with xr.open_dataset(folder / "out" / "run.nc") as ds:
+        for stem, name in RASTER_NAMES.items():
+            raster = read_raster(folder / "out" / f"{stem}.asc")
+            assert raster.shape == dem.shape and raster.transform == dem.transform
+            expected = ds[name].values[-1]
+            both = np.isfinite(expected) & np.isfinite(raster.values)
+            np.testing.assert_allclose(raster.values[both], expected[both], rtol=1e-6,
+                                       atol=1e-9, err_msg=stem)
+            if stem != "arrival_time":  # NaN only where closed
+                assert np.array_equal(np.isfinite(raster.values), np.isfinite(expected))
+        assert float(ds["debris_flow__max_flow_depth"][-1].max()) > 0.0
+
+
+def test_summary_json(asc_case):
+    folder, _, _, _ = asc_case
+    summary = json.loads((folder / "out" / "summary.json").read_text())
+    assert summary["released_volume"] > 400.0
+    assert summary["growth_factor"] == pytest.approx(summary["delivered_volume"]
+                                                     / summary["released_volume"])
+    # no water and no entrainment: what is delivered is what was released
+    assert summary["growth_factor"] == pytest.approx(1.0, rel=1e-9)
+    assert summary["runout_length"] > 0.0
+    assert summary["soil_relative_error"] < 1e-9
+    assert summary["simulated_time"] == pytest.approx(4.0)
+    assert "run.nc" in summary["files"]
+    text = (folder / "out" / "summary.txt").read_text()
+    assert "released volume" in text and "delivered" in text
+
+
+def test_animation_has_frames(asc_case):
+    from PIL import Image
+
+    folder, _, _, _ = asc_case
+    with Image.open(folder / "out" / "animation.gif") as gif:
+        assert gif.n_frames == 3  # t = 0, 2, 4 s
+        gif.seek(2)
+        frame = np.asarray(gif.convert("L"))
+        assert frame.std() > 5.0  # not blank
+
+
+def test_geotiff_case_keeps_crs_and_transform(tif_case):
+    folder, status, out, err = tif_case
+    assert status == 0 and out == "" and err == ""
+    dem = read_raster(folder / "dem.tif")
+    assert dem.crs.to_epsg() == 32610
+    for stem in RASTER_NAMES:
+        with rasterio.open(folder / "out" / f"{stem}.tif") as src:
+            assert src.crs.to_epsg() == 32610, stem
+            assert src.transform == dem.transform, stem
+            assert src.nodata == NODATA
+            band = src.read(1, masked=True)[::-1]
+            # the DEM's NODATA pixels are NODATA in every output
+            assert np.all(band.mask[~np.isfinite(dem.values)]), stem
+    assert not (folder / "out" / "runout.png").exists()  # maps = false
+    with xr.open_dataset(folder / "out" / "run.nc") as ds:
+        assert "UTM zone 10N" in ds["spatial_ref"].attrs["spatial_ref"]
+        z = ds["topographic__elevation"].values[0]
+        assert np.isnan(z[5, 3]) and np.isnan(z[5, 4])  # the hole: missing, not -9999
+
+
+def test_nodata_nodes_are_closed(tmp_path):
+    write_inputs(tmp_path, hole=True)
+    (tmp_path / "case.toml").write_text(case_text())
+    case = load_case(tmp_path / "case.toml")
+    assert case.grid.status_at_node[5 * 12 + 3] == 4
+    assert case.grid.status_at_node[6 * 12 + 3] == 0
+    assert case.grid.at_node["soil__depth"][5 * 12 + 3] == 0.0
+
+
+def test_until_rest_and_constants(tmp_path):
+    """Soil and release as numbers; runs until rest."""
+    grid = valley((20, 9), 5.0)
+    write_raster(tmp_path / "dem.asc", grid.at_node["topographic__elevation"],
+                 raster_of_grid(grid), closed=grid.status_at_node == 4)
+    (tmp_path / "case.toml").write_text("""
+[dem]
+path = "dem.asc"
+edges = "closed"
+[soil]
+depth = 1.0
+[release]
+thickness = 0.3
+[flow]
+critical_slope = 0.7
+particle_height = 0.5
+[run]
+until_rest = true
+max_time = 200.0
+interval = 5.0
+[output]
+maps = false
+""")
+    case = load_case(tmp_path / "case.toml")
+    assert case.output == tmp_path / "case_output"
+    assert case.released == pytest.approx(0.3 * 25.0 * len(case.grid.core_nodes))
+    summary = run_case(case)
+    assert summary["simulated_time"] < 200.0
+    assert not case.flow.is_moving
+    assert (tmp_path / "case_output" / "max_flow_depth.asc").exists()
+
+
+def test_example_case_checks_and_runs(tmp_path):
+    folder = tmp_path / "valley"
+    shutil.copytree(EXAMPLE.parent, folder, ignore=shutil.ignore_patterns("output"))
+    case = load_case(folder / "case.toml")
+    assert case.grid.shape == (80, 40) and case.released > 1000.0
+    case.tables["run"].update(until_rest=False, duration=2.0, max_time=None)
+    case.tables["output"]["animation"] = False
+    summary = run_case(case)
+    assert summary["max_flow_depth"] > 0.0
+    assert (folder / "output" / "summary.json").exists()
+
+
+def test_version():
+    with pytest.raises(SystemExit) as error:
+        run_cli("--version")
+    assert error.value.code == 0
+
+
+def test_version_text(capsys):
+    with pytest.raises(SystemExit):
+        main(["--version"])
+    assert capsys.readouterr().out.strip() == f"landlab-debris {__version__}"
+
+
+# -- bad case files ------------------------------------------------------------------
+BAD_CASES = {
+    "unknown table": (case_text(extra="[plot]\ncolour = 'red'\n"), "plot"),
+    "unknown key": (case_text(run="duration = 4.0\nlength = 3.0"), "run.length"),
+    "unknown flow key": (case_text(flow="[flow]\nfriction = 0.2\n"), "flow.friction"),
+    "missing raster": (case_text().replace('"soil.asc"', '"no_such_soil.asc"'), "soil.depth"),
+    "missing dem": (case_text().replace('"dem.asc"', '"nothing.asc"'), "dem.path"),
+    "wrong shape": (case_text().replace('"release.asc"', '"small.asc"'), "release.thickness"),
+    "negative duration": (case_text(run="duration = -4.0"), "run.duration"),
+    "duration as text": (case_text(run='duration = "long"'), "run.duration"),
+    "bad component value": (case_text(flow="[flow]\ncritical_slope = -1.0\n"),
+                            "flow.critical_slope"),
+    "bad component choice": (case_text(flow="[flow]\npressure_model = 'magic'\n"),
+                             "flow.pressure_model"),
+    "release exceeds soil": (case_text().replace('"soil.asc"', "0.5"), "release.thickness"),
+    "negative soil": (case_text().replace('"soil.asc"', "-1.0"), "soil.depth"),
+    "no duration": (case_text(run="interval = 2.0"), "run.duration"),
+    "both durations": (case_text(run="duration = 4.0\nuntil_rest = true\nmax_time = 9.0"),
+                       "run.duration"),
+    "missing soil": (case_text().replace('[soil]\ndepth = "soil.asc"', ""), "soil.depth"),
+    "bad edges": (case_text().replace('path = "dem.asc"', 'path = "dem.asc"\nedges = "up"'),
+                  "dem.edges"),
+    "bad time": (case_text(run="duration = 4.0\nreference_time = 'yesterday'"),
+                 "run.reference_time"),
+    "rain not yet": (case_text(extra="[rain]\nrainfall__flux = 20.0\n"), "rain"),
+    "not toml": ("[dem\npath = 1", "case"),
+}
+
+
+@pytest.fixture(scope="module")
+def bad_folder(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("bad")
+    write_inputs(folder)
+    small = valley((10, 5), 5.0)
+    write_raster(folder / "small.asc", small.at_node["soil__depth"], raster_of_grid(small))
+    return folder
+
+
+@pytest.mark.parametrize("kind", list(BAD_CASES))
+def test_bad_case_exits_2_with_one_line_and_writes_nothing(bad_folder, kind):
+    text, key = BAD_CASES[kind]
+    path = bad_folder / f"{kind.replace(' ', '_')}.toml"
+    path.write_text(text)
+    before = sorted(p.name for p in bad_folder.iterdir())
+    status, out, err = run_cli("run", str(path))
+    assert status == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"landlab-debris: error: {path}: {key}:"), lines[0]
+    assert sorted(p.name for p in bad_folder.iterdir()) == before  # nothing written
+    assert not (bad_folder / "out").exists()
+
+
+def test_missing_case_file(tmp_path):
+    status, _, err = run_cli("run", str(tmp_path / "none.toml"))
+    assert status == 2 and "case: no such file" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_case_error_names_the_key(bad_folder):
+    path = bad_folder / "direct.toml"
+    path.write_text(case_text(run="duration = 0"))
+    with pytest.raises(CaseError, match=r"^run.duration: must be > 0") as error:
+        load_case(path)
+    assert error.value.key == "run.duration"
+
+
+def test_flow_parameter_from_a_raster(bad_folder):
+    grid = valley((30, 12), 5.0)
+    n = np.full(grid.number_of_nodes, 0.05)
+    n[grid.y_of_node < 50.0] = 0.2
+    write_raster(bad_folder / "manning.asc", n, raster_of_grid(grid))
+    path = bad_folder / "manning.toml"
+    path.write_text(case_text(flow='[flow]\nmanning_n = "manning.asc"\n'))
+    case = load_case(path)
+    open_ = case.grid.status_at_node != 4
+    np.testing.assert_allclose(case.flow.manning_n[open_], n[open_])
+
+
+def test_grid_from_dem_round_trip(tmp_path):
+    grid = valley((12, 7), 10.0)
+    template = raster_of_grid(grid, crs="EPSG:32610", driver="GTiff")
+    write_raster(tmp_path / "z.tif", grid.at_node["topographic__elevation"], template)
+    dem = read_raster(tmp_path / "z.tif")
+    back = grid_from_dem(dem)
+    np.testing.assert_array_equal(back.x_of_node, grid.x_of_node)
+    np.testing.assert_array_equal(back.y_of_node, grid.y_of_node)
+    np.testing.assert_allclose(back.at_node["topographic__elevation"],
+                               grid.at_node["topographic__elevation"], rtol=1e-6)
+
+
+@pytest.mark.skipif(not (SHARED_DATA / "sthelens_2021_pre_runout_DEM.asc").exists(),
+                    reason="the St. Helens DEM is not beside the project")
+def test_real_dem_case(tmp_path):
+    dem = read_raster(SHARED_DATA / "sthelens_2021_pre_runout_DEM.asc")
+    depth = read_raster(SHARED_DATA / "sthelens_2021_landslide_depth.asc")
+    release = np.nan_to_num(-depth.values, nan=0.0).clip(min=0.0)
+    shutil.copy(SHARED_DATA / "sthelens_2021_pre_runout_DEM.asc", tmp_path / "dem.asc")
+    write_raster(tmp_path / "release.asc", release.ravel(), dem)
+    (tmp_path / "case.toml").write_text("""
+[dem]
+path = "dem.asc"
+[soil]
+depth = "release.asc"
+[release]
+thickness = "release.asc"
+[flow]
+critical_slope = 0.2
+diffusion_coefficient = 0.0
+relaxation_steps = 30
+[run]
+duration = 6.0
+interval = 3.0
+[output]
+maps = false
+""")
+    status, _, err = run_cli("run", str(tmp_path / "case.toml"), "-q")
+    assert status == 0, err
+    summary = json.loads((tmp_path / "case_output" / "summary.json").read_text())
+    assert summary["released_volume"] == pytest.approx(float(release.sum()) * 100.0)
+    assert summary["max_flow_depth"] > 0.0
