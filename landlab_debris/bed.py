@@ -1,6 +1,6 @@
 """The bed on the grid: columns of static soil-water mixture, one per node.
 
-The bed is stable where it lies (MODEL.md Section 5): it never moves by
+The bed is stable where it lies (docs/model.md Section 5): it never moves by
 itself, whatever the slope. Its thickness is the grid's ``soil__depth`` and
 its top is ``topographic__elevation``. Beside them each node keeps the soil
 volume of its whole column (the water volume is ``thickness * area - soil``)

@@ -113,7 +113,7 @@ class DebrisFlowParticles(Component):
         C in the time step ``dt <= C d0 / (sqrt(g h_max) + |v|_max)``.
     pressure_model : {"sph", "paper"}, optional
         Shallow-water SPH (default) or the paper's pair force (stable only on
-        a hexagonal packing of one particle per d0**2, see MODEL.md).
+        a hexagonal packing of one particle per d0**2, see docs/model.md).
     hydraulic_radius : {"depth", "spacing"}, optional
         R_h = local depth (default; the rest threshold is then exactly i_cr)
         or R_h = d0 (the paper's literal choice).

@@ -1,7 +1,7 @@
 r"""Particles to node fields: flow depth, speed, concentration and their maxima.
 
 The flow depth at a node is the same kernel sum that the particles feel
-(MODEL.md Section 1), evaluated at the node with a smoothing length of at
+(docs/model.md Section 1), evaluated at the node with a smoothing length of at
 least the node spacing, :math:`H_r = \max(H, \Delta x)`:
 
 .. math::

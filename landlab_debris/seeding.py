@@ -6,7 +6,7 @@ no volume is lost to rounding and the particle volume stays close to the
 nominal ``V0 = h0 d0**2``. They sit on a square sub-lattice of the cell
 (``ceil(sqrt(k))`` sites a side, ``k`` of them taken at random) with a random
 jitter of a fraction of the sub-spacing: never perfectly aligned rows, which
-stick in a dam break (MODEL.md Section 3). Every particle stays inside the
+stick in a dam break (docs/model.md Section 3). Every particle stays inside the
 cell it came from.
 
 For the paper's pair force the particles sit on one hexagonal lattice of one

@@ -1,6 +1,6 @@
 """The particle solver: sub-steps of the dynamics over a raster, no Landlab objects.
 
-One sub-step (MODEL.md Section 9):
+One sub-step (docs/model.md Section 9):
 
 1. every ``SORT_INTERVAL`` sub-steps, the particles are reordered by place;
 2. wall ghosts and the cell list of particles and ghosts;
@@ -360,7 +360,7 @@ class ParticleSolver:
         170201): inertial steps whose velocity is turned towards the force and
         reset whenever it points uphill. It stops once every particle's
         pressure acceleration is below ``tolerance * g``, or after
-        ``max_steps``; velocities are then zero (MODEL.md Section 3: the
+        ``max_steps``; velocities are then zero (docs/model.md Section 3: the
         seeding noise must not slosh through the flow).
 
         Returns the number of steps taken.

@@ -9,7 +9,7 @@ lower-left node ``(x0, y0)``, the spacing ``dx`` (square cells), the shape
 - ``WALL``: a closed node; its cell is a wall (mirror ghosts and reflection).
 
 A particle belongs to the cell of its nearest node. The wall treatment is the
-mirror-ghost method of MODEL.md Section 3: every particle within the kernel
+mirror-ghost method of docs/model.md Section 3: every particle within the kernel
 support of a wall face gets an image behind it, so that the depth next to a
 wall is that of the interior and a lake stays at rest.
 """

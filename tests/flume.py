@@ -1,4 +1,4 @@
-"""A straight flume with a loose bed and steady water inflow (MODEL.md 10.6)."""
+"""A straight flume with a loose bed and steady water inflow (docs/model.md 10.6)."""
 
 import numpy as np
 from landlab import RasterModelGrid

@@ -1,4 +1,4 @@
-"""Frictionless water dam break against Ritter's solution (MODEL.md Section 10.4).
+"""Frictionless water dam break against Ritter's solution (docs/model.md Section 10.4).
 
 Judged on the 0.1 h0 contour (at 1.051 sqrt(g h0) t past the dam), the depth at
 the dam site (4/9 h0) and the mean depth error over the wave, all read from the

@@ -1,4 +1,4 @@
-"""Entrainment and deposition: MODEL.md Sections 5-7 and 10, checks 6, 7, 9 and 10."""
+"""Entrainment and deposition: docs/model.md Sections 5-7 and 10, checks 6, 7, 9 and 10."""
 
 import numpy as np
 import pytest

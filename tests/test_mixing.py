@@ -1,4 +1,4 @@
-"""Soil-water mixing (MODEL.md Sections 6 and 10.8)."""
+"""Soil-water mixing (docs/model.md Sections 6 and 10.8)."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""A pile of loose soil on flat ground relaxes to its repose slope (MODEL.md 10.5)."""
+"""A pile of loose soil on flat ground relaxes to its repose slope (docs/model.md 10.5)."""
 
 import numpy as np
 
@@ -28,7 +28,7 @@ def test_pile_relaxes_to_slopes_no_steeper_than_critical():
     assert surface.max() < 4.0
     assert np.count_nonzero(surface > 0) > 2 * np.count_nonzero(column)
     # no node stands higher above another than i_cr times their distance
-    # plus one particle spacing (MODEL.md 10.5)
+    # plus one particle spacing (docs/model.md 10.5)
     xs = grid.x_of_node
     ys = grid.y_of_node
     wet = np.flatnonzero(z > 0)

@@ -1,4 +1,4 @@
-"""Rest and motion thresholds: MODEL.md Section 10, checks 2 and 9."""
+"""Rest and motion thresholds: docs/model.md Section 10, checks 2 and 9."""
 
 import math
 
@@ -94,7 +94,7 @@ def test_unreleased_soil_stays_put_on_any_slope():
 
 @pytest.mark.parametrize("yield_exponent, tolerance", [(0.0, 1e-3), (0.01, 0.03)])
 def test_block_on_steep_plane_has_coulomb_acceleration(yield_exponent, tolerance):
-    """A wide block on a 30-degree plane, i_cr = tan 20, n = 0 (MODEL.md 10.2).
+    """A wide block on a 30-degree plane, i_cr = tan 20, n = 0 (docs/model.md 10.2).
 
     The interior accelerates horizontally at g cos(phi)(sin(phi) - cos(phi) i_cr);
     with the default m = 0.01 the factor |v|**m shifts it by about 1.5 %.

@@ -1,4 +1,4 @@
-"""Kernel depth and pressure: MODEL.md Section 10, checks 1 and 3.
+"""Kernel depth and pressure: docs/model.md Section 10, checks 1 and 3.
 
 Small longitudinal waves in a periodic box, integrated with the package's
 own kernels: a standing wave u = A sin(k.x) oscillates as A cos(omega t), so
@@ -145,7 +145,7 @@ def test_kernel_depth_of_uniform_layer(per_d0, packing):
 @pytest.mark.parametrize("per_d0", [1, 4])
 @pytest.mark.parametrize("direction", [(1, 0), (1, 1)], ids=["axis", "diagonal"])
 def test_sph_wave_speed(per_d0, direction):
-    """Small waves travel at 0.92-1.05 sqrt(g h) (MODEL.md Section 10.3)."""
+    """Small waves travel at 0.92-1.05 sqrt(g h) (docs/model.md Section 10.3)."""
     spacing = 1.0 / math.sqrt(per_d0)
     x, y, lx, ly = square_lattice(int(24 * math.sqrt(per_d0)), spacing)
     h0 = 1.0

@@ -8,9 +8,9 @@ r"""Bottom shear stress, Eq. (3) of the paper, and the critical slope i_cr(c).
 As an acceleration :math:`\tau_b/(\rho h)` the density cancels. The yield term
 is applied as a static clamp (a particle that the driving acceleration cannot
 move within the step stops, with no jitter at rest) and the Manning term
-implicitly (MODEL.md Section 4).
+implicitly (docs/model.md Section 4).
 
-The critical slope of deposition (MODEL.md Section 7) is a monotone function
+The critical slope of deposition (docs/model.md Section 7) is a monotone function
 with :math:`i_{cr}(0) = 0` and :math:`i_{cr}(c_{max}) = i_{cr,max}`:
 
 - ``LINEAR``: :math:`i_{cr} = i_{cr,max}\, c / c_{max}`;

@@ -7,13 +7,13 @@ r"""The time step: Eq. (1) integrated by symplectic Euler.
 
 Per particle: driving acceleration (gravity along the bed surface plus
 pressure), then the yield clamp and the implicit Manning term, then the new
-position, then the walls and outlets (MODEL.md Section 9).
+position, then the walls and outlets (docs/model.md Section 9).
 
 Gravity along the terrain is :math:`-g \nabla z_s`. With the default slope
 projection both gravity and the yield term are multiplied by
 :math:`\cos^2\phi = 1/(1 + |\nabla z_s|^2)`, so that a block on a plane of
 angle :math:`\phi` accelerates horizontally at the exact Coulomb value
-:math:`g\cos\phi(\sin\phi - \cos\phi\, i_{cr})` (MODEL.md Section 2).
+:math:`g\cos\phi(\sin\phi - \cos\phi\, i_{cr})` (docs/model.md Section 2).
 """
 
 import math

@@ -1,7 +1,7 @@
 r"""Soil-water mixing: equal-volume exchange between particles and with the bed.
 
 The paper lets particles "exchange the soil mass with the neighbouring
-particles according to the diffusion equation" (MODEL.md Section 6), with the
+particles according to the diffusion equation" (docs/model.md Section 6), with the
 continuum target :math:`\partial c/\partial t = D \nabla^2 c`.
 
 **Between particles** the SPH Laplacian of Cleary and Monaghan (1999) gives,

@@ -1,7 +1,7 @@
 r"""Flow depth and the pressure gradient of the depth-integrated particles.
 
 Every particle is a column of mixture of volume ``V_j``. The local flow depth
-is the kernel sum (MODEL.md Section 1)
+is the kernel sum (docs/model.md Section 1)
 
 .. math::
 
@@ -17,7 +17,7 @@ integral over the plane,
 
 The default pressure model (``"sph"``) is shallow-water SPH: the pair force is
 the gradient of that depth (Eq. 2 of the paper with :math:`F = -dW/dr` and
-:math:`K = g h_0/d_0`, MODEL.md Section 3),
+:math:`K = g h_0/d_0`, docs/model.md Section 3),
 
 .. math::
 
@@ -63,7 +63,7 @@ def paper_pair_force(r):
     """The paper's pair function F(r) of Eq. (2), attractive branch corrected.
 
     ``r`` is the distance in units of d0. F is continuous, ``F(1) = F(1.5) = 0``
-    and its minimum is -0.0625 at r = 1.25 (MODEL.md Section 10.1).
+    and its minimum is -0.0625 at r = 1.25 (docs/model.md Section 10.1).
 
     Examples
     --------
