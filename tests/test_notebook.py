@@ -1,5 +1,7 @@
-"""The teaching notebook runs from top to bottom (it is stored without outputs)."""
+"""Every notebook runs from top to bottom, quickly, and is stored without outputs."""
 
+import os
+import time
 from pathlib import Path
 
 import pytest
@@ -7,21 +9,40 @@ import pytest
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "debris_flow_runout.ipynb"
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+#: Longest wall time (s) a notebook may take: they must stay small enough for CI.
+TIME_LIMIT = 120.0
 
 
-def test_notebook_is_stored_without_outputs():
-    notebook = nbformat.read(NOTEBOOK, as_version=4)
+def test_there_are_notebooks():
+    names = {path.name for path in NOTEBOOKS}
+    assert {"debris_flow_runout.ipynb", "own_dem_case_file.ipynb", "landscape_coupling.ipynb",
+            "entrainment.ipynb"} <= names
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_is_stored_without_outputs(path):
+    notebook = nbformat.read(path, as_version=4)
     for cell in notebook.cells:
         if cell.cell_type == "code":
             assert cell.outputs == [] and cell.execution_count is None
 
 
-def test_notebook_runs():
-    notebook = nbformat.read(NOTEBOOK, as_version=4)
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_runs(path, monkeypatch):
+    # the kernel imports the package of this checkout, not another installed copy
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(
+        [str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    notebook = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(notebook, timeout=600, kernel_name="python3",
-                                     resources={"metadata": {"path": str(NOTEBOOK.parent)}})
+                                     resources={"metadata": {"path": str(path.parent)}})
+    start = time.perf_counter()
     client.execute()  # raises CellExecutionError on the first failing cell
+    elapsed = time.perf_counter() - start
     errors = [out for cell in notebook.cells if cell.cell_type == "code"
               for out in cell.outputs if out.get("output_type") == "error"]
     assert errors == []
+    assert elapsed < TIME_LIMIT, f"{path.name} took {elapsed:.0f} s"
