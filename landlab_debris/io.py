@@ -377,7 +377,7 @@ class Recorder:
                      "max_concentration", "particle_spacing", "particle_height",
                      "grav_accel", "courant_number", "water_density", "sediment_density",
                      "pressure_model", "hydraulic_radius", "gravity_model",
-                     "critical_slope_relation"):
+                     "critical_slope_relation", "arrival_depth"):
             if hasattr(flow, name):
                 value = _attr_value(getattr(flow, name))
                 if value is not None:

@@ -87,7 +87,8 @@ def test_arrival_time_monotone_along_the_channel(ran):
 def test_momentum_flux_bounded_by_depth_and_speed(ran):
     grid, _ = ran
     flux = grid.at_node["debris_flow__max_momentum_flux"]
-    bound = grid.at_node["debris_flow__max_flow_depth"] * grid.at_node["debris_flow__max_speed"] ** 2
+    f = grid.at_node
+    bound = f["debris_flow__max_flow_depth"] * f["debris_flow__max_speed"] ** 2
     assert flux.max() > 0.0
     assert np.all(flux <= bound * (1 + 1e-9) + 1e-12)
 
@@ -95,8 +96,9 @@ def test_momentum_flux_bounded_by_depth_and_speed(ran):
 def test_net_bed_change_is_deposit_minus_erosion(ran):
     grid, _ = ran
     f = grid.at_node
-    np.testing.assert_allclose(f["debris_flow__net_bed_change"],
-                               f["debris_flow__deposit_thickness"] - f["debris_flow__erosion_depth"])
+    np.testing.assert_allclose(
+        f["debris_flow__net_bed_change"],
+        f["debris_flow__deposit_thickness"] - f["debris_flow__erosion_depth"])
     assert f["debris_flow__net_bed_change"].min() < 0.0  # the scar
 
 
