@@ -90,7 +90,7 @@ def asc_case(tmp_path_factory):
 def tif_case(tmp_path_factory):
     folder = tmp_path_factory.mktemp("tif")
     write_inputs(folder, ".tif", crs="EPSG:32610", hole=True)
-    (folder / "case.toml").write_text(case_text(".tif", output="maps = false"))
+    (folder / "case.toml").write_text(case_text(".tif", output=""))
     status, out, err = run_cli("run", str(folder / "case.toml"), "--quiet")
     return folder, status, out, err
 
@@ -167,7 +167,10 @@ def test_geotiff_case_keeps_crs_and_transform(tif_case):
             band = src.read(1, masked=True)[::-1]
             # the DEM's NODATA pixels are NODATA in every output
             assert np.all(band.mask[~np.isfinite(dem.values)]), stem
-    assert not (folder / "out" / "runout.png").exists()  # maps = false
+    for name in EVERY_OUTPUT:
+        if name != "animation.gif":  # not asked for
+            assert (folder / "out" / name).stat().st_size > 0, name
+    assert not (folder / "out" / "animation.gif").exists()
     with xr.open_dataset(folder / "out" / "run.nc") as ds:
         assert "UTM zone 10N" in ds["spatial_ref"].attrs["spatial_ref"]
         z = ds["topographic__elevation"].values[0]
@@ -213,6 +216,8 @@ maps = false
     assert summary["simulated_time"] < 200.0
     assert not case.flow.is_moving
     assert (tmp_path / "case_output" / "max_flow_depth.asc").exists()
+    assert (tmp_path / "case_output" / "run.nc").exists()
+    assert not (tmp_path / "case_output" / "runout.png").exists()  # maps = false
 
 
 def test_example_case_checks_and_runs(tmp_path):
