@@ -29,6 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .summary import RUNOUT_DEPTH, runout_length
+
 __all__ = ["main", "demo", "runout_length"]
 
 #: Parameters of the demonstration (terrain, landslide and flow).
@@ -40,9 +42,6 @@ DEMO = {
     "landslide_depth": 5.0,
     "flow": {"manning_n": 0.1, "critical_slope": 0.15, "particle_height": 0.25},
 }
-
-from .summary import RUNOUT_DEPTH, runout_length  # noqa: E402,F401  (kept here for callers)
-
 
 def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_height=None,
          progress=None, stream=None):
