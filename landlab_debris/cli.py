@@ -27,8 +27,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 from .summary import RUNOUT_DEPTH, runout_length
 
 __all__ = ["main", "demo", "runout_length"]
