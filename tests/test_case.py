@@ -366,3 +366,18 @@ maps = false
     summary = json.loads((tmp_path / "case_output" / "summary.json").read_text())
     assert summary["released_volume"] == pytest.approx(float(release.sum()) * 100.0)
     assert summary["max_flow_depth"] > 0.0
+
+
+def test_example_rasters_come_from_the_synthetic_valley(tmp_path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_valley",
+                                                  ROOT / "examples" / "make_valley.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    module.make(tmp_path)
+    for name in ("dem.asc", "soil.asc", "release.asc"):
+        ours = read_raster(tmp_path / name)
+        shipped = read_raster(EXAMPLE.parent / name)
+        np.testing.assert_array_equal(ours.values, shipped.values, err_msg=name)
+        assert ours.transform == shipped.transform
