@@ -381,3 +381,21 @@ def test_example_rasters_come_from_the_synthetic_valley(tmp_path):
         shipped = read_raster(EXAMPLE.parent / name)
         np.testing.assert_array_equal(ours.values, shipped.values, err_msg=name)
         assert ours.transform == shipped.transform
+
+
+def test_water_and_rest_speed(tmp_path):
+    write_inputs(tmp_path)
+    run = "until_rest = true\nmax_time = 30.0\nrest_speed = 1000.0\ninterval = 2.0"
+    text = case_text(run=run,
+                     output="maps = false\nrasters = false\nnetcdf = false",
+                     extra="[water]\ndepth = 0.02\n")
+    (tmp_path / "case.toml").write_text(text)
+    case = load_case(tmp_path / "case.toml")
+    water = case.grid.at_node["surface_water__depth"]
+    assert np.all(water[case.grid.core_nodes] == 0.02)
+    assert np.all(water[case.grid.boundary_nodes] == 0.0)
+    summary = run_case(case)
+    # every particle is slower than 1000 m/s: at rest after the first interval
+    assert summary["simulated_time"] == pytest.approx(2.0)
+    assert summary["water_added"] == pytest.approx(0.02 * 25.0 * len(case.grid.core_nodes))
+    assert sorted(p.name for p in case.output.iterdir()) == ["summary.json", "summary.txt"]
