@@ -33,6 +33,8 @@ class VolumeBudget:
         Net change of the bed made by other components between calls.
     released, entrained, deposited : float
         Cumulative transfers bed -> flow (release, entrainment) and flow -> bed.
+        ``released`` is all that a release set moving, the water that
+        saturates its pores included (that water is also ``added``).
     """
 
     moving: float

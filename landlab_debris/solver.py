@@ -1,6 +1,6 @@
 """The particle solver: sub-steps of the dynamics over a raster, no Landlab objects.
 
-One sub-step (MODEL.md Section 9):
+One sub-step (docs/model.md Section 9):
 
 1. every ``SORT_INTERVAL`` sub-steps, the particles are reordered by place;
 2. wall ghosts and the cell list of particles and ghosts;
@@ -77,10 +77,14 @@ class GridArrays:
     erosion: np.ndarray
     max_depth: np.ndarray
     max_speed: np.ndarray
+    max_flux: np.ndarray
+    arrival: np.ndarray
     node_code: np.ndarray
     manning: np.ndarray
     icr_max: np.ndarray
     icr_bed: np.ndarray
+    arrival_depth: float = 0.0
+    clock: np.ndarray = None  # [event time (s) at the start of the next sub-step]
 
 
 @dataclass(frozen=True)
@@ -284,8 +288,10 @@ class ParticleSolver:
             p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,
             bed.water, bed.loose, bed.loose_soil, bed.loose_water, arrays.deposit,
             arrays.max_depth, arrays.max_speed, arrays.node_code,
-            max(ph.smoothing_length, geo.dx), *geo.args(),
+            max(ph.smoothing_length, geo.dx), arrays.max_flux, arrays.arrival,
+            arrays.arrival_depth, arrays.clock[0] + dt, *geo.args(),
         )
+        arrays.clock[0] += dt
         p.n = kept
         self.outflow_soil += out_s
         self.outflow_water += out_w

@@ -191,7 +191,7 @@ def test_released_volume_is_what_the_component_releases():
     flow.run_one_step(0.5)
     budget = flow.budget
     # the soil and pore water taken from the bed, and the water that saturates
-    # the rest of its pores (counted as added) move as the released volume
-    assert budget.soil.released + budget.water.released + budget.water.added == pytest.approx(
-        volume, rel=1e-12)
+    # the rest of its pores (counted as added too), move as the released volume
+    assert budget.soil.released + budget.water.released == pytest.approx(volume, rel=1e-12)
+    assert budget.water.added == pytest.approx(0.4 * volume, rel=1e-12)  # dry pores
     assert budget.soil.moving + budget.water.moving == pytest.approx(volume, rel=1e-12)

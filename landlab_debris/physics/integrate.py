@@ -7,7 +7,7 @@ r"""The time step: Eq. (1) integrated by symplectic Euler.
 
 Per particle: driving acceleration (gravity along the bed surface plus
 pressure), then the yield clamp and the implicit Manning term, then the new
-position, then the walls and outlets (MODEL.md Section 9).
+position, then the walls and outlets (docs/model.md Section 9).
 
 Particles move in horizontal coordinates; their depth ``h`` is the vertical
 thickness of the flow. With the default slope projection (docs/model.md
