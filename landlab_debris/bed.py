@@ -23,10 +23,23 @@ a moving particle of depth :math:`h` over an erodible bed takes up soil at
 
 i.e. a soil flux of :math:`(D/h)(c_{lim} - c)` per unit bed area under its
 footprint :math:`V/h`, where D is the mixing coefficient (m2/s) and
-:math:`c_{lim}` the most it can carry on the bed's slope :math:`S`: Takahashi's
-equilibrium concentration :math:`i_{cr}^{-1}(S)` of the loose material, or
-less where the bed is stronger, :math:`i_{cr,bed}^{-1}(S)` (a layer gives way
-only when the flow can dilute it below the concentration that holds it).
+:math:`c_{lim}` the most it can take up on the bed's slope :math:`S`:
+Takahashi's equilibrium concentration :math:`c_{eq} = i_{cr}^{-1}(S)` of the
+loose material, or less where the flow cannot set the bed moving. The top
+layer of the bed, :math:`\delta` thick (``bed_layer_thickness``) at
+concentration :math:`c_b`, gives way only if the flow mixed with it would be
+diluted below :math:`c_{hold}`, the concentration whose critical slope (that
+of the layer: ``bed_critical_slope`` for in-situ soil, ``critical_slope`` for
+deposits) no longer holds it on the slope:
+
+.. math::
+
+    c_{lim} = \min\left(c_{eq},\;
+    \frac{c_{hold} (h + \delta) - c_b \delta}{h}\right).
+
+So a film much thinner than :math:`\delta` cannot erode a slope gentler than
+the bed's critical slope, a deep flow erodes it towards :math:`c_{hold}`,
+and a stronger bed loses less.
 What it takes up brings the layer's free water with it and counts against the
 same limit, so the eroded soil is bounded by the flow's own water; the bed
 under it drops by the eroded thickness, and the particle's momentum is shared
@@ -214,9 +227,9 @@ def uptake(deficit, excess, rate, dt):
 
 
 @njit(cache=True)
-def erode(data, state, n, dt, diffusion, thickness, elevation, bed_soil, bed_water, loose,
-          loose_soil, loose_water, erosion, cell_area, icr_loose_at_node, icr_bed_at_node,
-          c_max, relation, delta, node_code, x0, y0, dx, nrows, ncols):
+def erode(data, state, n, dt, diffusion, layer_thickness, thickness, elevation, bed_soil,
+          bed_water, loose, loose_soil, loose_water, erosion, cell_area, icr_loose_at_node,
+          icr_bed_at_node, c_max, relation, delta, node_code, x0, y0, dx, nrows, ncols):
     """Moving particles take up soil from the bed beneath them (module docstring).
 
     The slope that sets the carrying limit is the steepest descent from the
@@ -252,13 +265,19 @@ def erode(data, state, n, dt, diffusion, thickness, elevation, bed_soil, bed_wat
             layer_water = loose_water[node]
             layer_volume = loose[node] * cell_area
         else:
-            strength = max(icr_loose_at_node[node], icr_bed_at_node[node])
+            strength = icr_bed_at_node[node]
             layer_soil = bed_soil[node] - loose_soil[node]
             layer_water = bed_water[node] - loose_water[node]
             layer_volume = (thickness[node] - loose[node]) * cell_area
         if layer_soil <= 0.0:
             continue
-        c_lim = concentration_of(slope, strength, c_max, relation, delta)
+        c_lim = concentration_of(slope, icr_loose_at_node[node], c_max, relation, delta)
+        # The layer gives way only if the flow, mixed with the top layer of
+        # the bed, would dilute it below the concentration that holds it on
+        # the slope: a film much thinner than that layer cannot.
+        c_layer = layer_soil / layer_volume
+        c_hold = concentration_of(slope, strength, c_max, relation, delta)
+        c_lim = min(c_lim, (c_hold * (h + layer_thickness) - c_layer * layer_thickness) / h)
         deficit = c_lim * volume - soil
         if deficit <= 0.0:
             continue

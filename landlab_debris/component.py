@@ -118,6 +118,12 @@ class DebrisFlowParticles(Component):
         without bound (Takahashi). Released soil moves saturated: the water
         its pores lack is counted as added water (the water that made it
         fail). Deposits are saturated.
+    bed_layer_thickness : float, optional
+        Thickness (m) of the bed's top layer that a flow must dilute to set it
+        moving, a few grain sizes: a flow of depth h erodes a bed gentler
+        than its critical slope only while it can dilute that layer, mixed
+        with itself, below the concentration that holds the layer, so a film
+        much thinner than it leaves such a bed alone.
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
         of a follow-up study with this model. It sets the mixing between
@@ -364,6 +370,7 @@ class DebrisFlowParticles(Component):
         critical_slope=0.7,
         bed_critical_slope=None,
         bed_saturation=0.0,
+        bed_layer_thickness=0.01,
         diffusion_coefficient=0.004,
         max_concentration=0.6,
         critical_slope_relation="linear",
@@ -399,6 +406,8 @@ class DebrisFlowParticles(Component):
             self._bed_critical_slope = node_parameter("bed_critical_slope", bed_critical_slope,
                                                       grid, 0.0, low_open=True)
         saturation = require_number("bed_saturation", bed_saturation, low=0.0, high=1.0)
+        layer_thickness = require_number("bed_layer_thickness", bed_layer_thickness, low=0.0,
+                                         low_open=True)
         self._diffusion_coefficient = require_number("diffusion_coefficient",
                                                      diffusion_coefficient, low=0.0)
         c_max = require_number("max_concentration", max_concentration, low=0.0, high=1.0,
@@ -451,6 +460,7 @@ class DebrisFlowParticles(Component):
             courant_number=courant,
             settle_time=settle,
             diffusion=self._diffusion_coefficient,
+            bed_layer_thickness=layer_thickness,
         )
         self._options = {
             "critical_slope_relation": relation,
@@ -534,6 +544,11 @@ class DebrisFlowParticles(Component):
     def bed_saturation(self):
         """Fraction of the in-situ pore space that holds free water."""
         return self._bed.saturation
+
+    @property
+    def bed_layer_thickness(self):
+        """Top layer of the bed (m) that a flow must dilute to erode it."""
+        return self._physics.bed_layer_thickness
 
     @property
     def loose_deposit_thickness(self):

@@ -105,6 +105,7 @@ class Physics:
     courant_number: float
     settle_time: float
     diffusion: float  # D (m2/s)
+    bed_layer_thickness: float  # top layer a flow must dilute to erode (m)
 
     @property
     def particle_volume(self):
@@ -327,7 +328,8 @@ class ParticleSolver:
         """Moving particles take up soil from the bed beneath them (:func:`.bed.erode`)."""
         ph = self.physics
         ent_s, ent_w = erode(
-            particles.data, particles.state, particles.n, dt, ph.diffusion, arrays.thickness,
+            particles.data, particles.state, particles.n, dt, ph.diffusion,
+            ph.bed_layer_thickness, arrays.thickness,
             arrays.surface, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
             arrays.erosion, self.geometry.cell_area, arrays.icr_max, arrays.icr_bed,
             ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
