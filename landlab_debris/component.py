@@ -31,6 +31,11 @@ from .validate import (
 
 _RELEASE = "debris_flow__release_thickness"
 _WATER = "surface_water__depth"
+#: ``particle_height`` left None: this fraction of the thickest released or
+#: added layer (4 particles per d0**2 there, about 2 apart on a side) ...
+PARTICLE_HEIGHT_FRACTION = 0.25
+#: ... or this (m) when there is no such layer yet.
+DEFAULT_PARTICLE_HEIGHT = 0.5
 
 
 def _read_only(array):
@@ -102,9 +107,22 @@ class DebrisFlowParticles(Component):
         Shape of i_cr(c) between i_cr(0) = 0 and i_cr(c_max) = critical_slope.
     particle_spacing : float, optional
         d0 (m), the lateral size of a particle and the kernel scale; defaults
-        to the node spacing.
+        to the node spacing. It sets the resolution in plan: the smallest
+        smoothing length (``kernel_support * d0 / 2``), hence how sharply
+        fronts and the flow's edges are resolved, and the time step (which
+        scales with d0).
     particle_height : float, optional
-        h0 (m): the nominal particle volume is ``h0 * d0**2``.
+        h0 (m): the nominal particle volume is ``h0 * d0**2``. It sets the
+        resolution in depth: a layer of thickness ``t`` becomes about
+        ``t / h0`` particles per ``d0**2``, and a flow thinner than about
+        ``h0`` is resolved by particles further apart than d0 (the variable
+        smoothing length then follows them). The cost grows as ``1 / h0``.
+        Default (None): ``PARTICLE_HEIGHT_FRACTION`` (1/4) of the thickest
+        layer of ``debris_flow__release_thickness`` or
+        ``surface_water__depth`` on the grid when the component is built (4
+        particles per ``d0**2`` where the material is thickest), or
+        ``DEFAULT_PARTICLE_HEIGHT`` (0.5 m) if there is none then. Set it
+        explicitly when material is added later, or when comparing runs.
     water_density, sediment_density : float, optional
         rho_w and rho_s (kg/m3).
     grav_accel : float, optional
@@ -121,7 +139,18 @@ class DebrisFlowParticles(Component):
         Project gravity and the yield term onto the bed (exact Coulomb
         acceleration on steep slopes) or use the small-slope form.
     kernel_support : float, optional
-        Kernel support in units of d0 (2 to 4).
+        Kernel support in units of d0 (2 to 4): the fixed smoothing length,
+        and the smallest variable one, is ``kernel_support * d0 / 2``.
+    smoothing_length : {"variable", "fixed"}, optional
+        ``"variable"`` (default with ``pressure_model="sph"``): each particle's
+        H follows the local particle spacing, ``sqrt(V / h)``, between the
+        fixed value and 4 d0, so that thin, sparse fronts read their true
+        depth instead of the depth floor ``0.56 h0`` of a fixed kernel
+        (docs/model.md Sections 1 and 3). ``"fixed"`` (the only choice with
+        ``pressure_model="paper"``): ``kernel_support * d0 / 2`` everywhere;
+        it is as good where the flow is everywhere thicker than about
+        ``particle_height`` (e.g. a lake, a thick slide), a little cheaper,
+        and it overstates thin fronts and the wetted area.
     yield_exponent : float, optional
         m in Eq. (3).
     settle_time : float, optional
@@ -291,7 +320,7 @@ class DebrisFlowParticles(Component):
         max_concentration=0.6,
         critical_slope_relation="linear",
         particle_spacing=None,
-        particle_height=0.5,
+        particle_height=None,
         water_density=1000.0,
         sediment_density=2650.0,
         grav_accel=9.81,
@@ -300,6 +329,7 @@ class DebrisFlowParticles(Component):
         hydraulic_radius="depth",
         gravity_model="projected",
         kernel_support=2.0,
+        smoothing_length=None,
         yield_exponent=0.01,
         settle_time=1.0,
         relaxation_steps=500,
@@ -324,6 +354,8 @@ class DebrisFlowParticles(Component):
         if particle_spacing is None:
             particle_spacing = grid.dx
         d0 = require_number("particle_spacing", particle_spacing, low=0.0, low_open=True)
+        if particle_height is None:
+            particle_height = self._default_particle_height(grid)
         h0 = require_number("particle_height", particle_height, low=0.0, low_open=True)
         rho_w = require_number("water_density", water_density, low=0.0, low_open=True)
         rho_s = require_number("sediment_density", sediment_density, low=rho_w, low_open=True)
@@ -334,6 +366,11 @@ class DebrisFlowParticles(Component):
         radius = require_choice("hydraulic_radius", hydraulic_radius, {"depth", "spacing"})
         gravity = require_choice("gravity_model", gravity_model, {"projected", "small_slope"})
         support = require_number("kernel_support", kernel_support, low=2.0, high=4.0)
+        if smoothing_length is None:
+            smoothing_length = "variable" if pressure == "sph" else "fixed"
+        smoothing = require_choice("smoothing_length", smoothing_length, {"variable", "fixed"})
+        if smoothing == "variable" and pressure == "paper":
+            raise ValueError('smoothing_length: "variable" needs pressure_model="sph"')
         m = require_number("yield_exponent", yield_exponent, low=0.0, high=1.0)
         settle = require_number("settle_time", settle_time, low=0.0)
         if isinstance(relaxation_steps, bool) or not isinstance(relaxation_steps, (int, np.integer)):
@@ -365,12 +402,14 @@ class DebrisFlowParticles(Component):
             courant_number=courant,
             settle_time=settle,
             diffusion=self._diffusion_coefficient,
+            variable_smoothing=smoothing == "variable",
         )
         self._options = {
             "critical_slope_relation": relation,
             "pressure_model": pressure,
             "hydraulic_radius": radius,
             "gravity_model": gravity,
+            "smoothing_length": smoothing,
             "water_density": rho_w,
             "sediment_density": rho_s,
         }
@@ -392,6 +431,21 @@ class DebrisFlowParticles(Component):
         self._released_soil = 0.0
         self._released_water = 0.0
         self._time = 0.0
+
+    @staticmethod
+    def _default_particle_height(grid):
+        """``particle_height`` when left None: a fraction of the thickest layer."""
+        core = grid.core_nodes
+        thickest = 0.0
+        for name in (_RELEASE, _WATER):
+            if name in grid.at_node:
+                values = np.asarray(grid.at_node[name])[core]
+                values = values[np.isfinite(values)]
+                if values.size:
+                    thickest = max(thickest, float(values.max()))
+        if thickest > 0.0:
+            return PARTICLE_HEIGHT_FRACTION * thickest
+        return DEFAULT_PARTICLE_HEIGHT
 
     # -- checks ------------------------------------------------------------------
     def _active_nodes(self):
@@ -479,6 +533,11 @@ class DebrisFlowParticles(Component):
     def pressure_model(self):
         """"sph" or "paper"."""
         return self._options["pressure_model"]
+
+    @property
+    def smoothing_length(self):
+        """"variable" or "fixed"."""
+        return self._options["smoothing_length"]
 
     @property
     def hydraulic_radius(self):

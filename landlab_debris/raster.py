@@ -1,12 +1,18 @@
 r"""Particles to node fields: flow depth, speed, concentration and their maxima.
 
 The flow depth at a node is the same kernel sum that the particles feel
-(MODEL.md Section 1), evaluated at the node with a smoothing length of at
-least the node spacing, :math:`H_r = \max(H, \Delta x)`:
+(docs/model.md Section 1), evaluated at the node with each particle's own
+smoothing length (variable or fixed, :mod:`.physics.sph`), at least the node
+spacing, :math:`H_{r,j} = \max(H_j, \Delta x)`:
 
 .. math::
 
-    h(\mathbf{x}_k) = \sum_j V_j W(|\mathbf{x}_k - \mathbf{x}_j|; H_r)
+    h(\mathbf{x}_k) = \sum_j V_j W(|\mathbf{x}_k - \mathbf{x}_j|; H_{r,j})
+
+Each particle spreads its volume over its own kernel, of unit integral, so
+the depth summed over the nodes times the cell area is the particles' volume
+(to the quadrature error of a kernel at least a node spacing wide, well
+below 1 %); wall images return what a kernel would spread behind a wall.
 
 Speed and concentration are the volume-weighted kernel means of the particles'
 speeds and concentrations. Only nodes within reach of a particle are
@@ -39,8 +45,12 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     if n == 0:
         return
     geo = solver.geometry
-    n_ghosts = solver.build_ghosts(p, node_code)
+    h_r = np.maximum(solver.smoothing_lengths(p), geo.dx)
+    reach = 2.0 * float(h_r.max())
+    n_ghosts = solver.build_ghosts(p, node_code, reach)
     total = n + n_ghosts
+    smoothing = solver.smoothing_with_ghosts(n, n_ghosts)
+    np.maximum(smoothing, geo.dx, out=smoothing)
     data = p.data
     # The images' columns are free space: give them their particles' soil and
     # velocity too, so that every weight is a plain row of the particle array.
@@ -55,8 +65,6 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     momentum = data[AX, :total]
     np.hypot(data[VX, :total], data[VY, :total], out=momentum)
     momentum *= data[VOLUME, :total]
-    h_r = max(solver.physics.smoothing_length, geo.dx)
-    reach = 2.0 * h_r
     cols = np.arange(
         max(int(math.floor((x[:n].min() - reach - geo.x0) / geo.dx)), 0),
         min(int(math.ceil((x[:n].max() + reach - geo.x0) / geo.dx)) + 1, geo.ncols),
@@ -72,7 +80,7 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     ox, oy, ncx, ncy, start, items = solver.cell_list(p, total, reach)
     sums = np.empty((3, nodes.size))
     kernel_sums_at_points(px, py, x, y, data, np.array([VOLUME, AX, SOIL]), total, ox, oy, ncx,
-                          ncy, reach, start, items, h_r, sums)
+                          ncy, reach, start, items, smoothing, sums)
     depth[nodes] = sums[0]
     wet = sums[0] > 0.0
     speed[nodes[wet]] = sums[1][wet] / sums[0][wet]

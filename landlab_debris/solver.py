@@ -45,7 +45,16 @@ from .physics.friction import LINEAR, TAKAHASHI
 from .physics.integrate import advance, fire_turn, stable_time_step
 from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import fill_cell_list
-from .physics.sph import PAPER, PAPER_CUTOFF, PAPER_STIFFNESS, SPH, depth_and_pressure
+from .physics.sph import (
+    MAX_SMOOTHING,
+    PAPER,
+    PAPER_CUTOFF,
+    PAPER_STIFFNESS,
+    SPH,
+    cell_reach,
+    depth_and_pressure,
+    variable_smoothing_lengths,
+)
 from .terrain import count_ghosts, fill_ghosts, near_wall_mask
 
 
@@ -100,6 +109,7 @@ class Physics:
     courant_number: float
     settle_time: float
     diffusion: float  # D (m2/s)
+    variable_smoothing: bool = False  # H_i from the local spacing (SPH only)
 
     @property
     def particle_volume(self):
@@ -107,7 +117,15 @@ class Physics:
 
     @property
     def smoothing_length(self):
+        """The fixed smoothing length (m), and the smallest variable one."""
         return 0.5 * self.kernel_support * self.particle_spacing
+
+    @property
+    def max_smoothing_length(self):
+        """The largest smoothing length (m) a particle can have."""
+        if self.variable_smoothing:
+            return max(MAX_SMOOTHING * self.particle_spacing, self.smoothing_length)
+        return self.smoothing_length
 
     @property
     def reach(self):
@@ -132,9 +150,11 @@ class ParticleSolver:
         self.physics = physics
         self.particles = ParticleSet()
         self.ghost_source = np.zeros(0, dtype=np.int64)
+        self.smoothing = np.zeros(0)
         self.ghost_counts = np.zeros((2, 0), dtype=np.int64)  # counts, offsets
         self._near_wall = None
         self._near_wall_code = None
+        self._near_wall_reach = 0.0
         self.substeps = 0
         self.particle_steps = 0
         self.outflow_soil = 0.0
@@ -149,14 +169,23 @@ class ParticleSolver:
         self.new_particles = np.zeros((6, 256))
 
     # -- forces -----------------------------------------------------------------
-    def build_ghosts(self, particles, node_code):
-        """Write the wall images of ``particles`` after them; return their count."""
+    def build_ghosts(self, particles, node_code, reach=None):
+        """Write the wall images of ``particles`` after them; return their count.
+
+        Images are made within ``reach`` (m) of a wall, by default the
+        interaction reach of the fixed smoothing length.
+        """
         n = particles.n
         geo = self.geometry
-        reach = self.physics.reach
-        if node_code is not self._near_wall_code:
-            self._near_wall = near_wall_mask(node_code, geo.nrows, geo.ncols, geo.dx, reach)
+        if reach is None:
+            reach = self.physics.reach
+        if node_code is not self._near_wall_code or reach > self._near_wall_reach:
+            # one mask for every reach up to the largest support a particle can have
+            mask_reach = max(reach, 2.0 * self.physics.max_smoothing_length)
+            self._near_wall = near_wall_mask(node_code, geo.nrows, geo.ncols, geo.dx,
+                                             mask_reach)
             self._near_wall_code = node_code
+            self._near_wall_reach = mask_reach
         if self.ghost_counts.shape[1] < n:
             self.ghost_counts = np.zeros((2, max(n, int(1.25 * self.ghost_counts.shape[1]))),
                                          dtype=np.int64)
@@ -195,6 +224,37 @@ class ParticleSolver:
                                                  work[1])
         return ox, oy, ncx, ncy, start, work[1]
 
+    def smoothing_lengths(self, particles):
+        """H (m) of the first ``n`` particles, in a reused work vector.
+
+        Variable: from each particle's volume and last kernel depth
+        (:func:`.physics.sph.variable_smoothing_lengths`); fixed: all equal.
+        The vector has room for the particles' wall images after them.
+        """
+        n = particles.n
+        ph = self.physics
+        if self.smoothing.size < n:
+            self.smoothing = np.zeros(max(n, int(1.25 * self.smoothing.size)))
+        h = self.smoothing[:n]
+        if ph.variable_smoothing:
+            data = particles.data
+            variable_smoothing_lengths(data[VOLUME], data[DEPTH], n, SMOOTHING_FACTOR,
+                                       ph.smoothing_length,
+                                       ph.max_smoothing_length, h)
+        else:
+            h.fill(ph.smoothing_length)
+        return h
+
+    def smoothing_with_ghosts(self, n, n_ghosts):
+        """The work vector of :meth:`smoothing_lengths`, extended to the images."""
+        total = n + n_ghosts
+        if self.smoothing.size < total:
+            grown = np.zeros(max(total, int(1.25 * self.smoothing.size)))
+            grown[:n] = self.smoothing[:n]
+            self.smoothing = grown
+        self.smoothing[n:total] = self.smoothing[self.ghost_source[:n_ghosts]]
+        return self.smoothing[:total]
+
     def compute_forces(self, particles, node_code, mixing=False):
         """Kernel depth, pressure acceleration and (if ``mixing``) soil gain rates.
 
@@ -204,15 +264,23 @@ class ParticleSolver:
         if n == 0:
             return None, 0.0
         ph = self.physics
-        n_ghosts = self.build_ghosts(particles, node_code)
+        h_max = float(self.smoothing_lengths(particles).max())
+        n_ghosts = self.build_ghosts(particles, node_code, max(2.0 * h_max, ph.reach))
+        smoothing = self.smoothing_with_ghosts(n, n_ghosts)
         data = particles.data
         cells = self.cell_list(particles, n + n_ghosts)
         ox, oy, ncx, ncy, start, items = cells
+        if ph.variable_smoothing:
+            reach_of_cell = np.empty(ncx * ncy)
+            cell_reach(smoothing, ncx, ncy, start, items, ph.reach, np.empty(ncx * ncy),
+                       reach_of_cell)
+        else:
+            reach_of_cell = np.full(ncx * ncy, ph.smoothing_length)
         new_depth = self.scratch_row(n, 0)
         rates = self.scratch_row(n, 1)
         depth_and_pressure(
             data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH], n, ox, oy, ncx, ncy,
-            ph.reach, start, items, ph.smoothing_length, ph.grav_accel, ph.pressure_model,
+            ph.reach, start, items, smoothing, reach_of_cell, ph.grav_accel, ph.pressure_model,
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
             new_depth, data[AX], data[AY], data[SOIL_GAIN], rates,
@@ -390,6 +458,14 @@ class ParticleSolver:
         return step + 1
 
 
+#: H_i = SMOOTHING_FACTOR * sqrt(V_i / h_i) where it exceeds the fixed H:
+#: a support of 2 sqrt(2) particle spacings (about 25 neighbours), where the
+#: Wendland depth of a disordered layer is within 1 % (notes: support 2 d0 at
+#: 2 particles per d0**2), against 4 % at 2 spacings. Measured on Ritter's
+#: dam break (benchmarks/bench_dam_break.py): 1.0 and 1.25 leave the depth at
+#: the dam 10 % low at every d0, 1.5 and 2 smear the front (contour +6 to
+#: +23 % at d0 = 1 m).
+SMOOTHING_FACTOR = math.sqrt(2.0)
 #: Particles per chunk of the parallel loops' dynamic schedule.
 PARALLEL_CHUNK = 512
 #: Sub-steps between two reorderings of the particles by cell (they move less

@@ -38,6 +38,30 @@ particle per :math:`d_0^2`, it does not scale with depth and is cohesive (zero
 pressure at spacing :math:`d_0`); it is kept so that users can compare.
 
 Both pair terms are antisymmetric in the volumes, so momentum is conserved.
+
+Smoothing length (docs/model.md Sections 1 and 3). With a fixed H, an isolated
+particle reads :math:`V W(0; H) \approx 0.56 V/H^2` however thin the real
+sheet: a sparse front paints a depth floor ahead of the true contour. The
+default is a variable smoothing length that follows the local particle
+spacing,
+
+.. math::
+
+    H_i = \min\left(H_{max}, \max\left(H_{min}, \sqrt{V_i / h_i}\right)\right),
+    \qquad H_{ij} = (H_i + H_j)/2,
+
+computed from the depth of the previous pass (a fixed-point iteration that
+follows the flow; a new particle, of no depth yet, starts at :math:`H_{max}`),
+with :math:`H_{min}` the fixed smoothing length (``kernel_support * d0 / 2``:
+where particles are at least that dense nothing changes) and
+:math:`H_{max}` = ``MAX_SMOOTHING`` d0. Every pair uses the symmetric
+:math:`H_{ij}` in the depth, the pressure gradient and the mixing, so the
+pair forces stay antisymmetric. An isolated particle then reads
+:math:`0.56 V/H_{max}^2` (0.035 of ``particle_height``), and a sparse sheet,
+whose particles lie about :math:`\sqrt{V/h}` apart, reads its true depth.
+The neighbour search keeps the cell list of side :math:`2 H_{min}`; each
+target searches as many cells as its own H plus the largest H within reach
+(:func:`cell_reach`) require.
 """
 
 import math
@@ -56,6 +80,71 @@ PAPER = 1
 PAPER_STIFFNESS = 2.134
 #: Cut-off of the paper's force, in units of d0.
 PAPER_CUTOFF = 1.5
+#: Largest variable smoothing length, in units of d0: caps the depth floor of
+#: an isolated particle at 0.56 / 16 = 0.035 particle heights, and the
+#: neighbour search of the sparsest particles at (2 * 4 / 2)**2 = 16 times the
+#: cell list's area.
+MAX_SMOOTHING = 4.0
+
+
+@njit(parallel=True, cache=True)
+def variable_smoothing_lengths(volume, last_depth, n, factor, h_min, h_max, out):
+    """``out[i] = clip(factor * sqrt(V_i / h_i), h_min, h_max)`` for the first ``n`` particles.
+
+    ``last_depth`` is the kernel depth of the previous pass; a particle without
+    one (0, just added) gets ``h_max``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> out = np.empty(3)
+    >>> variable_smoothing_lengths(np.full(3, 1.0), np.array([4.0, 0.25, 0.0]), 3, 1.0, 1.0,
+    ...                            4.0, out)
+    >>> out.tolist()
+    [1.0, 2.0, 4.0]
+    """
+    for i in prange(n):
+        h = last_depth[i]
+        if h > 0.0:
+            out[i] = min(max(factor * math.sqrt(volume[i] / h), h_min), h_max)
+        else:
+            out[i] = h_max
+
+
+@njit(cache=True)
+def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, work, out):
+    """Largest smoothing length of the points within reach of each cell.
+
+    ``out[c]`` is the largest H of the points in the cells within
+    ``ceil(2 H_max / cell_size)`` cells of ``c`` (H_max the largest H of
+    all): every point that can interact with a point of cell ``c``
+    (``r < H_i + H_j <= 2 H_max``) lies in that window, so a target of
+    smoothing length ``H_i`` in cell ``c`` finds all its neighbours within
+    ``H_i + out[c]``. ``work`` and ``out`` hold ``ncx * ncy`` entries.
+    Returns H_max.
+    """
+    h_max = 0.0
+    for c in range(ncx * ncy):
+        m = 0.0
+        for k in range(cell_start[c], cell_start[c + 1]):
+            m = max(m, smoothing[cell_items[k]])
+        out[c] = m
+        h_max = max(h_max, m)
+    window = int(math.ceil(2.0 * h_max / cell_size))
+    # a separable running maximum: along the rows, then along the columns
+    for cy in range(ncy):
+        for cx in range(ncx):
+            m = 0.0
+            for jx in range(max(cx - window, 0), min(cx + window + 1, ncx)):
+                m = max(m, out[cy * ncx + jx])
+            work[cy * ncx + cx] = m
+    for cy in range(ncy):
+        for cx in range(ncx):
+            m = 0.0
+            for jy in range(max(cy - window, 0), min(cy + window + 1, ncy)):
+                m = max(m, work[jy * ncx + cx])
+            out[cy * ncx + cx] = m
+    return h_max
 
 
 @njit(cache=True)
@@ -92,7 +181,8 @@ def depth_and_pressure(
     cell_size,
     cell_start,
     cell_items,
-    smoothing_length,
+    smoothing,
+    reach_of_cell,
     grav_accel,
     pressure_model,
     paper_stiffness,
@@ -127,9 +217,14 @@ def depth_and_pressure(
     n_targets : int
         Number of real particles (the first entries).
     origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items
-        The cell list of all points (:func:`build_cell_list`).
-    smoothing_length : float
-        H (m); the kernel support is 2H.
+        The cell list of all points (:func:`build_cell_list`); ``cell_size``
+        at least twice the smallest smoothing length.
+    smoothing : ndarray of float
+        H (m) of every point (particles and ghosts); a pair uses
+        ``H_ij = (H_i + H_j) / 2``, support ``2 H_ij``. All equal for a fixed
+        smoothing length.
+    reach_of_cell : ndarray of float
+        The largest H within reach of each cell (:func:`cell_reach`).
     grav_accel : float
         g (m/s2).
     pressure_model : int
@@ -146,34 +241,36 @@ def depth_and_pressure(
         ``sum_j k_ij / V_i`` (1/s) of each target. ``depth_out`` must not be
         ``last_depth``.
     """
-    support2 = (2.0 * smoothing_length) ** 2
     mixing = diffusion > 0.0
     for i in prange(n_targets):
         xi = x[i]
         yi = y[i]
+        hi = smoothing[i]
         cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
+        span = max(int(math.ceil((hi + reach_of_cell[cy * ncx + cx]) / cell_size)), 1)
         depth = 0.0
         ax = 0.0
         ay = 0.0
         gain = 0.0
         rate = 0.0
         ci = soil[i] / volume[i]
-        for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+        for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
+            for jx in range(max(cx - span, 0), min(cx + span + 1, ncx)):
                 c = jy * ncx + jx
                 for k in range(cell_start[c], cell_start[c + 1]):
                     j = cell_items[k]
                     dx = xi - x[j]
                     dy = yi - y[j]
                     r2 = dx * dx + dy * dy
-                    if r2 >= support2:
+                    h_pair = 0.5 * (hi + smoothing[j])
+                    if r2 >= 4.0 * h_pair * h_pair:
                         if pressure_model == SPH:
                             continue
                     r = math.sqrt(r2)
-                    depth += volume[j] * wendland(r, smoothing_length)
-                    if r <= 1e-12 * smoothing_length:
+                    depth += volume[j] * wendland(r, h_pair)
+                    if r <= 1e-12 * h_pair:
                         continue  # itself, or a coincident point: no direction
-                    slope = wendland_slope(r, smoothing_length)
+                    slope = wendland_slope(r, h_pair)
                     if pressure_model == SPH:
                         f = grav_accel * volume[j] * slope
                     else:
@@ -214,16 +311,17 @@ def kernel_sums_at_points(
     cell_size,
     cell_start,
     cell_items,
-    smoothing_length,
+    smoothing,
     out,
 ):
-    """Kernel sums ``out[q, k] = sum_j weights[rows[q], j] W(|p_k - x_j|)`` at points.
+    """Kernel sums ``out[q, k] = sum_j weights[rows[q], j] W(|p_k - x_j|; H_j)`` at points.
 
     One pass over the neighbours for the chosen rows of ``weights``: used to
     map particle volume (depth), momentum and soil volume to grid nodes at
-    once. ``cell_size`` must be at least the support 2H.
+    once. Each source spreads its weight over its own kernel (``smoothing[j]``,
+    a scatter sum), so the integral of the sum over the plane is exactly the
+    sum of the weights. ``cell_size`` must be at least the largest support 2H.
     """
-    support2 = (2.0 * smoothing_length) ** 2
     n_weights = rows.shape[0]
     for k in prange(px.shape[0]):
         cx, cy = cell_coordinates(px[k], py[k], origin_x, origin_y, cell_size, ncx, ncy)
@@ -239,7 +337,8 @@ def kernel_sums_at_points(
                     dx = px[k] - x[j]
                     dy = py[k] - y[j]
                     r2 = dx * dx + dy * dy
-                    if r2 < support2:
-                        w = wendland(math.sqrt(r2), smoothing_length)
+                    h = smoothing[j]
+                    if r2 < 4.0 * h * h:
+                        w = wendland(math.sqrt(r2), h)
                         for q in range(n_weights):
                             out[q, k] += weights[rows[q], j] * w
