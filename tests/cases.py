@@ -27,22 +27,27 @@ def ritter_depth(xi, t, h0, g=G):
 
 
 def dam_break(particle_spacing, particle_height, times, reservoir=40, length=120, width=8,
-              h_res=1.0, **kwargs):
-    """Frictionless water dam break in a closed flat channel of 1 m cells.
+              h_res=1.0, dx=1.0, **kwargs):
+    """Frictionless water dam break in a closed flat channel of ``dx`` cells.
 
-    The reservoir fills the cells of x = 1 .. ``reservoir`` m; the dam is the
-    face at x = reservoir + 0.5 m. Returns the node positions past the dam,
-    for each time the profile of the flow depth that the component writes
-    (``debris_flow__flow_depth``) averaged across the channel, and the
-    component.
+    The channel is ``length`` x ``width`` m of core cells (walls all round).
+    The reservoir fills the cells of the first ``reservoir`` metres; the dam is
+    the face ``reservoir`` m from the channel's upstream wall. Returns the node
+    positions past the dam, for each time the profile of the flow depth that
+    the component writes (``debris_flow__flow_depth``) averaged across the
+    channel, and the component.
     """
-    grid = flat_grid((width + 2, length + 2))
+    nx = int(round(length / dx))
+    ny = int(round(width / dx))
+    grid = flat_grid((ny + 2, nx + 2), dx=dx)
     water = grid.add_zeros("surface_water__depth", at="node")
     core = grid.core_nodes
-    water[core[grid.x_of_node[core] <= reservoir]] = h_res
-    flow = DebrisFlowParticles(grid, manning_n=0.0, particle_spacing=particle_spacing,
-                               particle_height=particle_height, **kwargs)
-    dam = reservoir + 0.5
+    wall = 0.5 * dx  # the upstream wall face
+    dam = wall + reservoir
+    water[core[grid.x_of_node[core] < dam]] = h_res
+    if particle_height is not None:  # None: the component's default
+        kwargs["particle_height"] = particle_height
+    flow = DebrisFlowParticles(grid, manning_n=0.0, particle_spacing=particle_spacing, **kwargs)
     depth = grid.at_node["debris_flow__flow_depth"].reshape(grid.shape)
     profiles = []
     elapsed = 0.0
@@ -50,7 +55,24 @@ def dam_break(particle_spacing, particle_height, times, reservoir=40, length=120
         flow.run_one_step(t - elapsed)
         elapsed = t
         profiles.append(depth[1:-1, 1:-1].mean(axis=0))
-    return grid.x_of_node[1 : length + 1] - dam, profiles, flow
+    return grid.x_of_node[1 : nx + 1] - dam, profiles, flow
+
+
+def ritter_errors(xi, depth, t, h_res, g=G):
+    """Contour, dam-depth and mean errors of a profile against Ritter's solution.
+
+    Returns the relative error of the 0.1 ``h_res`` contour (judged against
+    ``1.051 sqrt(g h_res) t``), the depth at the dam site over ``h_res`` (exact:
+    4/9) and the mean absolute depth error over the wave
+    (``-c0 t < xi < 2 c0 t``) over ``h_res``.
+    """
+    c0 = np.sqrt(g * h_res)
+    contour = contour_position(xi, depth, 0.1 * h_res)
+    contour_error = contour / (1.051 * c0 * t) - 1.0
+    dam_depth = float(np.interp(0.0, xi, depth)) / h_res
+    wave = (xi > -c0 * t) & (xi < 2.0 * c0 * t)
+    mean_error = float(np.mean(np.abs(depth[wave] - ritter_depth(xi[wave], t, h_res)))) / h_res
+    return contour_error, dam_depth, mean_error
 
 
 def contour_position(xi, depth, level):

@@ -1,0 +1,230 @@
+"""The flow converges as particles shrink: thin fronts read their true depth.
+
+Ritter's frictionless dam break at three particle sizes, the depth of sparse
+and isolated particles, and a landslide's runout on a 30-degree plane
+(docs/model.md Sections 1, 3 and 10).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from cases import dam_break, flat_grid, ritter_errors
+from landlab_debris import DebrisFlowParticles
+from landlab_debris.particles import DEPTH, ParticleSet
+from landlab_debris.physics.kernel import wendland
+from landlab_debris.raster import flow_at_nodes
+
+H_RES = 2.0
+T = 6.0
+DAM = 4.0 / 9.0
+
+
+def ritter_case(d0, cells=1.0):
+    """The dam break GeoClaw was measured on, with the component's defaults.
+
+    Water 2 m deep behind a dam 80 m down a closed 200 x 14 m channel, read at
+    t = 6 s; grid spacing ``cells * d0``. Returns the contour error of the
+    current and of the maximum flow depth, the depth at the dam over h0 and
+    the mean depth error over h0 (:func:`cases.ritter_errors`).
+    """
+    xi, profiles, flow = dam_break(d0, None, (T,), reservoir=80, length=200, width=14,
+                                   h_res=H_RES, dx=cells * d0, diffusion_coefficient=0.0)
+    contour, dam, mean = ritter_errors(xi, profiles[-1], T, H_RES)
+    grid = flow.grid
+    peak = grid.at_node["debris_flow__max_flow_depth"].reshape(grid.shape)[1:-1, 1:-1]
+    peak_contour = ritter_errors(xi, peak.mean(axis=0), T, H_RES)[0]
+    assert flow.budget.relative_error < 1e-9
+    return contour, peak_contour, dam, mean
+
+
+_results = {}
+
+
+def result(d0, cells=1.0):
+    if (d0, cells) not in _results:
+        _results[d0, cells] = ritter_case(d0, cells)
+    return _results[d0, cells]
+
+
+@pytest.mark.parametrize(
+    "d0", [2.0, 1.0, pytest.param(0.5, marks=pytest.mark.slow)], ids=["d0=2", "d0=1", "d0=0.5"]
+)
+def test_dam_break_converges(d0):
+    """Contour within 5 % at d0 <= 1 m, dam depth within 5 %, mean error falling.
+
+    Tolerances are the issue's targets. Measured (variable smoothing length,
+    defaults): contour of the flow depth +4.1 / -0.7 / -0.7 % and of the
+    maximum depth +4.1 / +0.2 / -0.1 % at d0 = 2 / 1 / 0.5 m; dam depth
+    0.450 / 0.439 / 0.439 h0 (5 % of 4/9 h0 is 0.022 h0); mean error
+    0.025 / 0.016 / 0.009 h0. With the fixed kernel the maximum-depth contour
+    was +3 / +17 / +32 % and the dam depth 0.40-0.43 h0. At d0 = 2 m (7 particles across the channel) the
+    contour is only required within 10 % (docs/model.md Section 10.4).
+    """
+    contour, peak_contour, dam, mean = result(d0)
+    limit = 0.05 if d0 <= 1.0 else 0.10
+    assert abs(contour) < limit
+    # the hazard field: its 0.1 h0 contour must not run ahead of the flow's
+    assert abs(peak_contour) < limit
+    assert dam == pytest.approx(DAM, rel=0.05)
+    if d0 <= 1.0:
+        coarser = result(2.0 * d0)[3]
+        assert mean < coarser
+    if d0 == 0.5:
+        assert mean < 0.02
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("d0", [1.0, 0.5], ids=["d0=1", "d0=0.5"])
+def test_dam_break_with_particles_half_the_node_spacing(d0):
+    """The same with d0 half the grid spacing: the node output is as good.
+
+    Measured: contour +1.6 / -0.4 %, maximum-depth contour +3.5 / +2.3 %,
+    dam depth 0.435 / 0.438 h0, mean error 0.015 / 0.010 h0 at d0 = 1 / 0.5 m
+    (2 / 1 m cells). Same tolerances as on cells of d0.
+    """
+    contour, peak_contour, dam, mean = result(d0, cells=2.0)
+    assert abs(contour) < 0.05
+    assert abs(peak_contour) < 0.05
+    assert dam == pytest.approx(DAM, rel=0.05)
+    assert mean < 0.02
+
+
+def sheet_component(size, smoothing_length="variable"):
+    """A flat closed box of 1 m cells, d0 = 1 m and particle_height 0.5 m, empty."""
+    grid = flat_grid((size + 2, size + 2))
+    flow = DebrisFlowParticles(grid, manning_n=0.0, particle_spacing=1.0, particle_height=0.5,
+                               diffusion_coefficient=0.0, smoothing_length=smoothing_length)
+    return grid, flow
+
+
+def read_depth(flow, x, y, volume, passes=12):
+    """Place particles and let the depth settle (H follows the previous depth)."""
+    solver = flow._solver
+    p = ParticleSet()
+    p.append(x, y, np.full(x.size, volume), np.zeros(x.size))
+    solver.particles = p
+    for _ in range(passes):
+        solver.compute_forces(p, flow._node_code)
+    grid = flow.grid
+    depth = grid.at_node["debris_flow__flow_depth"]
+    flow_at_nodes(solver, flow._node_code, depth, grid.at_node["debris_flow__speed"],
+                  grid.at_node["debris_flow__soil_concentration"])
+    return p.data[DEPTH, : p.n].copy(), depth
+
+
+@pytest.mark.parametrize("spacing", [1.5, 2.0, 3.0])
+def test_sparse_sheet_reads_its_true_depth(spacing):
+    """A uniform sheet of particles ``spacing`` d0 apart reads V/spacing**2 within 10 %.
+
+    A jittered square lattice (10 % of the spacing) fills a closed 36 m box
+    (mirror walls), one particle of V = 0.5 m3 per spacing**2: true depth
+    0.22, 0.125, 0.056 m, all below particle_height, down to a tenth of the
+    fixed kernel's floor V W(0; d0) = 0.28 m. Particles and nodes alike must
+    read it within 10 % (the kernel's own bias on disordered packings at
+    2 sqrt(2) spacings of support is about 1 %; the jitter adds a few %).
+    The fixed kernel is shown to fail on the sparsest sheet. Measured: mean
+    particle depth 1.011 / 1.011 / 1.013 of the truth (fixed kernel: 1.35 /
+    2.23 / 5.01), worst particle within 12 %, node mean 1.000.
+    """
+    size = 36
+    n_side = int(size / spacing)
+    step = size / n_side
+    i, j = np.meshgrid(np.arange(n_side), np.arange(n_side))
+    rng = np.random.default_rng(1)
+    x = 0.5 + (i.ravel() + 0.5) * step + 0.1 * step * rng.uniform(-1, 1, i.size)
+    y = 0.5 + (j.ravel() + 0.5) * step + 0.1 * step * rng.uniform(-1, 1, i.size)
+    volume = 0.5
+    true = volume / step**2
+    grid, flow = sheet_component(size)
+    depth, nodes = read_depth(flow, x, y, volume)
+    assert np.mean(depth) == pytest.approx(true, rel=0.10)
+    assert np.all(np.abs(depth / true - 1.0) < 0.25)  # no particle far off
+    core = grid.core_nodes
+    assert np.mean(nodes[core]) == pytest.approx(true, rel=0.10)
+    # conservative: the node depths hold the particles' volume
+    assert nodes[core].sum() * grid.dx**2 == pytest.approx(volume * x.size, rel=0.01)
+    if spacing == 3.0:
+        grid, fixed = sheet_component(size, "fixed")
+        depth, _ = read_depth(fixed, x, y, volume)
+        assert np.mean(depth) > 2.0 * true  # the floor of a fixed kernel
+
+
+def test_isolated_particle_depth_floor_and_volume():
+    """An isolated particle spreads its volume over the largest kernel, H = 4 d0.
+
+    A lone particle has no depth of its own beyond its kernel: it reads
+    V W(0; 4 d0) = 0.035 particle_height (within 10 %), a sixteenth of the
+    fixed kernel's floor, and the node depths around it hold its volume
+    within 1 % (quadrature of a kernel 4 node spacings wide).
+    """
+    grid, flow = sheet_component(30)
+    volume = 0.5
+    depth, nodes = read_depth(flow, np.array([15.3]), np.array([15.6]), volume)
+    floor = volume * wendland(0.0, 4.0)
+    assert depth[0] == pytest.approx(floor, rel=0.10)
+    assert depth[0] < 0.1 * volume * wendland(0.0, 1.0)
+    assert nodes.sum() * grid.dx**2 == pytest.approx(volume, rel=0.01)
+
+
+def landslide(d0, dx=1.0):
+    """A block of loose soil released on a 30-degree plane that ends in a flat.
+
+    The plane falls along x for 30 m into a flat 40 m long, 16 m wide, closed
+    all round; the block is 5 x 8 cells of 1 m soil near the top (40 m3),
+    ``critical_slope`` 0.3 (below tan 30 degrees = 0.58: it slides, and stops
+    on the flat), ``manning_n`` 0.01, no mixing, ``particle_height`` the
+    default (0.25 m). Run until every particle has joined the bed (or 60 s).
+    Returns the runout (furthest x of a deposit thicker than 5 cm, m past the
+    foot of the slope) and the deposit area (m2 of cells with more than 5 cm).
+    """
+    nx, ny = int(70 / dx), int(16 / dx)
+    grid = flat_grid((ny + 2, nx + 2), dx=dx)
+    x = grid.x_of_node
+    foot = 30.0
+    z = grid.at_node["topographic__elevation"]
+    z[:] = np.tan(np.radians(30.0)) * np.maximum(foot - x, 0.0)
+    soil = grid.at_node["soil__depth"]
+    y = grid.y_of_node
+    block = (x > 3.0) & (x < 9.0) & (np.abs(y - 8.5 * dx) < 4.0) & (grid.status_at_node == 0)
+    soil[block] = 1.0
+    z += soil
+    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    release[block] = 1.0
+    flow = DebrisFlowParticles(grid, critical_slope=0.3, manning_n=0.01,
+                               diffusion_coefficient=0.0, particle_spacing=d0)
+    for _ in range(60):
+        flow.run_one_step(1.0)
+        if flow.number_of_particles == 0:
+            break
+    deposit = grid.at_node["debris_flow__deposit_thickness"]
+    laid = deposit > 0.05
+    assert flow.budget.relative_error < 1e-9
+    return float(x[laid].max() - foot), float(laid.sum() * dx * dx), flow.number_of_particles
+
+
+@pytest.fixture(scope="module")
+def landslides():
+    return landslide(1.0), landslide(0.5)
+
+
+def test_landslide_runout_converges(landslides):
+    """Runout within 5 % between d0 = dx and d0 = dx/2 (measured: 15 m and 15 m)."""
+    (runout_1, _, _), (runout_2, _, _) = landslides
+    assert runout_1 > 10.0  # it did run out onto the flat
+    assert runout_2 == pytest.approx(runout_1, rel=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="not met: the finer particles leave a sparse tail of "
+                   "5-12 cm deposits on the lower slope; 108 m2 at d0 = dx, 188 m2 at dx/2")
+def test_landslide_deposit_area_converges(landslides):
+    """Deposit area within 5 % between d0 = dx and d0 = dx/2 (issue 13): NOT met.
+
+    The deposit is binned (conservative) particle by particle: at d0 = dx a
+    particle lays 0.25 m on its cell, at dx/2 only 6 cm, so the straggling
+    tail that the coarse run lays on a few cells the fine run spreads over
+    many, each above the 5 cm threshold.
+    """
+    (_, area_1, _), (_, area_2, _) = landslides
+    assert area_2 == pytest.approx(area_1, rel=0.05)
