@@ -103,9 +103,10 @@ def build_case(n_particles, slope_deg=20.0, soil_elsewhere=0.0, grid_particles=N
     return grid, block
 
 
-def make_flow(grid, diffusion=0.0, relaxation_steps=50, seed=0):
+def make_flow(grid, diffusion=0.0, relaxation_steps=50, seed=0, smoothing_length=None):
     from landlab_debris import DebrisFlowParticles
 
+    extra = {} if smoothing_length is None else {"smoothing_length": smoothing_length}
     return DebrisFlowParticles(
         grid,
         particle_spacing=SPACING,
@@ -115,6 +116,7 @@ def make_flow(grid, diffusion=0.0, relaxation_steps=50, seed=0):
         diffusion_coefficient=diffusion,
         relaxation_steps=relaxation_steps,
         seed=seed,
+        **extra,
     )
 
 
@@ -154,7 +156,8 @@ def worker(args):
     import numba
 
     grid, _ = build_case(args.worker, args.slope_deg, args.soil, args.grid_for)
-    flow = make_flow(grid, args.diffusion, args.relaxation_steps)
+    flow = make_flow(grid, args.diffusion, args.relaxation_steps,
+                     smoothing_length=args.smoothing_length)
     t0 = time.perf_counter()
     flow.run_one_step(args.warmup_dt)
     warm = time.perf_counter() - t0
@@ -195,6 +198,8 @@ def run_size(n, args):
            "--relaxation-steps", str(args.relaxation_steps),
            "--warmup-dt", repr(args.warmup_dt), "--slope-deg", repr(args.slope_deg),
            "--soil", repr(args.soil), "--grid-for", str(int(max(args.sizes)))]
+    if args.smoothing_length is not None:
+        cmd += ["--smoothing-length", args.smoothing_length]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.stderr.write(done.stderr)
@@ -215,6 +220,8 @@ def add_case_arguments(parser):
                         help="length of the untimed warm-up step (s) (default: 0.01)")
     parser.add_argument("--slope-deg", type=float, default=20.0,
                         help="valley slope (degrees) (default: 20)")
+    parser.add_argument("--smoothing-length", choices=["variable", "fixed"], default=None,
+                        help="smoothing_length of the component (default: its default)")
 
 
 def main(argv=None):

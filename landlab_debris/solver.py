@@ -258,7 +258,8 @@ class ParticleSolver:
     def compute_forces(self, particles, node_code, mixing=False):
         """Kernel depth, pressure acceleration and (if ``mixing``) soil gain rates.
 
-        Returns the cell list used, and the largest mixing rate (1/s).
+        Returns the cell list used with its cell size, and the largest mixing
+        rate (1/s).
         """
         n = particles.n
         if n == 0:
@@ -268,11 +269,16 @@ class ParticleSolver:
         n_ghosts = self.build_ghosts(particles, node_code, max(2.0 * h_max, ph.reach))
         smoothing = self.smoothing_with_ghosts(n, n_ghosts)
         data = particles.data
-        cells = self.cell_list(particles, n + n_ghosts)
+        # Cells of half the fixed support: the search then covers the disc of
+        # reach with 5 x 5 cells less their corners (21 cells of H**2 against
+        # 3 x 3 of 4 H**2: 40 % fewer candidates, measured 25 % faster), and
+        # larger variable supports take more cells, not larger ones.
+        cell_size = 0.5 * ph.reach
+        cells = self.cell_list(particles, n + n_ghosts, cell_size)
         ox, oy, ncx, ncy, start, items = cells
         if ph.variable_smoothing:
             reach_of_cell = np.empty(ncx * ncy)
-            cell_reach(smoothing, ncx, ncy, start, items, ph.reach, np.empty(ncx * ncy),
+            cell_reach(smoothing, ncx, ncy, start, items, cell_size, np.empty(ncx * ncy),
                        reach_of_cell)
         else:
             reach_of_cell = np.full(ncx * ncy, ph.smoothing_length)
@@ -280,13 +286,13 @@ class ParticleSolver:
         rates = self.scratch_row(n, 1)
         depth_and_pressure(
             data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH], n, ox, oy, ncx, ncy,
-            ph.reach, start, items, smoothing, reach_of_cell, ph.grav_accel, ph.pressure_model,
+            cell_size, start, items, smoothing, reach_of_cell, ph.grav_accel, ph.pressure_model,
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
             new_depth, data[AX], data[AY], data[SOIL_GAIN], rates,
         )
         data[DEPTH, :n] = new_depth
-        return cells, float(rates.max()) if mixing else 0.0
+        return (cells, cell_size), float(rates.max()) if mixing else 0.0
 
     def scratch_row(self, n, which=0):
         """Work vector number ``which`` (0 or 1) of length ``n``, reused between steps."""
@@ -374,6 +380,10 @@ class ParticleSolver:
         ph = self.physics
         data = particles.data
         out = self.scratch_row(n)
+        cells, cell_size = cells
+        if cell_size < ph.reach:
+            # the exchange searches 3 x 3 cells of the fixed support
+            cells = self.cell_list(particles, n, ph.reach)
         ox, oy, ncx, ncy, start, items = cells
         parts = max(1, int(math.ceil(dt * rate / MIXING_STABILITY)))
         soil = data[SOIL]

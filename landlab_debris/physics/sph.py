@@ -59,9 +59,10 @@ where particles are at least that dense nothing changes) and
 pair forces stay antisymmetric. An isolated particle then reads
 :math:`0.56 V/H_{max}^2` (0.035 of ``particle_height``), and a sparse sheet,
 whose particles lie about :math:`\sqrt{V/h}` apart, reads its true depth.
-The neighbour search keeps the cell list of side :math:`2 H_{min}`; each
-target searches as many cells as its own H plus the largest H within reach
-(:func:`cell_reach`) require.
+The neighbour search uses a cell list of side :math:`H_{min}` (half the
+fixed support); each target searches as many cells as its own H plus the
+largest H within reach (:func:`cell_reach`) require, skipping the cells
+wholly out of that reach.
 """
 
 import math
@@ -217,8 +218,9 @@ def depth_and_pressure(
     n_targets : int
         Number of real particles (the first entries).
     origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items
-        The cell list of all points (:func:`build_cell_list`); ``cell_size``
-        at least twice the smallest smoothing length.
+        The cell list of all points (:func:`build_cell_list`), of any cell
+        size: each target searches the cells within ``H_i +
+        reach_of_cell[its cell]``.
     smoothing : ndarray of float
         H (m) of every point (particles and ghosts); a pair uses
         ``H_ij = (H_i + H_j) / 2``, support ``2 H_ij``. All equal for a fixed
@@ -247,7 +249,9 @@ def depth_and_pressure(
         yi = y[i]
         hi = smoothing[i]
         cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
-        span = max(int(math.ceil((hi + reach_of_cell[cy * ncx + cx]) / cell_size)), 1)
+        reach = hi + reach_of_cell[cy * ncx + cx]
+        reach2 = reach * reach
+        span = max(int(math.ceil(reach / cell_size)), 1)
         depth = 0.0
         ax = 0.0
         ay = 0.0
@@ -255,7 +259,12 @@ def depth_and_pressure(
         rate = 0.0
         ci = soil[i] / volume[i]
         for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
+            gap_y = max(origin_y + jy * cell_size - yi, yi - origin_y - (jy + 1) * cell_size, 0.0)
             for jx in range(max(cx - span, 0), min(cx + span + 1, ncx)):
+                gap_x = max(origin_x + jx * cell_size - xi, xi - origin_x - (jx + 1) * cell_size,
+                            0.0)
+                if span > 1 and gap_x * gap_x + gap_y * gap_y >= reach2:
+                    continue  # the cell lies wholly out of reach
                 c = jy * ncx + jx
                 for k in range(cell_start[c], cell_start[c + 1]):
                     j = cell_items[k]
