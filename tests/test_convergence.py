@@ -12,7 +12,7 @@ import pytest
 
 from cases import dam_break, flat_grid, ritter_errors
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.particles import DEPTH, ParticleSet
+from landlab_debris.particles import AX, AY, DEPTH, VOLUME, ParticleSet
 from landlab_debris.physics.kernel import wendland
 from landlab_debris.raster import flow_at_nodes
 
@@ -59,8 +59,9 @@ def test_dam_break_converges(d0):
     maximum depth +4.1 / +0.2 / -0.1 % at d0 = 2 / 1 / 0.5 m; dam depth
     0.450 / 0.439 / 0.439 h0 (5 % of 4/9 h0 is 0.022 h0); mean error
     0.025 / 0.016 / 0.009 h0. With the fixed kernel the maximum-depth contour
-    was +3 / +17 / +32 % and the dam depth 0.40-0.43 h0. At d0 = 2 m (7 particles across the channel) the
-    contour is only required within 10 % (docs/model.md Section 10.4).
+    was +3 / +17 / +32 % and the dam depth 0.40-0.43 h0. At d0 = 2 m (7
+    particles across the channel) the contour is only required within 10 %
+    (docs/model.md Section 10.4).
     """
     contour, peak_contour, dam, mean = result(d0)
     limit = 0.05 if d0 <= 1.0 else 0.10
@@ -228,3 +229,33 @@ def test_landslide_deposit_area_converges(landslides):
     """
     (_, area_1, _), (_, area_2, _) = landslides
     assert area_2 == pytest.approx(area_1, rel=0.05)
+
+
+def test_variable_pair_forces_conserve_momentum():
+    """With H_ij = (H_i + H_j)/2 the pressure pair terms are antisymmetric.
+
+    A random cloud of unequal particles, dense in the middle and sparse at
+    its edge (H from d0 to the cap), far from any wall: sum_i V_i a_i is zero
+    to round-off (1e-12 of sum_i V_i |a_i|), while the depth is not uniform.
+    """
+    grid, flow = sheet_component(40)
+    rng = np.random.default_rng(3)
+    radius = np.concatenate([6.0 * rng.uniform(0.0, 1.0, 150) ** 1.5,
+                             rng.uniform(8.0, 10.0, 6)])
+    angle = rng.uniform(0.0, 2.0 * math.pi, radius.size)
+    x = 20.0 + radius * np.cos(angle)
+    y = 20.0 + radius * np.sin(angle)
+    solver = flow._solver
+    p = ParticleSet()
+    p.append(x, y, rng.uniform(0.2, 0.8, x.size), np.zeros(x.size))
+    solver.particles = p
+    for _ in range(6):
+        solver.compute_forces(p, flow._node_code)
+    h = solver.smoothing_lengths(p)
+    assert h.min() < 1.2 and h.max() > 3.0  # the smoothing lengths do vary
+    data = p.data
+    volume = data[VOLUME, : p.n]
+    ax, ay = data[AX, : p.n], data[AY, : p.n]
+    scale = np.sum(volume * np.hypot(ax, ay))
+    assert abs(np.sum(volume * ax)) < 1e-12 * scale
+    assert abs(np.sum(volume * ay)) < 1e-12 * scale
