@@ -277,16 +277,17 @@ class ParticleSolver:
         cells = self.cell_list(particles, n + n_ghosts, cell_size)
         ox, oy, ncx, ncy, start, items = cells
         if ph.variable_smoothing:
+            cell_max = np.empty(ncx * ncy)
             reach_of_cell = np.empty(ncx * ncy)
-            cell_reach(smoothing, ncx, ncy, start, items, cell_size, np.empty(ncx * ncy),
-                       reach_of_cell)
+            cell_reach(smoothing, ncx, ncy, start, items, cell_size, cell_max, reach_of_cell)
         else:
             reach_of_cell = np.full(ncx * ncy, ph.smoothing_length)
+            cell_max = reach_of_cell
         new_depth = self.scratch_row(n, 0)
         rates = self.scratch_row(n, 1)
         depth_and_pressure(
             data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH], n, ox, oy, ncx, ncy,
-            cell_size, start, items, smoothing, reach_of_cell, ph.grav_accel, ph.pressure_model,
+            cell_size, start, items, smoothing, cell_max, reach_of_cell, ph.grav_accel, ph.pressure_model,
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
             new_depth, data[AX], data[AY], data[SOIL_GAIN], rates,

@@ -52,7 +52,8 @@ def test_step_in_concentration_spreads_like_the_diffusion_equation():
     ax = np.empty(n)
     ay = np.empty(n)
     depth_and_pressure(ex, ey, volume, volume, volume, n, ox, oy, ncx, ncy, 2.0, start, items,
-                       np.full(ex.size, 1.0), np.full(ncx * ncy, 1.0), G, SPH, 0.0, 1.0, 1.0,
+                       np.full(ex.size, 1.0), np.full(ncx * ncy, 1.0), np.full(ncx * ncy, 1.0),
+                       G, SPH, 0.0, 1.0, 1.0,
                        0.0, depth, ax, ay, np.empty(n), np.empty(n))
     full_depth = depth[source]
     diffusion = 0.5

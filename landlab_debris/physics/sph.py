@@ -62,11 +62,12 @@ whose particles lie about :math:`\sqrt{V/h}` apart, reads its true depth.
 The neighbour search uses a cell list of side :math:`H_{min}` (half the
 fixed support); each target searches as many cells as its own H plus the
 largest H within reach (:func:`cell_reach`) require, skipping the cells
-wholly out of that reach.
+further than its own H plus the largest H in the cell.
 """
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from .kernel import wendland, wendland_slope
@@ -113,31 +114,33 @@ def variable_smoothing_lengths(volume, last_depth, n, factor, h_min, h_max, out)
 
 
 @njit(cache=True)
-def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, work, out):
-    """Largest smoothing length of the points within reach of each cell.
+def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, cell_max, out):
+    """Largest smoothing length in each cell, and within reach of each cell.
 
-    ``out[c]`` is the largest H of the points in the cells within
+    ``cell_max[c]`` is the largest H of the points in cell ``c`` (0 if
+    empty); ``out[c]`` the largest H of the points in the cells within
     ``ceil(2 H_max / cell_size)`` cells of ``c`` (H_max the largest H of
     all): every point that can interact with a point of cell ``c``
     (``r < H_i + H_j <= 2 H_max``) lies in that window, so a target of
     smoothing length ``H_i`` in cell ``c`` finds all its neighbours within
-    ``H_i + out[c]``. ``work`` and ``out`` hold ``ncx * ncy`` entries.
-    Returns H_max.
+    ``H_i + out[c]``, and none in a cell ``c'`` further than
+    ``H_i + cell_max[c']``. Both hold ``ncx * ncy`` entries. Returns H_max.
     """
     h_max = 0.0
     for c in range(ncx * ncy):
         m = 0.0
         for k in range(cell_start[c], cell_start[c + 1]):
             m = max(m, smoothing[cell_items[k]])
-        out[c] = m
+        cell_max[c] = m
         h_max = max(h_max, m)
+    work = np.empty(ncx * ncy)
     window = int(math.ceil(2.0 * h_max / cell_size))
     # a separable running maximum: along the rows, then along the columns
     for cy in range(ncy):
         for cx in range(ncx):
             m = 0.0
             for jx in range(max(cx - window, 0), min(cx + window + 1, ncx)):
-                m = max(m, out[cy * ncx + jx])
+                m = max(m, cell_max[cy * ncx + jx])
             work[cy * ncx + cx] = m
     for cy in range(ncy):
         for cx in range(ncx):
@@ -183,6 +186,7 @@ def depth_and_pressure(
     cell_start,
     cell_items,
     smoothing,
+    cell_max,
     reach_of_cell,
     grav_accel,
     pressure_model,
@@ -225,8 +229,9 @@ def depth_and_pressure(
         H (m) of every point (particles and ghosts); a pair uses
         ``H_ij = (H_i + H_j) / 2``, support ``2 H_ij``. All equal for a fixed
         smoothing length.
-    reach_of_cell : ndarray of float
-        The largest H within reach of each cell (:func:`cell_reach`).
+    cell_max, reach_of_cell : ndarray of float
+        The largest H in each cell, and within reach of each cell
+        (:func:`cell_reach`).
     grav_accel : float
         g (m/s2).
     pressure_model : int
@@ -250,7 +255,6 @@ def depth_and_pressure(
         hi = smoothing[i]
         cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
         reach = hi + reach_of_cell[cy * ncx + cx]
-        reach2 = reach * reach
         span = max(int(math.ceil(reach / cell_size)), 1)
         depth = 0.0
         ax = 0.0
@@ -263,9 +267,12 @@ def depth_and_pressure(
             for jx in range(max(cx - span, 0), min(cx + span + 1, ncx)):
                 gap_x = max(origin_x + jx * cell_size - xi, xi - origin_x - (jx + 1) * cell_size,
                             0.0)
-                if span > 1 and gap_x * gap_x + gap_y * gap_y >= reach2:
-                    continue  # the cell lies wholly out of reach
                 c = jy * ncx + jx
+                if span > 1:
+                    # skip a cell wholly beyond H_i + the largest H in it
+                    limit = hi + cell_max[c]
+                    if gap_x * gap_x + gap_y * gap_y >= limit * limit:
+                        continue
                 for k in range(cell_start[c], cell_start[c + 1]):
                     j = cell_items[k]
                     dx = xi - x[j]
