@@ -259,3 +259,21 @@ def test_variable_pair_forces_conserve_momentum():
     scale = np.sum(volume * np.hypot(ax, ay))
     assert abs(np.sum(volume * ax)) < 1e-12 * scale
     assert abs(np.sum(volume * ay)) < 1e-12 * scale
+
+
+def test_keywords_and_the_default_particle_height():
+    """particle_height=None is a quarter of the thickest layer; the fixed kernel is a keyword."""
+    grid = flat_grid((6, 6))
+    flow = DebrisFlowParticles(grid)
+    assert flow.particle_height == 0.5  # no layer yet: DEFAULT_PARTICLE_HEIGHT
+    assert flow.smoothing_length == "variable"
+    water = grid.add_zeros("surface_water__depth", at="node")
+    water[grid.core_nodes[:3]] = [0.4, 1.2, 0.8]
+    assert DebrisFlowParticles(grid).particle_height == pytest.approx(0.3)
+    assert DebrisFlowParticles(grid, particle_height=0.1).particle_height == 0.1
+    paper = DebrisFlowParticles(grid, pressure_model="paper")
+    assert paper.smoothing_length == "fixed"
+    with pytest.raises(ValueError):
+        DebrisFlowParticles(grid, pressure_model="paper", smoothing_length="variable")
+    with pytest.raises(ValueError):
+        DebrisFlowParticles(grid, smoothing_length="adaptive")
