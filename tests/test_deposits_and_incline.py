@@ -58,8 +58,9 @@ def test_a_block_settles_into_a_smooth_deposit(dx, d0, courant):
     """Thickness takes many values; surface <= critical_slope + 10 %; volume to 1e-9.
 
     The slope is the centred difference of the surface on the flat (x < 39 m,
-    clear of the plane's foot); the first build deposited in steps of one
-    particle volume.
+    clear of the plane's foot), at nodes whose four neighbours are core nodes
+    (a closed node's elevation is not a surface); the first build deposited in
+    steps of one particle volume.
     """
     grid, flow, released = slide_and_settle(dx, d0, courant)
     deposit = grid.at_node["debris_flow__deposit_thickness"]
@@ -69,7 +70,10 @@ def test_a_block_settles_into_a_smooth_deposit(dx, d0, courant):
     surface = grid.at_node["topographic__elevation"].reshape(grid.shape)
     gy, gx = np.gradient(surface, dx)
     slope = np.hypot(gx, gy).ravel()
-    on_flat = (deposit > 0) & (grid.status_at_node == 0) & (grid.x_of_node < 39)
+    core = np.asarray(grid.status_at_node == 0).reshape(grid.shape)
+    inner = np.zeros(grid.shape, dtype=bool)
+    inner[1:-1, 1:-1] = core[:-2, 1:-1] & core[2:, 1:-1] & core[1:-1, :-2] & core[1:-1, 2:]
+    on_flat = (deposit > 0) & inner.ravel() & (grid.x_of_node < 39)
     assert on_flat.sum() > 20
     assert slope[on_flat].max() <= 1.1 * 0.3
 

@@ -38,12 +38,40 @@ particle per :math:`d_0^2`, it does not scale with depth and is cohesive (zero
 pressure at spacing :math:`d_0`); it is kept so that users can compare.
 
 Both pair terms are antisymmetric in the volumes, so momentum is conserved.
+
+Smoothing length (docs/model.md Sections 1 and 3). With a fixed H, an isolated
+particle reads :math:`V W(0; H) \approx 0.56 V/H^2` however thin the real
+sheet: a sparse front paints a depth floor ahead of the true contour. The
+default is a variable smoothing length that follows the local particle
+spacing,
+
+.. math::
+
+    H_i = \min\left(H_{max}, \max\left(H_{min}, \sqrt{V_i / h_i}\right)\right),
+    \qquad H_{ij} = (H_i + H_j)/2,
+
+computed from the depth of the previous pass (a fixed-point iteration that
+follows the flow; a new particle, of no depth yet, starts at :math:`H_{max}`),
+with :math:`H_{min}` the fixed smoothing length (``kernel_support * d0 / 2``:
+where particles are at least that dense nothing changes) and
+:math:`H_{max}` = ``MAX_SMOOTHING`` d0. Every pair uses the symmetric
+:math:`H_{ij}` in the depth, the pressure gradient and the mixing, so the
+pair forces stay antisymmetric. An isolated particle then reads
+:math:`0.56 V/H_{max}^2` (0.035 of ``particle_height``), and a sparse sheet,
+whose particles lie about :math:`\sqrt{V/h}` apart, reads its true depth.
+The neighbour search uses a cell list of side :math:`H_{min}` (half the
+fixed support); each target searches as many cells as its own H plus the
+largest H within reach (:func:`cell_reach`) require, skipping the cells
+further than its own H plus the largest H in the cell.
 """
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
+from ..terrain import node_of
+from .friction import critical_slope_of
 from .kernel import wendland, wendland_slope
 from .mixing import pair_coefficient
 from .neighbours import cell_coordinates
@@ -56,6 +84,101 @@ PAPER = 1
 PAPER_STIFFNESS = 2.134
 #: Cut-off of the paper's force, in units of d0.
 PAPER_CUTOFF = 1.5
+#: Largest variable smoothing length, in units of d0: caps the depth floor of
+#: an isolated particle at 0.56 / 16 = 0.035 particle heights, and the
+#: neighbour search of the sparsest particles at (2 * 4 / 2)**2 = 16 times the
+#: cell list's area.
+MAX_SMOOTHING = 4.0
+
+
+@njit(parallel=True, cache=True)
+def variable_smoothing_lengths(volume, soil, x, y, last_depth, n, factor, h_min, h_max,
+                               icr_max_at_node, c_max, relation, delta, x0, y0, dx, nrows,
+                               ncols, out):
+    """``out[i] = clip(factor * sqrt(V_i / h_i), h_min, min(h_max, H_pile))``, first ``n``.
+
+    ``last_depth`` is the kernel depth of the previous pass; a particle without
+    one (0, just added) gets the largest value. A particle with a yield stress
+    does not spread flatter than it can stand: its kernel's steepest slope,
+    ``0.5874 V / H**3``, stays at least its critical slope ``i_cr(c)``, so
+    ``H <= H_pile = (0.5874 V / i_cr)**(1/3)`` (a lone lump of debris keeps its
+    depth, and its friction is that of a lump, not of a film); water has no
+    such bound.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> out = np.empty(3)
+    >>> code = np.zeros(4, dtype=np.int8)
+    >>> variable_smoothing_lengths(np.full(3, 1.0), np.zeros(3), np.zeros(3), np.zeros(3),
+    ...                            np.array([4.0, 0.25, 0.0]), 3, 1.0, 1.0, 4.0,
+    ...                            np.full(4, 0.5), 0.6, 0, 1.65, 0.0, 0.0, 1.0, 2, 2, out)
+    >>> out.tolist()
+    [1.0, 2.0, 4.0]
+    >>> variable_smoothing_lengths(np.full(3, 1.0), np.full(3, 0.6), np.zeros(3), np.zeros(3),
+    ...                            np.array([4.0, 0.25, 0.0]), 3, 1.0, 1.0, 4.0,
+    ...                            np.full(4, 0.5), 0.6, 0, 1.65, 0.0, 0.0, 1.0, 2, 2, out)
+    >>> [round(float(v), 3) for v in out]
+    [1.0, 1.055, 1.055]
+    """
+    for i in prange(n):
+        largest = h_max
+        if soil[i] > 0.0:
+            node = node_of(x[i], y[i], x0, y0, dx, nrows, ncols)
+            if node >= 0:
+                icr = critical_slope_of(soil[i] / volume[i], icr_max_at_node[node], c_max,
+                                        relation, delta)
+                if icr > 0.0:
+                    largest = max(min(largest, (PILE_SLOPE * volume[i] / icr) ** (1.0 / 3.0)),
+                                  h_min)
+        h = last_depth[i]
+        if h > 0.0:
+            out[i] = min(max(factor * math.sqrt(volume[i] / h), h_min), largest)
+        else:
+            out[i] = largest
+
+
+#: Steepest slope of the kernel depth of one particle, ``max(-dW/dr) H**3``
+#: (at r = H/2): 35/(4 pi) * 0.5 * 0.75**3.
+PILE_SLOPE = 35.0 / (4.0 * math.pi) * 0.5 * 0.75**3
+
+
+@njit(cache=True)
+def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, cell_max, out):
+    """Largest smoothing length in each cell, and within reach of each cell.
+
+    ``cell_max[c]`` is the largest H of the points in cell ``c`` (0 if
+    empty); ``out[c]`` the largest H of the points in the cells within
+    ``ceil(2 H_max / cell_size)`` cells of ``c`` (H_max the largest H of
+    all): every point that can interact with a point of cell ``c``
+    (``r < H_i + H_j <= 2 H_max``) lies in that window, so a target of
+    smoothing length ``H_i`` in cell ``c`` finds all its neighbours within
+    ``H_i + out[c]``, and none in a cell ``c'`` further than
+    ``H_i + cell_max[c']``. Both hold ``ncx * ncy`` entries. Returns H_max.
+    """
+    h_max = 0.0
+    for c in range(ncx * ncy):
+        m = 0.0
+        for k in range(cell_start[c], cell_start[c + 1]):
+            m = max(m, smoothing[cell_items[k]])
+        cell_max[c] = m
+        h_max = max(h_max, m)
+    work = np.empty(ncx * ncy)
+    window = int(math.ceil(2.0 * h_max / cell_size))
+    # a separable running maximum: along the rows, then along the columns
+    for cy in range(ncy):
+        for cx in range(ncx):
+            m = 0.0
+            for jx in range(max(cx - window, 0), min(cx + window + 1, ncx)):
+                m = max(m, cell_max[cy * ncx + jx])
+            work[cy * ncx + cx] = m
+    for cy in range(ncy):
+        for cx in range(ncx):
+            m = 0.0
+            for jy in range(max(cy - window, 0), min(cy + window + 1, ncy)):
+                m = max(m, work[jy * ncx + cx])
+            out[cy * ncx + cx] = m
+    return h_max
 
 
 @njit(cache=True)
@@ -92,7 +215,9 @@ def depth_and_pressure(
     cell_size,
     cell_start,
     cell_items,
-    smoothing_length,
+    smoothing,
+    cell_max,
+    reach_of_cell,
     grav_accel,
     pressure_model,
     paper_stiffness,
@@ -127,9 +252,16 @@ def depth_and_pressure(
     n_targets : int
         Number of real particles (the first entries).
     origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items
-        The cell list of all points (:func:`build_cell_list`).
-    smoothing_length : float
-        H (m); the kernel support is 2H.
+        The cell list of all points (:func:`build_cell_list`), of any cell
+        size: each target searches the cells within ``H_i +
+        reach_of_cell[its cell]``.
+    smoothing : ndarray of float
+        H (m) of every point (particles and ghosts); a pair uses
+        ``H_ij = (H_i + H_j) / 2``, support ``2 H_ij``. All equal for a fixed
+        smoothing length.
+    cell_max, reach_of_cell : ndarray of float
+        The largest H in each cell, and within reach of each cell
+        (:func:`cell_reach`).
     grav_accel : float
         g (m/s2).
     pressure_model : int
@@ -146,34 +278,45 @@ def depth_and_pressure(
         ``sum_j k_ij / V_i`` (1/s) of each target. ``depth_out`` must not be
         ``last_depth``.
     """
-    support2 = (2.0 * smoothing_length) ** 2
     mixing = diffusion > 0.0
     for i in prange(n_targets):
         xi = x[i]
         yi = y[i]
+        hi = smoothing[i]
         cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
+        reach = hi + reach_of_cell[cy * ncx + cx]
+        span = max(int(math.ceil(reach / cell_size)), 1)
         depth = 0.0
         ax = 0.0
         ay = 0.0
         gain = 0.0
         rate = 0.0
         ci = soil[i] / volume[i]
-        for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+        for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
+            gap_y = max(origin_y + jy * cell_size - yi, yi - origin_y - (jy + 1) * cell_size, 0.0)
+            for jx in range(max(cx - span, 0), min(cx + span + 1, ncx)):
+                gap_x = max(origin_x + jx * cell_size - xi, xi - origin_x - (jx + 1) * cell_size,
+                            0.0)
                 c = jy * ncx + jx
+                if span > 1:
+                    # skip a cell wholly beyond H_i + the largest H in it
+                    limit = hi + cell_max[c]
+                    if gap_x * gap_x + gap_y * gap_y >= limit * limit:
+                        continue
                 for k in range(cell_start[c], cell_start[c + 1]):
                     j = cell_items[k]
                     dx = xi - x[j]
                     dy = yi - y[j]
                     r2 = dx * dx + dy * dy
-                    if r2 >= support2:
+                    h_pair = 0.5 * (hi + smoothing[j])
+                    if r2 >= 4.0 * h_pair * h_pair:
                         if pressure_model == SPH:
                             continue
                     r = math.sqrt(r2)
-                    depth += volume[j] * wendland(r, smoothing_length)
-                    if r <= 1e-12 * smoothing_length:
+                    depth += volume[j] * wendland(r, h_pair)
+                    if r <= 1e-12 * h_pair:
                         continue  # itself, or a coincident point: no direction
-                    slope = wendland_slope(r, smoothing_length)
+                    slope = wendland_slope(r, h_pair)
                     if pressure_model == SPH:
                         f = grav_accel * volume[j] * slope
                     else:
@@ -214,16 +357,17 @@ def kernel_sums_at_points(
     cell_size,
     cell_start,
     cell_items,
-    smoothing_length,
+    smoothing,
     out,
 ):
-    """Kernel sums ``out[q, k] = sum_j weights[rows[q], j] W(|p_k - x_j|)`` at points.
+    """Kernel sums ``out[q, k] = sum_j weights[rows[q], j] W(|p_k - x_j|; H_j)`` at points.
 
     One pass over the neighbours for the chosen rows of ``weights``: used to
     map particle volume (depth), momentum and soil volume to grid nodes at
-    once. ``cell_size`` must be at least the support 2H.
+    once. Each source spreads its weight over its own kernel (``smoothing[j]``,
+    a scatter sum), so the integral of the sum over the plane is exactly the
+    sum of the weights. ``cell_size`` must be at least the largest support 2H.
     """
-    support2 = (2.0 * smoothing_length) ** 2
     n_weights = rows.shape[0]
     for k in prange(px.shape[0]):
         cx, cy = cell_coordinates(px[k], py[k], origin_x, origin_y, cell_size, ncx, ncy)
@@ -239,7 +383,8 @@ def kernel_sums_at_points(
                     dx = px[k] - x[j]
                     dy = py[k] - y[j]
                     r2 = dx * dx + dy * dy
-                    if r2 < support2:
-                        w = wendland(math.sqrt(r2), smoothing_length)
+                    h = smoothing[j]
+                    if r2 < 4.0 * h * h:
+                        w = wendland(math.sqrt(r2), h)
                         for q in range(n_weights):
                             out[q, k] += weights[rows[q], j] * w
