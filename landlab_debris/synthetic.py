@@ -4,7 +4,10 @@ r"""Generated terrain for demonstrations, tests and benchmarks: no data files ne
 a raster: steep side slopes, a channel whose gradient eases from steep
 upstream to gentle on a fan at the outlet, and a layer of soil.
 :func:`landslide` marks a patch of that soil as failing, in
-``debris_flow__release_thickness``.
+``debris_flow__release_thickness``. :func:`catchment` builds the kind of
+catchment of the paper's field case (docs/model.md Section 11): steep upper
+branches joining a gentler lower channel that opens onto a fan, with the node
+field ``catchment__zone`` saying which part each node belongs to.
 
 The channel bed follows a gradient that changes smoothly from ``fan_gradient``
 at the outlet to ``channel_gradient`` upstream,
@@ -27,9 +30,18 @@ import math
 import numpy as np
 from landlab import NodeStatus, RasterModelGrid
 
-__all__ = ["valley", "landslide"]
+__all__ = ["valley", "landslide", "catchment", "HILLSLOPE", "BRANCH", "CHANNEL", "FAN",
+           "ZONE", "ZONES"]
 
 _RELEASE = "debris_flow__release_thickness"
+
+#: Name of the node field of :func:`catchment` that holds the zone codes.
+ZONE = "catchment__zone"
+#: Zone codes of :func:`catchment`: slopes and ridges, the floor of an upper
+#: branch, the floor of the lower channel, the fan below the valley mouth.
+HILLSLOPE, BRANCH, CHANNEL, FAN = 0, 1, 2, 3
+#: Names of the zone codes.
+ZONES = {HILLSLOPE: "hillslope", BRANCH: "upper branches", CHANNEL: "lower channel", FAN: "fan"}
 
 
 def _channel_profile(y, channel_gradient, fan_gradient, break_distance, transition):
@@ -239,3 +251,199 @@ def landslide(grid, centre, radius, depth):
     soil += excess
     grid.at_node["topographic__elevation"] += excess
     return release
+
+
+def _segment_distance(px, py, ax, ay, bx, by):
+    """Distance of points from the segment A-B, and the position t (0-1) of the closest point."""
+    ux, uy = bx - ax, by - ay
+    t = np.clip(((px - ax) * ux + (py - ay) * uy) / (ux * ux + uy * uy), 0.0, 1.0)
+    return np.hypot(px - ax - t * ux, py - ay - t * uy), t
+
+
+def catchment(
+    shape=(72, 48),
+    spacing=10.0,
+    *,
+    branches=3,
+    branch_gradient=0.27,
+    channel_gradient=0.09,
+    fan_gradient=0.05,
+    channel_length=None,
+    fan_length=None,
+    floor_width=None,
+    side_gradient=(0.4, 0.9),
+    side_width=None,
+    front_gradient=None,
+    slope_soil=1.0,
+    floor_soil=2.0,
+    fan_soil=0.5,
+    outlet_elevation=0.0,
+):
+    r"""A branching steep valley opening onto a fan, on a new raster.
+
+    The kind of catchment of the paper's field case (docs/model.md Section
+    11: upper branches of gradient 0.27-0.28, a lower channel of 0.09, a fan
+    through the town): ``branches`` straight upper branches of gradient
+    ``branch_gradient`` (along their own length) meet at a junction and
+    continue as one lower channel of gradient ``channel_gradient`` down to
+    the valley mouth, below which a conical fan of gradient ``fan_gradient``
+    (radially from the mouth) reaches the open bottom (low-y) edge.
+
+    Each channel has a flat floor ``floor_width`` wide. Away from it the side
+    slopes rise with a gradient that steepens with the distance :math:`d`
+    from the floor's edge, from :math:`g_0` to :math:`g_1` (``side_gradient``)
+    over ``side_width`` :math:`W`, and stays :math:`g_1` beyond,
+
+    .. math::
+
+        z = z_{axis} + g_0 d + \frac{g_1 - g_0}{2 W} \min(d, W)^2
+            + g_1 \max(d - W, 0)
+
+    (the lowest of the values given by the channel segments, so that ridges
+    form between the branches). The mountain front along the valley mouth
+    rises at ``front_gradient`` from the fan. The surface follows these
+    gradients exactly; the bedrock lies ``soil__depth`` below it.
+
+    Parameters
+    ----------
+    shape : tuple of int, optional
+        Number of node rows (y, along the valley) and columns (x), each >= 12.
+    spacing : float, optional
+        Node spacing (m).
+    branches : {2, 3}, optional
+        Number of upper branches.
+    branch_gradient, channel_gradient, fan_gradient : float, optional
+        Gradients (m/m) of the upper branches, the lower channel and the fan.
+    channel_length : float, optional
+        Length (m) of the lower channel, from the valley mouth to the
+        junction; defaults to 30 % of the grid's length.
+    fan_length : float, optional
+        Distance (m) from the outlet edge to the valley mouth; defaults to
+        25 % of the grid's length.
+    floor_width : float, optional
+        Width (m) of the flat floor of every channel; defaults to two node
+        spacings.
+    side_gradient : float or tuple of float, optional
+        Gradient of the side slopes at the floor's edge and far from it,
+        ``(g0, g1)``; a single number for a constant gradient. Both must be
+        steeper than ``branch_gradient``.
+    side_width : float, optional
+        Distance (m) over which the side slopes steepen from g0 to g1;
+        defaults to a fifth of the grid's width.
+    front_gradient : float, optional
+        Gradient of the mountain front beside the valley mouth; defaults to
+        g1.
+    slope_soil, floor_soil, fan_soil : float, optional
+        Thickness of soil (m, >= 0) on the slopes and ridges, on the channel
+        floors, and on the fan.
+    outlet_elevation : float, optional
+        Elevation (m) of the fan where its axis meets the outlet edge; the
+        surface at the valley mouth is ``outlet_elevation + fan_gradient *
+        fan_length``.
+
+    Returns
+    -------
+    RasterModelGrid
+        With node fields ``topographic__elevation`` and ``soil__depth`` (m),
+        and ``catchment__zone`` (int8): :data:`HILLSLOPE` (0), :data:`BRANCH`
+        (1: floor of an upper branch), :data:`CHANNEL` (2: floor of the lower
+        channel) and :data:`FAN` (3: below the valley mouth). The valley
+        mouth is the line ``y = fan_length`` (the lowest y of the non-fan
+        nodes is one spacing above the highest fan row). The left, right and
+        top edges are closed, the bottom edge beyond the fan is open
+        (``NodeStatus.FIXED_VALUE``), its corners closed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from landlab_debris.synthetic import BRANCH, CHANNEL, FAN, ZONE, catchment
+    >>> grid = catchment((40, 30), 10.0, branches=2)
+    >>> zone = grid.at_node[ZONE]
+    >>> sorted(set(zone.tolist()))
+    [0, 1, 2, 3]
+    >>> z = grid.at_node["topographic__elevation"]
+    >>> bool(np.all(np.isfinite(z)) and np.all(grid.at_node["soil__depth"] >= 0.0))
+    True
+    >>> # the channel floor has thicker soil than the fan, and stands above it
+    >>> soil = grid.at_node["soil__depth"]
+    >>> float(soil[zone == CHANNEL].min()), float(soil[zone == FAN].max())
+    (2.0, 0.5)
+    >>> bool(z[zone == CHANNEL].min() > z[zone == FAN].max())
+    True
+    """
+    if len(shape) != 2 or min(shape) < 12:
+        raise ValueError(f"shape: expected (rows, columns), each >= 12, got {shape!r}")
+    if not spacing > 0.0:
+        raise ValueError(f"spacing: must be > 0, got {spacing}")
+    if branches not in (2, 3):
+        raise ValueError(f"branches: must be 2 or 3, got {branches!r}")
+    for name, value in (("branch_gradient", branch_gradient),
+                        ("channel_gradient", channel_gradient), ("fan_gradient", fan_gradient)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name}: must be > 0, got {value}")
+    g0, g1 = (side_gradient, side_gradient) if np.isscalar(side_gradient) else side_gradient
+    if not (branch_gradient < g0 <= g1 and math.isfinite(g1)):
+        raise ValueError("side_gradient: must satisfy branch_gradient < g0 <= g1, "
+                         f"got {side_gradient!r}")
+    for name, value in (("slope_soil", slope_soil), ("floor_soil", floor_soil),
+                        ("fan_soil", fan_soil)):
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ValueError(f"{name}: must be finite and >= 0, got {value}")
+
+    grid = RasterModelGrid(shape, xy_spacing=spacing)
+    length = (shape[0] - 1) * spacing
+    width = (shape[1] - 1) * spacing
+    fan_length = 0.25 * length if fan_length is None else float(fan_length)
+    channel_length = 0.3 * length if channel_length is None else float(channel_length)
+    half_floor = 0.5 * (2.0 * spacing if floor_width is None else float(floor_width))
+    side_width = 0.2 * width if side_width is None else float(side_width)
+    front_gradient = g1 if front_gradient is None else float(front_gradient)
+    top = length - 3.0 * spacing  # the branches end three rows below the closed top edge
+    if not (0.0 < fan_length and fan_length + channel_length < top - 2.0 * spacing):
+        raise ValueError("fan_length and channel_length: the fan, the lower channel and "
+                         "the branches must fit along the grid")
+    if not (side_width > 0.0 and half_floor >= 0.0):
+        raise ValueError("side_width must be > 0 and floor_width >= 0")
+
+    x = grid.x_of_node
+    y = grid.y_of_node
+    xc = 0.5 * width
+    mouth = fan_length
+    junction = fan_length + channel_length
+    z_mouth = outlet_elevation + fan_gradient * fan_length
+    z_junction = z_mouth + channel_gradient * channel_length
+    spread = 0.3 * width if branches == 3 else 0.25 * width
+    heads = [xc - spread, xc, xc + spread] if branches == 3 else [xc - spread, xc + spread]
+
+    def rise(d):
+        d = np.maximum(d - half_floor, 0.0)
+        near = np.minimum(d, side_width)
+        return g0 * near + 0.5 * (g1 - g0) / side_width * near**2 + g1 * (d - near)
+
+    # the lower channel, then each branch: axis elevation plus the side slopes
+    d, t = _segment_distance(x, y, xc, mouth, xc, junction)
+    surface = z_mouth + t * (z_junction - z_mouth) + rise(d)
+    zone = np.where(d <= half_floor + 1e-9 * spacing, CHANNEL, HILLSLOPE).astype(np.int8)
+    for hx in heads:
+        run = math.hypot(hx - xc, top - junction)
+        d, t = _segment_distance(x, y, xc, junction, hx, top)
+        candidate = z_junction + t * branch_gradient * run + rise(d)
+        floor = (d <= half_floor + 1e-9 * spacing) & (t > 0.0) & (candidate < surface)
+        zone[floor] = BRANCH
+        surface = np.minimum(surface, candidate)
+    # the mountain front beside the mouth, and the fan below it
+    surface = np.minimum(surface, z_mouth + front_gradient * (y - mouth))
+    fan = z_mouth - fan_gradient * np.hypot(x - xc, y - mouth)
+    below = y < mouth - 1e-9 * spacing
+    surface = np.where(below, np.maximum(fan, surface), surface)
+    zone[below] = FAN
+
+    soil = np.where(zone == HILLSLOPE, slope_soil,
+                    np.where(zone == FAN, fan_soil, floor_soil)).astype(float)
+    grid.add_field("topographic__elevation", surface, at="node")
+    grid.add_field("soil__depth", soil, at="node")
+    grid.add_field(ZONE, zone, at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
+    bottom = grid.nodes_at_bottom_edge
+    grid.status_at_node[[bottom[0], bottom[-1]]] = NodeStatus.CLOSED
+    return grid

@@ -5,7 +5,8 @@ import pytest
 from landlab import NodeStatus
 
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.synthetic import (BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment,
+                                       landslide, valley)
 
 
 @pytest.fixture(scope="module")
@@ -195,3 +196,119 @@ def test_released_volume_is_what_the_component_releases():
     assert budget.soil.released + budget.water.released == pytest.approx(volume, rel=1e-12)
     assert budget.water.added == pytest.approx(0.4 * volume, rel=1e-12)  # dry pores
     assert budget.soil.moving + budget.water.moving == pytest.approx(volume, rel=1e-12)
+
+
+# -- catchment -----------------------------------------------------------------------
+
+
+def _branch_fits(grid):
+    """Gradient (m/m) of each upper branch: a straight-line fit of the floor's surface
+    against the distance from the junction, the branches told apart by their bearing."""
+    zone = grid.at_node[ZONE]
+    channel = np.flatnonzero(zone == CHANNEL)
+    xc = grid.x_of_node[channel].mean()
+    yj = grid.y_of_node[channel].max() + 0.5 * grid.dy  # the junction: the channel's top
+    floor = np.flatnonzero(zone == BRANCH)
+    dx = grid.x_of_node[floor] - xc
+    dy = grid.y_of_node[floor] - yj
+    r = np.hypot(dx, dy)
+    bearing = np.sign(np.round(np.degrees(np.arctan2(dx, dy)) / 10.0))  # left, middle, right
+    z = grid.at_node["topographic__elevation"][floor]
+    fits = []
+    for b in np.unique(bearing[r > 60.0]):
+        pick = (bearing == b) & (r > 60.0)
+        if pick.sum() >= 8:
+            fits.append(np.polyfit(r[pick], z[pick], 1)[0])
+    return fits
+
+
+@pytest.fixture(scope="module")
+def default_catchment():
+    return catchment()
+
+
+@pytest.mark.parametrize("branches", [2, 3])
+def test_catchment_branch_and_channel_gradients(branches):
+    grid = catchment(branches=branches)
+    fits = _branch_fits(grid)
+    # the fit's distance is the straight-line distance from the junction, within
+    # half a floor width of the axis: 2 % off at 60 m or more, hence 0.01 (4 %)
+    assert len(fits) == branches
+    np.testing.assert_allclose(fits, 0.27, atol=0.01)
+    zone = grid.at_node[ZONE]
+    z = grid.at_node["topographic__elevation"]
+    channel = zone == CHANNEL
+    # the lower channel's floor is level across: its gradient is exact along y
+    slope = np.polyfit(grid.y_of_node[channel], z[channel], 1)[0]
+    assert slope == pytest.approx(0.09, abs=1e-9)
+
+
+def test_catchment_fan_below_the_mouth():
+    grid = catchment(fan_length=175.0, outlet_elevation=3.0)
+    zone = grid.at_node[ZONE]
+    z = grid.at_node["topographic__elevation"]
+    fan = zone == FAN
+    assert fan.sum() > 0.1 * grid.number_of_nodes
+    channel = zone == CHANNEL
+    assert grid.y_of_node[fan].max() < 175.0 < grid.y_of_node[channel].min()
+    # a cone of gradient 0.05 from the mouth (x of the axis, y = fan_length),
+    # except where the mountain front stands above it beside the mouth
+    xc = grid.x_of_node[channel].mean()
+    r = np.hypot(grid.x_of_node - xc, grid.y_of_node - 175.0)
+    cone = 3.0 + 0.05 * 175.0 - 0.05 * r
+    assert np.all(z[fan] >= cone[fan] - 1e-9)
+    below = fan & (grid.y_of_node < 160.0)
+    np.testing.assert_allclose(z[below], cone[below], atol=1e-9)
+    # everything on the fan is lower than the channel, and the outlet edge is lowest
+    assert z[fan].max() <= z[channel].min()
+    open_nodes = np.flatnonzero(grid.status_at_node != NodeStatus.CLOSED)
+    assert open_nodes[np.argmin(z[open_nodes])] in grid.nodes_at_bottom_edge
+
+
+def test_catchment_side_slopes_steeper_than_channel(default_catchment):
+    grid = default_catchment
+    zone = grid.at_node[ZONE].reshape(grid.shape)
+    z = grid.at_node["topographic__elevation"].reshape(grid.shape)
+    gy, gx = np.gradient(z, grid.dy, grid.dx)
+    steepness = np.hypot(gx, gy)
+    # along the lower channel, the hillslopes two or more nodes from its floor
+    # (central differences straddle the floor's edge before that) are steeper
+    # than the 0.27 branches, and reach the far gradient 0.9 of the sides
+    rows = np.unique(np.flatnonzero(zone == CHANNEL) // grid.shape[1])
+    floor = zone == CHANNEL
+    near = floor.copy()
+    for shift in (-1, 1):
+        near |= np.roll(floor, shift, axis=1)
+    hill = (zone == HILLSLOPE) & ~near
+    hill[:, [0, 1, -2, -1]] = False  # the closed edges and their neighbours
+    values = steepness[rows][hill[rows]]
+    assert values.min() > 0.35
+    assert values.max() == pytest.approx(0.9, abs=0.02)
+
+
+def test_catchment_fields_soil_and_boundaries(default_catchment):
+    grid = default_catchment
+    assert 2000 < grid.number_of_nodes < 6000 and grid.dx == 10.0
+    soil = grid.at_node["soil__depth"]
+    zone = grid.at_node[ZONE]
+    assert np.all(np.isfinite(grid.at_node["topographic__elevation"]))
+    assert np.all(soil >= 0.0)
+    assert soil[zone == CHANNEL].min() > soil[zone == HILLSLOPE].max()  # thicker on the floor
+    assert soil[zone == BRANCH].min() > soil[zone == HILLSLOPE].max()
+    assert set(np.unique(zone).tolist()) == {HILLSLOPE, BRANCH, CHANNEL, FAN}
+    status = grid.status_at_node
+    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge, grid.nodes_at_top_edge):
+        assert np.all(status[edge] == NodeStatus.CLOSED)
+    bottom = grid.nodes_at_bottom_edge
+    assert np.all(status[bottom[1:-1]] == NodeStatus.FIXED_VALUE)
+    assert np.all(zone[bottom] == FAN)  # the outlet lies beyond the fan
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [{"shape": (10, 30)}, {"branches": 4}, {"side_gradient": (0.2, 0.9)},
+     {"slope_soil": -1.0}, {"channel_gradient": 0.0}, {"fan_length": 900.0}],
+)
+def test_catchment_rejects_bad_arguments(kwargs):
+    with pytest.raises(ValueError):
+        catchment(**kwargs)
