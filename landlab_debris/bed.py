@@ -72,6 +72,9 @@ class Bed:
         Soil concentration of in-situ soil and of soil added from outside.
     saturation : float
         Fraction of the in-situ pore space filled with free water.
+    loose : ndarray, optional
+        Thickness (m) of loose deposit at the top of each column (saturated,
+        at ``max_concentration``), e.g. left by an earlier run.
 
     Examples
     --------
@@ -81,15 +84,17 @@ class Bed:
     (7.2, 2.4)
     """
 
-    def __init__(self, thickness, cell_area, max_concentration, saturation):
+    def __init__(self, thickness, cell_area, max_concentration, saturation, loose=None):
         self.cell_area = float(cell_area)
         self.max_concentration = float(max_concentration)
         self.saturation = float(saturation)
-        self.soil = max_concentration * thickness * cell_area
-        self.water = self.pore_water(thickness) * cell_area
-        self.loose = np.zeros_like(self.soil)  # thickness of loose deposit on top (m)
-        self.loose_soil = np.zeros_like(self.soil)
-        self.loose_water = np.zeros_like(self.soil)
+        # thickness of loose deposit on top (m), saturated at max_concentration
+        self.loose = np.zeros(thickness.size) if loose is None else np.minimum(loose, thickness)
+        self.loose_soil = max_concentration * self.loose * cell_area
+        self.loose_water = (1.0 - max_concentration) * self.loose * cell_area
+        in_situ = thickness - self.loose
+        self.soil = max_concentration * in_situ * cell_area + self.loose_soil
+        self.water = self.pore_water(in_situ) * cell_area + self.loose_water
         self.last_thickness = thickness.copy()
 
     def pore_water(self, thickness):

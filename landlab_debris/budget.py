@@ -2,7 +2,7 @@
 
 For each of soil and water (m3)::
 
-    moving + bed + outflow == initial_bed + added + external
+    moving + bed + outflow + pending == initial_bed + added + external
 
 ``released``, ``entrained`` and ``deposited`` are the cumulative transfers
 between the bed and the flow; they appear on neither side because they move
@@ -27,10 +27,13 @@ class VolumeBudget:
     initial_bed : float
         In the bed when the component was created.
     added : float
-        Entered the flow from outside: ``surface_water__depth``, and the water
-        that fills the pores of released soil (it moves saturated).
+        Entered from outside: ``surface_water__depth``, rain that ran off
+        (pending or seeded), and the water that fills the pores of released
+        soil (it moves saturated).
     external : float
         Net change of the bed made by other components between calls.
+    pending : float
+        Rain on the cells not yet turned into particles (water only).
     released, entrained, deposited : float
         Cumulative transfers bed -> flow (release, entrainment) and flow -> bed.
         ``released`` is all that a release set moving, the water that
@@ -46,12 +49,13 @@ class VolumeBudget:
     released: float
     entrained: float
     deposited: float
+    pending: float = 0.0
 
     @property
     def imbalance(self):
         """What the stores hold beyond what came in (m3); zero to round-off."""
-        return self.moving + self.bed + self.outflow - (self.initial_bed + self.added
-                                                        + self.external)
+        stores = self.moving + self.bed + self.outflow + self.pending
+        return stores - (self.initial_bed + self.added + self.external)
 
     @property
     def relative_error(self):

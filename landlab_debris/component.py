@@ -10,6 +10,7 @@ from landlab import Component, NodeStatus
 from .bed import Bed
 from .budget import Budget, VolumeBudget
 from .physics.sph import PAPER
+from .rain import Rain
 from .raster import flow_at_nodes
 from .seeding import layer_particles
 from .solver import (
@@ -20,7 +21,7 @@ from .solver import (
     pressure_code,
     relation_code,
 )
-from .terrain import INTERIOR, OUTLET, WALL
+from .terrain import INTERIOR, WALL, node_codes
 from .validate import (
     node_parameter,
     require_choice,
@@ -34,6 +35,8 @@ WATER_RELAXATION = 3e-6
 
 _RELEASE = "debris_flow__release_thickness"
 _WATER = "surface_water__depth"
+_RAIN = "rainfall__flux"
+_LOOSE = "debris_flow__loose_deposit_thickness"
 #: ``particle_height`` left None: this fraction of the thickest released or
 #: added layer (4 particles per d0**2 there, about 2 apart on a side) ...
 PARTICLE_HEIGHT_FRACTION = 0.25
@@ -132,6 +135,18 @@ class DebrisFlowParticles(Component):
         than its critical slope only while it can dilute that layer, mixed
         with itself, below the concentration that holds the layer, so a film
         much thinner than it leaves such a bed alone.
+    rainfall_intensity : float or array_like, optional
+        Rain (mm/hr) on the core nodes, scalar or per node, added to the
+        optional field ``rainfall__flux``; settable between calls, so that a
+        hyetograph is a loop. :meth:`add_rainfall` adds a cumulative depth at
+        once.
+    runoff_coefficient : float or array_like, optional
+        Fraction (0 to 1) of the rain that runs off as surface water, scalar
+        or per node; the rest infiltrates and leaves the model.
+    rain_particle_depth : float, optional
+        Depth of runoff (m) a cell gathers before it becomes water particles;
+        until then it is pending (``budget.water.pending``) and carried over.
+        Smaller: rain enters sooner, as more and smaller particles.
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
         of a follow-up study with this model. It sets the mixing between
@@ -302,6 +317,22 @@ class DebrisFlowParticles(Component):
             "mapping": "node",
             "doc": "Thickness of soil that fails and starts to move at the next step",
         },
+        _RAIN: {
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "mm/hr",
+            "mapping": "node",
+            "doc": "Depth of water delivered per unit time in each storm",
+        },
+        _LOOSE: {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Thickness of loose deposit, left by debris flows, at the top of soil__depth",
+        },
         _WATER: {
             "dtype": float,
             "intent": "inout",
@@ -403,6 +434,9 @@ class DebrisFlowParticles(Component):
         bed_critical_slope=None,
         bed_saturation=0.0,
         bed_layer_thickness=0.01,
+        rainfall_intensity=0.0,
+        runoff_coefficient=1.0,
+        rain_particle_depth=0.005,
         diffusion_coefficient=0.004,
         max_concentration=0.6,
         critical_slope_relation="linear",
@@ -479,9 +513,10 @@ class DebrisFlowParticles(Component):
         self._relaxation_steps = int(relaxation_steps)
         self._arrival_depth = require_number("arrival_depth", arrival_depth, low=0.0,
                                              low_open=True)
+        rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
         self._check_boundaries()
         self._check_bed()
-        for name in (_RELEASE, _WATER):
+        for name in (_RELEASE, _WATER, _RAIN, _LOOSE):
             if name in grid.at_node:
                 self._check_source(name)
 
@@ -523,7 +558,11 @@ class DebrisFlowParticles(Component):
             grid.at_node["debris_flow__arrival_time"].fill(np.nan)
         self._node_code = self._build_node_code()
         self._bc_code = grid.bc_set_code
-        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max, saturation)
+        if _LOOSE not in grid.at_node:
+            grid.add_zeros(_LOOSE, at="node")
+        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max, saturation,
+                        loose=grid.at_node[_LOOSE].copy())
+        self._rain = rain
         self._initial_bed_soil = self._bed.soil_volume()
         self._initial_bed_water = self._bed.water_volume()
         self._added_water = 0.0
@@ -566,6 +605,13 @@ class DebrisFlowParticles(Component):
 
     def _check_source(self, name):
         require_field_values(self._grid, name, self._grid.core_nodes)
+        if name == _LOOSE:
+            active = self._active_nodes()
+            excess = self._grid.at_node[_LOOSE][active] - self._grid.at_node["soil__depth"][active]
+            if np.any(excess > 1e-9):
+                raise ValueError(
+                    f"{_LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s)"
+                )
         if name == _RELEASE:
             core = self._grid.core_nodes
             excess = self._grid.at_node[_RELEASE][core] - self._grid.at_node["soil__depth"][core]
@@ -575,11 +621,7 @@ class DebrisFlowParticles(Component):
                 )
 
     def _build_node_code(self):
-        status = self._grid.status_at_node
-        code = np.full(status.size, INTERIOR, dtype=np.int8)
-        code[(status == NodeStatus.FIXED_VALUE) | (status == NodeStatus.FIXED_GRADIENT)] = OUTLET
-        code[status == NodeStatus.CLOSED] = WALL
-        return code
+        return node_codes(self._grid.status_at_node)
 
     # -- parameters ------------------------------------------------------------
     @property
@@ -737,6 +779,7 @@ class DebrisFlowParticles(Component):
             released=self._released_water,
             entrained=s.entrained_water,
             deposited=s.deposited_water,
+            pending=self._rain.pending_volume,
         )
         return Budget(soil=soil, water=water)
 
@@ -755,7 +798,7 @@ class DebrisFlowParticles(Component):
             self._check_boundaries()
         self._check_bed()
         sources = [name for name in (_RELEASE, _WATER) if name in grid.at_node]
-        for name in sources:
+        for name in sources + [name for name in (_RAIN, _LOOSE) if name in grid.at_node]:
             self._check_source(name)
         # Every check has passed: from here on the fields change.
         if grid.bc_set_code != self._bc_code:
@@ -768,11 +811,83 @@ class DebrisFlowParticles(Component):
         self._external_water += water_change
         for name in sources:
             self._seed(name)
+        flux = grid.at_node[_RAIN] if _RAIN in grid.at_node else None
+        self._added_water += self._rain.fall(dt, flux)
+        self._seed_rain()
 
         fields = grid.at_node
-        arrays = GridArrays(
-            surface=surface,
-            thickness=thickness,
+        arrays = self._grid_arrays()
+        self._clock[0] = self._time - self._event_start
+        remaining = dt
+        while remaining > 0.0 and self._solver.particles.n > 0:
+            remaining -= self._solver.step(remaining, arrays, self._bed)
+            if remaining <= 1e-12 * dt:
+                break  # the round-off left by summing the sub-steps
+        self._time += dt
+        self._bed.remember(thickness)
+        fields[_LOOSE][:] = self._bed.loose
+        flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
+                      fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
+        np.maximum(fields["debris_flow__max_flow_depth"], fields["debris_flow__flow_depth"],
+                   out=fields["debris_flow__max_flow_depth"])
+        np.maximum(fields["debris_flow__max_speed"], fields["debris_flow__speed"],
+                   out=fields["debris_flow__max_speed"])
+        np.maximum(fields["debris_flow__max_momentum_flux"],
+                   fields["debris_flow__flow_depth"] * fields["debris_flow__speed"] ** 2,
+                   out=fields["debris_flow__max_momentum_flux"])
+        arrival = fields["debris_flow__arrival_time"]
+        reached = np.isnan(arrival) & (fields["debris_flow__flow_depth"] >= self._arrival_depth)
+        arrival[reached] = self._time - self._event_start
+        np.subtract(fields["debris_flow__deposit_thickness"],
+                    fields["debris_flow__erosion_depth"],
+                    out=fields["debris_flow__net_bed_change"])
+
+    # -- rain --------------------------------------------------------------------
+    @property
+    def rainfall_intensity(self):
+        """Rain (mm/hr) at each node, read-only; assign a scalar or node array to change it."""
+        return self._rain.intensity
+
+    @rainfall_intensity.setter
+    def rainfall_intensity(self, value):
+        self._rain.intensity = value
+
+    @property
+    def runoff_coefficient(self):
+        """Fraction of the rain that runs off, at each node, read-only."""
+        return self._rain.runoff_coefficient
+
+    @property
+    def rain_particle_depth(self):
+        """Depth of runoff (m) a cell gathers before it becomes water particles."""
+        return self._rain.particle_depth
+
+    def add_rainfall(self, depth):
+        """A cumulative rainfall of ``depth`` mm (scalar or per node) at once.
+
+        It runs off (times the runoff coefficient) onto the core nodes and
+        enters the flow at the next :meth:`run_one_step`, as the paper's
+        follow-up study started its flows from 38 mm of cumulative rain.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((5, 5))
+        >>> _ = grid.add_zeros("topographic__elevation", at="node")
+        >>> _ = grid.add_zeros("soil__depth", at="node")
+        >>> flow = DebrisFlowParticles(grid, runoff_coefficient=0.5)
+        >>> flow.add_rainfall(38.0)
+        >>> round(flow.budget.water.pending, 6)    # 19 mm on each of 9 core cells
+        0.171
+        """
+        self._added_water += self._rain.add(depth)
+
+    def _grid_arrays(self):
+        """The node arrays a sub-step reads and updates in place."""
+        fields = self._grid.at_node
+        return GridArrays(
+            surface=fields["topographic__elevation"],
+            thickness=fields["soil__depth"],
             deposit=fields["debris_flow__deposit_thickness"],
             erosion=fields["debris_flow__erosion_depth"],
             max_depth=fields["debris_flow__max_flow_depth"],
@@ -786,26 +901,22 @@ class DebrisFlowParticles(Component):
             arrival_depth=self._arrival_depth,
             clock=self._clock,
         )
-        self._clock[0] = self._time - self._event_start
-        remaining = dt
-        while remaining > 0.0 and self._solver.particles.n > 0:
-            remaining -= self._solver.step(remaining, arrays, self._bed)
-            if remaining <= 1e-12 * dt:
-                break  # the round-off left by summing the sub-steps
-        self._time += dt
-        self._bed.remember(thickness)
+
+    def deposit_moving(self):
+        """Let every particle join the bed where it is, now.
+
+        Ends a run whose time is up (step 1 of the two-step method does so at
+        its time limit): the bed takes the particles as loose deposit, spread
+        over the nodes under their kernels; particles in outlet cells are
+        tallied as outflow. The fields and the budget are updated.
+        """
+        grid = self._grid
+        fields = grid.at_node
+        self._solver.deposit_all(self._grid_arrays(), self._bed)
+        self._bed.remember(fields["soil__depth"])
+        fields[_LOOSE][:] = self._bed.loose
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
-        np.maximum(fields["debris_flow__max_flow_depth"], fields["debris_flow__flow_depth"],
-                   out=fields["debris_flow__max_flow_depth"])
-        np.maximum(fields["debris_flow__max_speed"], fields["debris_flow__speed"],
-                   out=fields["debris_flow__max_speed"])
-        np.maximum(fields["debris_flow__max_momentum_flux"],
-                   fields["debris_flow__flow_depth"] * fields["debris_flow__speed"] ** 2,
-                   out=fields["debris_flow__max_momentum_flux"])
-        arrival = fields["debris_flow__arrival_time"]
-        reached = np.isnan(arrival) & (fields["debris_flow__flow_depth"] >= self._arrival_depth)
-        arrival[reached] = self._time - self._event_start
         np.subtract(fields["debris_flow__deposit_thickness"],
                     fields["debris_flow__erosion_depth"],
                     out=fields["debris_flow__net_bed_change"])
@@ -936,27 +1047,46 @@ class DebrisFlowParticles(Component):
             soil_taken = np.zeros(nodes.size)
             self._added_water += float(layer.sum() * self._bed.cell_area)
         values[nodes] = 0.0
+        weakest = 0.0
+        if name == _RELEASE:
+            weakest = float(self._critical_slope[nodes].min()) * float(
+                (soil_taken / (layer * self._bed.cell_area)).min()) / self.max_concentration
+        # Water has no yield, so any imbalance left would slosh: relax it to
+        # WATER_RELAXATION g (3e-6 keeps a lake below 1e-3 m/s at 2-3
+        # particles per cell; a looser 1e-5 does not). Soil is held by its
+        # yield: an imbalance of 1 % of the weakest yield in the batch is held
+        # where the slope lets it rest.
+        self._seed_layer(nodes, layer, soil_taken, max(WATER_RELAXATION, 0.01 * weakest))
+
+    def _seed_rain(self):
+        """Rain that has gathered enough on its cells becomes water particles.
+
+        Not relaxed: rain drops onto the flow as it comes.
+        """
+        nodes, depth = self._rain.ready()
+        if nodes.size:
+            self._seed_layer(nodes, depth, np.zeros(nodes.size), None)
+
+    def _seed_layer(self, nodes, layer, soil, tolerance):
+        """Particles for a layer (m) at ``nodes`` carrying ``soil`` (m3), into the flow.
+
+        The batch is relaxed to ``tolerance`` g first, unless it is None.
+        """
+        grid = self._grid
         ph = self._physics
         if ph.pressure_model == PAPER:
             lattice = {"hexagonal": True, "particle_spacing": ph.particle_spacing}
         else:
             lattice = {"particle_volume": ph.particle_volume, "jitter": self._jitter,
                        "rng": self._rng}
-        batch = layer_particles(nodes, layer, soil_taken, grid.x_of_node[nodes],
+        batch = layer_particles(nodes, layer, soil, grid.x_of_node[nodes],
                                 grid.y_of_node[nodes], grid.dx, **lattice)
-        relax_code = np.full_like(self._node_code, WALL)
-        relax_code[nodes] = INTERIOR
-        # Water has no yield, so any imbalance left would slosh: relax it to
-        # WATER_RELAXATION g (3e-6 keeps a lake below 1e-3 m/s at 2-3 particles per
-        # cell; a looser 1e-5 does not). Soil is held by its yield: an imbalance of 1 % of the
-        # weakest yield in the batch is held where the slope lets it rest.
-        weakest = 0.0
-        if name == _RELEASE:
-            weakest = float(self._critical_slope[nodes].min()) * float(
-                (soil_taken / (layer * self._bed.cell_area)).min()) / ph.max_concentration
-        seeded = np.zeros(grid.number_of_nodes)
-        seeded[nodes] = layer
-        self._solver.relax(batch, relax_code, self._relaxation_steps,
-                           grid.at_node["topographic__elevation"], self._manning_n,
-                           self._critical_slope, seeded, tolerance=max(WATER_RELAXATION, 0.01 * weakest))
+        if tolerance is not None:
+            relax_code = np.full_like(self._node_code, WALL)
+            relax_code[nodes] = INTERIOR
+            seeded = np.zeros(grid.number_of_nodes)
+            seeded[nodes] = layer
+            self._solver.relax(batch, relax_code, self._relaxation_steps,
+                               grid.at_node["topographic__elevation"], self._manning_n,
+                               self._critical_slope, seeded, tolerance=tolerance)
         self._solver.add_particles(batch)

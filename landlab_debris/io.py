@@ -68,7 +68,9 @@ _BUDGET_DOC = {
     "bed": "volume in the bed",
     "outflow": "volume that left through open boundaries since the start",
     "initial_bed": "volume in the bed when the component was created",
-    "added": "volume that entered the flow from outside (surface water)",
+    "added": "volume that entered from outside (surface water, rain, water saturating "
+             "released soil)",
+    "pending": "rain on the cells not yet turned into particles",
     "external": "net change of the bed made by other components",
     "released": "cumulative volume released from the bed",
     "entrained": "cumulative volume entrained from the bed",

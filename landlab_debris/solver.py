@@ -42,7 +42,13 @@ from .particles import (
     ParticleSet,
 )
 from .physics.friction import LINEAR, TAKAHASHI
-from .physics.integrate import advance, fire_turn, stable_time_step, subtract_layer_pressure
+from .physics.integrate import (
+    HALTED,
+    advance,
+    fire_turn,
+    stable_time_step,
+    subtract_layer_pressure,
+)
 from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import fill_cell_list
 from .physics.sph import (
@@ -365,22 +371,38 @@ class ParticleSolver:
         self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
         if mixing:
             self.exchange_with_bed(p, dt, arrays, bed)
+        self.settle(arrays, bed, ph.settle_time, arrays.clock[0] + dt)
+        arrays.clock[0] += dt
+        self.substeps += 1
+        self.particle_steps += n
+        return dt
+
+    def settle(self, arrays, bed, settle_time, time):
+        """Tally the particles that left and let those at rest ``settle_time`` join the bed.
+
+        ``time`` is the event time at the end of the sub-step (for arrival times).
+        """
+        p = self.particles
+        ph = self.physics
+        geo = self.geometry
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
-            p.data, p.state, p.n, ph.settle_time, arrays.thickness, arrays.surface, bed.soil,
+            p.data, p.state, p.n, settle_time, arrays.thickness, arrays.surface, bed.soil,
             bed.water, bed.loose, bed.loose_soil, bed.loose_water, arrays.deposit,
             arrays.max_depth, arrays.max_speed, arrays.node_code,
             max(ph.smoothing_length, geo.dx), arrays.max_flux, arrays.arrival,
-            arrays.arrival_depth, arrays.clock[0] + dt, *geo.args(),
+            arrays.arrival_depth, time, *geo.args(),
         )
-        arrays.clock[0] += dt
         p.n = kept
         self.outflow_soil += out_s
         self.outflow_water += out_w
         self.deposited_soil += dep_s
         self.deposited_water += dep_w
-        self.substeps += 1
-        self.particle_steps += n
-        return dt
+
+    def deposit_all(self, arrays, bed):
+        """Let every particle join the bed where it is, now (a run whose time is up)."""
+        p = self.particles
+        p.state[: p.n] = HALTED
+        self.settle(arrays, bed, 0.0, arrays.clock[0])
 
     def mix(self, particles, cells, dt, rate):
         """Soil-water exchange between particles over ``dt``, in shorter steps.

@@ -1,0 +1,128 @@
+"""Rain on the cells: what falls becomes water to seed, with the pending carry-over.
+
+Rain falls on core nodes at ``rainfall_intensity`` (mm/hr, scalar or one value
+per node, settable between calls so that a hyetograph is a loop) plus the
+node field ``rainfall__flux`` (mm/hr, as Landlab's
+``SpatialPrecipitationDistribution`` writes it), times the runoff coefficient
+(the fraction that runs off; the rest infiltrates and leaves the model). It
+gathers on each cell until at least ``rain_particle_depth`` (m) has fallen
+there, then becomes water particles (one or more, of any volume; docs/model.md
+Section 8); until then it is *pending* and is carried to the next call, so
+that nothing is lost to rounding:
+
+    moving + bed + outflow + pending == initial_bed + added + external
+
+Rain that falls during a call is on the ground at the call's start.
+"""
+
+import numpy as np
+
+from .validate import node_parameter, require_number
+
+#: mm/hr to m/s.
+MM_PER_HR = 1e-3 / 3600.0
+
+
+class Rain:
+    """Rain and its pending depth on the cells of a raster.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    intensity : float or array_like
+        Rainfall intensity (mm/hr), scalar or per node.
+    runoff_coefficient : float or array_like
+        Fraction of the rain that runs off (0 to 1), scalar or per node.
+    particle_depth : float
+        Depth of rain (m) a cell gathers before it becomes water particles.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
+    >>> rain = Rain(grid, 36.0, 0.5, 0.005)
+    >>> round(rain.fall(600.0), 9)              # 10 minutes of 36 mm/hr, half runs off
+    0.6
+    >>> nodes, depth = rain.ready()             # 3 mm per cell: below 5 mm, pending
+    >>> nodes.size, round(rain.pending_volume, 9)
+    (0, 0.6)
+    >>> _ = rain.fall(600.0)
+    >>> nodes, depth = rain.ready()
+    >>> nodes.tolist(), depth.round(6).tolist(), rain.pending_volume
+    ([5, 6], [0.006, 0.006], 0.0)
+    """
+
+    def __init__(self, grid, intensity, runoff_coefficient, particle_depth):
+        self._grid = grid
+        self._core = grid.core_nodes
+        self._area = grid.dx * grid.dy
+        self.intensity = intensity
+        self._runoff = node_parameter("runoff_coefficient", runoff_coefficient, grid, 0.0)
+        if np.any(self._runoff > 1.0):
+            raise ValueError("runoff_coefficient: every value must be <= 1")
+        self._particle_depth = require_number("rain_particle_depth", particle_depth, low=0.0,
+                                              low_open=True)
+        self._pending = np.zeros(grid.number_of_nodes)
+
+    @property
+    def intensity(self):
+        """Rainfall intensity at each node (mm/hr), read-only; assign to change it."""
+        view = self._intensity.view()
+        view.flags.writeable = False
+        return view
+
+    @intensity.setter
+    def intensity(self, value):
+        self._intensity = node_parameter("rainfall_intensity", value, self._grid, 0.0)
+
+    @property
+    def runoff_coefficient(self):
+        """Fraction of the rain that runs off, at each node, read-only."""
+        view = self._runoff.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def particle_depth(self):
+        """Depth of rain (m) a cell gathers before it becomes water particles."""
+        return self._particle_depth
+
+    @property
+    def pending_volume(self):
+        """Rain on the cells (m3) not yet turned into particles."""
+        return float(self._pending.sum() * self._area)
+
+    def fall(self, duration, flux=None):
+        """Rain for ``duration`` seconds at the intensity (plus ``flux``, mm/hr, per node).
+
+        Returns the volume (m3) that ran off onto the cells.
+        """
+        core = self._core
+        rate = self._intensity[core]
+        if flux is not None:
+            rate = rate + flux[core]
+        depth = rate * self._runoff[core] * (MM_PER_HR * duration)
+        self._pending[core] += depth
+        return float(depth.sum() * self._area)
+
+    def add(self, depth_mm):
+        """A cumulative rainfall of ``depth_mm`` (mm, scalar or per node) at once.
+
+        Returns the volume (m3) that ran off onto the cells.
+        """
+        depth = node_parameter("rainfall depth", depth_mm, self._grid, 0.0)
+        core = self._core
+        added = depth[core] * 1e-3 * self._runoff[core]
+        self._pending[core] += added
+        return float(added.sum() * self._area)
+
+    def ready(self):
+        """Nodes whose pending rain reached ``particle_depth``, and that depth (m).
+
+        Their pending depth is reset to zero: it is now the caller's to seed.
+        """
+        core = self._core
+        nodes = core[self._pending[core] >= self._particle_depth]
+        depth = self._pending[nodes].copy()
+        self._pending[nodes] = 0.0
+        return nodes, depth
