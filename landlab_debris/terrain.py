@@ -17,11 +17,25 @@ wall is that of the interior and a lake stays at rest.
 import math
 
 import numpy as np
+from landlab import NodeStatus
 from numba import njit, prange
 
 INTERIOR = 0
 OUTLET = 1
 WALL = 2
+
+
+def node_codes(status_at_node):
+    """The per-node code of a Landlab ``status_at_node``: walls, outlets, interior.
+
+    Closed nodes are walls; fixed-value and fixed-gradient boundary nodes are
+    outlets; core nodes are interior.
+    """
+    status = np.asarray(status_at_node)
+    code = np.full(status.size, INTERIOR, dtype=np.int8)
+    code[(status == NodeStatus.FIXED_VALUE) | (status == NodeStatus.FIXED_GRADIENT)] = OUTLET
+    code[status == NodeStatus.CLOSED] = WALL
+    return code
 
 
 @njit(cache=True)
