@@ -301,7 +301,7 @@ def catchment(
 
     (the lowest of the values given by the channel segments, so that ridges
     form between the branches). The mountain front along the valley mouth
-    rises at ``front_gradient`` from the fan. The surface follows these
+    rises at ``front_gradient`` from the fan's edge. The surface follows these
     gradients exactly; the bedrock lies ``soil__depth`` below it.
 
     Parameters
@@ -332,7 +332,8 @@ def catchment(
         defaults to a fifth of the grid's width.
     front_gradient : float, optional
         Gradient of the mountain front beside the valley mouth; defaults to
-        g1.
+        g0, so that soil released from slopes steeper than that lands in the
+        valley rather than straight on the fan.
     slope_soil, floor_soil, fan_soil : float, optional
         Thickness of soil (m, >= 0) on the slopes and ridges, on the channel
         floors, and on the fan.
@@ -397,7 +398,7 @@ def catchment(
     channel_length = 0.3 * length if channel_length is None else float(channel_length)
     half_floor = 0.5 * (2.0 * spacing if floor_width is None else float(floor_width))
     side_width = 0.2 * width if side_width is None else float(side_width)
-    front_gradient = g1 if front_gradient is None else float(front_gradient)
+    front_gradient = g0 if front_gradient is None else float(front_gradient)
     top = length - 3.0 * spacing  # the branches end three rows below the closed top edge
     if not (0.0 < fan_length and fan_length + channel_length < top - 2.0 * spacing):
         raise ValueError("fan_length and channel_length: the fan, the lower channel and "
@@ -431,11 +432,11 @@ def catchment(
         floor = (d <= half_floor + 1e-9 * spacing) & (t > 0.0) & (candidate < surface)
         zone[floor] = BRANCH
         surface = np.minimum(surface, candidate)
-    # the mountain front beside the mouth, and the fan below it
-    surface = np.minimum(surface, z_mouth + front_gradient * (y - mouth))
-    fan = z_mouth - fan_gradient * np.hypot(x - xc, y - mouth)
+    # the mountain front rises from the fan's edge along the mouth; the fan below
+    edge = z_mouth - fan_gradient * np.abs(x - xc)
+    surface = np.minimum(surface, edge + front_gradient * (y - mouth))
     below = y < mouth - 1e-9 * spacing
-    surface = np.where(below, np.maximum(fan, surface), surface)
+    surface[below] = z_mouth - fan_gradient * np.hypot(x[below] - xc, y[below] - mouth)
     zone[below] = FAN
 
     soil = np.where(zone == HILLSLOPE, slope_soil,
