@@ -8,7 +8,8 @@ released or entrained (``debris_flow__erosion_depth > 0``) is drawn on both.
 :func:`plot_maps` maps any node fields the same way (one panel each),
 :func:`plot_particles` draws the particles coloured by their soil
 concentration, :func:`plot_time_series` the volumes and the front of a
-recorded run against time, and :func:`animate` writes a recorded run as an
+recorded run against time, :func:`plot_two_step` the two steps of a rainfall
+event (:mod:`landlab_debris.workflow`), and :func:`animate` writes a recorded run as an
 animated GIF (through Pillow) or MP4 (when ffmpeg is installed).
 
 Every function that is given a ``path`` draws with matplotlib's Agg renderer
@@ -18,7 +19,8 @@ and needs no display.
 import numpy as np
 from landlab import NodeStatus
 
-__all__ = ["plot_runout", "plot_maps", "plot_particles", "plot_time_series", "animate"]
+__all__ = ["plot_runout", "plot_maps", "plot_particles", "plot_time_series", "animate",
+           "plot_two_step"]
 
 _PANELS = (
     ("debris_flow__max_flow_depth", "Largest flow depth", "viridis"),
@@ -466,3 +468,69 @@ def animate(dataset, path, *, field="debris_flow__flow_depth", threshold=0.01, f
         path = path.with_suffix(".gif")
     movie.save(path, writer=animation.PillowWriter(fps=fps), dpi=dpi)
     return path
+
+
+def plot_two_step(result, path=None, *, threshold=0.05, dpi=120):
+    """Four panels of a two-step run (:func:`landlab_debris.workflow.two_step_event`).
+
+    Step 1's loose deposit (the change of ``soil__depth`` it made), step 2's
+    largest flow depth and net bed change, each over a hillshade with the
+    valley mouth drawn, and the soil that has passed the mouth against time.
+
+    Parameters
+    ----------
+    result : dict
+        What ``two_step_event`` returned (its component holds the grid).
+    path : str or path-like, optional
+        Save the figure there as PNG.
+    threshold : float, optional
+        Smallest thickness or depth (m) drawn on the maps.
+    dpi : int, optional
+        Resolution of the saved PNG.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    grid = result["component"].grid
+    width, height = _figure_size(grid, width=10.0)
+    fig = _new_figure(path, (width, 2.0 * height))
+    axes = fig.subplots(2, 2).ravel()
+    closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
+    extent = _extent(grid)
+    mouth = result["mouth"]
+    panels = (
+        (result["step1_bed_change"], "Step 1: loose deposit and scars", "RdBu", True),
+        (grid.at_node["debris_flow__max_flow_depth"], "Step 2: largest flow depth", "viridis",
+         False),
+        (grid.at_node["debris_flow__net_bed_change"], "Step 2: net bed change", "RdBu", True),
+    )
+    for axis, (values, title, cmap, diverging) in zip(axes, panels):
+        _hillshade(axis, grid, closed, extent)
+        values = np.asarray(values, dtype=float).reshape(grid.shape)
+        hidden = closed | ~np.isfinite(values) | (np.abs(np.nan_to_num(values)) < threshold)
+        shown = values[~hidden]
+        top = float(np.abs(shown).max()) if shown.size else 1.0
+        limits = (-top, top) if diverging else (0.0, top)
+        image = axis.imshow(np.ma.masked_array(values, mask=hidden), cmap=cmap, origin="lower",
+                            extent=extent, vmin=limits[0], vmax=limits[1],
+                            interpolation="nearest")
+        fig.colorbar(image, ax=axis, label="m", shrink=0.85)
+        axis.plot(grid.x_of_node[mouth], grid.y_of_node[mouth], ".", color="orange",
+                  markersize=2, label="valley mouth")
+        axis.set_title(title)
+        axis.set_aspect("equal")
+    axes[0].legend(loc="lower left", fontsize="small")
+    axis = axes[3]
+    minutes = result["times"] / 60.0
+    axis.plot(minutes, result["soil_past_mouth"], color="tab:brown")
+    axis.set_xlabel("time since the rain began (min)")
+    axis.set_ylabel("soil past the valley mouth (m3 of solids)")
+    axis.set_title("Step 2: soil delivered past the mouth")
+    twin = axis.twinx()
+    twin.plot(minutes, result["mouth_concentration"], color="tab:blue", alpha=0.6)
+    twin.set_ylabel("soil concentration at the mouth", color="tab:blue")
+    twin.set_ylim(0.0, 0.7)
+    if path is not None:
+        fig.savefig(path, dpi=dpi, format="png")
+    return fig

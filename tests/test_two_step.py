@@ -1,0 +1,107 @@
+"""The two-step method end to end on a small synthetic catchment (docs/model.md Section 8).
+
+Step 1 lets the soil of the slopes steeper than 0.75 run down and settle as the
+valley's loose deposit; step 2 rains 97 mm/hr on it for half an hour, with
+mixing on. The in-situ soil holds (``bed_critical_slope`` 1.0, stronger than
+every slope of the catchment), so whatever soil the rain water carries past
+the valley mouth it took up from the loose deposit.
+"""
+
+import numpy as np
+import pytest
+
+from landlab_debris.synthetic import BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment
+from landlab_debris.workflow import format_two_step, two_step_event
+
+#: The small catchment of these tests: 864 nodes at 10 m, two branches.
+SHAPE = (36, 24)
+RAIN = 97.0      # mm/hr, Zhouqu's hour (docs/model.md Section 11)
+DURATION = 1800.0
+
+
+def _run(**keywords):
+    grid = catchment(SHAPE, 10.0, branches=2)
+    result = two_step_event(grid, RAIN, DURATION, interval=300.0, steeper_than=0.75,
+                            particle_height=0.25, **keywords)
+    return grid, result
+
+
+@pytest.fixture(scope="module")
+def event():
+    return _run()
+
+
+def test_the_flow_grew_by_entrainment(event):
+    """Soil past the mouth exceeds what moved when the rain began, and the flow is debris.
+
+    Nothing moves when the rain begins (step 1 has settled), so the first
+    assertion only says that soil got past the mouth at all. The second is the
+    stronger one: across the mouth the flow carried, at its peak, more than a
+    third of the soil concentration at which the loose deposit holds on the
+    0.09 lower channel (c_eq = 0.6 x 0.09 / 0.15 = 0.36, linear i_cr): it is a
+    debris flow that took up its bed, not a muddy flood.
+    """
+    _, r = event
+    assert r["step1"]["released_volume"] > 0.0
+    assert r["delivered_soil"] > r["soil_moving_at_start"]
+    assert r["delivered_soil"] > 0.0
+    assert r["mouth_concentration"].max() > 0.12
+    assert r["runout_beyond_mouth"] > 0.0
+
+
+def test_the_deposit_is_on_the_fan_and_the_lower_channel(event):
+    """Step 2 deposits on the fan and along the lower channel, not up in the branches.
+
+    Deposit: nodes whose bed rose by at least 0.1 m during step 2. At least
+    80 % of its volume lies on the fan and the lower channel's floor (the
+    rest on the foot of the slopes beside them), and at most 5 % above the
+    junction, on the upper branches and their slopes (where step 1's deposit
+    is only passed through or eroded).
+    """
+    grid, r = event
+    rise = grid.at_node["debris_flow__net_bed_change"]
+    zone = grid.at_node[ZONE]
+    deposit = rise >= r["deposit_threshold"]
+    volume = rise[deposit].sum()
+    assert volume > 0.0
+    assert volume * grid.dx * grid.dy == pytest.approx(r["deposit_volume"], rel=1e-12)
+    low = deposit & np.isin(zone, (FAN, CHANNEL))
+    assert rise[low].sum() >= 0.8 * volume
+    junction = grid.y_of_node[zone == CHANNEL].max()
+    upper = deposit & (grid.y_of_node > junction) & np.isin(zone, (BRANCH, HILLSLOPE))
+    assert rise[upper].sum() <= 0.05 * volume
+    assert np.any(deposit & (zone == FAN))
+
+
+def test_budgets_close(event):
+    """Soil and water, pending rain included, balance to round-off in both steps."""
+    _, r = event
+    assert r["relative_error"] < 1e-9
+    budget = r["component"].budget
+    assert budget.relative_error < 1e-9
+    assert budget.water.added > 0.0   # the rain came in
+    assert r["rain_water"] == pytest.approx(budget.water.added)
+
+
+def test_records_and_report(event):
+    _, r = event
+    np.testing.assert_allclose(r["times"], np.arange(0.0, DURATION + 1.0, 300.0))
+    for key in ("soil_past_mouth", "moving_volume", "particles", "mouth_concentration"):
+        assert r[key].shape == r["times"].shape
+    assert r["soil_past_mouth"][-1] == r["delivered_soil"]
+    assert r["growth_factor"] == pytest.approx(r["delivered_soil"] / r["released_soil"])
+    text = format_two_step(r)
+    for label in ("soil delivered past the mouth", "growth", "runout beyond the mouth",
+                  "deposit", "Zhouqu", "per simulated minute"):
+        assert label in text
+
+
+def test_bad_arguments():
+    grid = catchment(SHAPE, 10.0, branches=2)
+    with pytest.raises(ValueError, match="duration"):
+        two_step_event(grid, RAIN, 0.0)
+    with pytest.raises(ValueError, match="fan"):
+        two_step_event(grid, RAIN, 60.0, fan=np.zeros(3, dtype=bool))
+    grid.at_node.pop(ZONE)
+    with pytest.raises(ValueError, match="fan"):
+        two_step_event(grid, RAIN, 60.0)
