@@ -183,8 +183,8 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
         ``particles``, ``mouth_concentration`` (the soil concentration of
         the flow across the mouth, weighted by its depth); ``step1_bed_change``
         (m per node: the change of ``soil__depth`` made by step 1), ``fan``,
-        ``mouth`` and ``apex`` (see :func:`valley_mouth`); and the figures ``delivered_soil`` (m3 of solids past
-        the mouth at the end), ``soil_moving_at_start`` (m3 of solids moving
+        ``mouth`` and ``apex`` (see :func:`valley_mouth`); and the figures
+        ``delivered_soil`` (m3 of solids past the mouth at the end), ``soil_moving_at_start`` (m3 of solids moving
         when the rain began), ``growth_factor`` (delivered / released in step
         1), ``growth_over_start`` (delivered / moving at the start; inf when
         nothing moved), ``entrained_soil``, ``peak_mouth_speed`` (m/s, the

@@ -19,7 +19,8 @@ TIME_LIMIT = 120.0
 def test_there_are_notebooks():
     names = {path.name for path in NOTEBOOKS}
     assert {"debris_flow_runout.ipynb", "own_dem_case_file.ipynb", "landscape_coupling.ipynb",
-            "entrainment.ipynb", "real_landslide_sthelens.ipynb", "two_step_rainfall.ipynb"} <= names
+            "entrainment.ipynb", "real_landslide_sthelens.ipynb",
+            "two_step_rainfall.ipynb"} <= names
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
