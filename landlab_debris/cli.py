@@ -3,8 +3,8 @@
 ::
 
     landlab-debris run CASE.toml [--output DIR] [--quiet]
-    landlab-debris demo [--output DIR] [--duration S] [--interval S]
-                        [--particle-height H] [--quiet]
+    landlab-debris demo [--output DIR] [--duration S] [--interval S] [--rain MM]
+                        [--landslide] [--particle-height H] [--quiet]
     landlab-debris --version
     python -m landlab_debris ...
 
@@ -15,11 +15,17 @@ parameters, and the outputs to write. A case file that does not check out
 with status 2 and one line on stderr that names the key, before anything is
 written.
 
-``demo`` releases a landslide in a synthetic valley
-(:func:`landlab_debris.synthetic.valley`), runs
-:class:`~landlab_debris.DebrisFlowParticles` on it, and writes a map of the
-runout (``runout.png``) and the recorded time series (``runout.nc``) into the
-output folder, then prints a short summary.
+``demo`` runs the paper's two-step method on a synthetic catchment
+(:func:`landlab_debris.synthetic.catchment`,
+:func:`landlab_debris.workflow.two_step_event`): step 1 builds the valley's
+loose deposit from the soil of the steepest slopes, step 2 rains on it (an
+hour of 97 mm/hr by default) until a debris flow leaves the valley; it writes
+the maps and the soil past the valley mouth against time (``two_step.png``)
+and the figures (``two_step.json``) into the output folder, and prints them
+beside the Zhouqu figures of docs/model.md Section 11. ``demo --landslide``
+instead releases a landslide in a synthetic valley
+(:func:`landlab_debris.synthetic.valley`) and writes a map of the runout
+(``runout.png``) and the recorded time series (``runout.nc``).
 """
 
 import argparse
@@ -29,7 +35,7 @@ from pathlib import Path
 
 from .summary import RUNOUT_DEPTH, runout_length
 
-__all__ = ["main", "demo", "runout_length"]
+__all__ = ["main", "demo", "rain_demo", "runout_length"]
 
 #: Parameters of the demonstration (terrain, landslide and flow).
 DEMO = {
@@ -139,6 +145,88 @@ def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_heigh
     return summary
 
 
+#: Parameters of the two-step demonstration (catchment and rain).
+RAIN_DEMO = {"shape": (72, 48), "spacing": 10.0, "rain": 97.0, "duration": 3600.0,
+             "interval": 60.0}
+
+
+def rain_demo(output="debris_flow_demo", duration=RAIN_DEMO["duration"],
+              interval=RAIN_DEMO["interval"], rain=RAIN_DEMO["rain"], particle_height=None,
+              stream=None):
+    """Run the two-step demonstration; write ``two_step.png`` and ``two_step.json``.
+
+    Parameters
+    ----------
+    output : str or path-like, optional
+        Folder for the files (made if missing).
+    duration : float, optional
+        Length of the rain, step 2 (s).
+    interval : float, optional
+        Time between the records of step 2 (s).
+    rain : float, optional
+        Rainfall intensity (mm/hr).
+    particle_height : float, optional
+        ``particle_height`` of both steps (m); by default the component's.
+    stream : file-like, optional
+        Where to print progress and the figures; nothing is printed when None.
+
+    Returns
+    -------
+    dict
+        What :func:`~landlab_debris.workflow.two_step_event` returned, with
+        the paths written (``png``, ``json``).
+    """
+    import json
+
+    from .plot import plot_two_step
+    from .synthetic import catchment
+    from .workflow import format_two_step, two_step_event
+
+    def say(text=""):
+        if stream is not None:
+            print(text, file=stream, flush=True)
+
+    output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
+    grid = catchment(RAIN_DEMO["shape"], RAIN_DEMO["spacing"])
+    say(f"Synthetic catchment {grid.shape[0]} x {grid.shape[1]} nodes at {grid.dx:g} m: "
+        "three 0.27 branches, a 0.09 lower channel, a 0.05 fan.")
+    say(f"Step 1 (loose deposit), then {duration / 60.0:g} min of {rain:g} mm/hr rain "
+        "(numba compiles its kernels on first use)...")
+
+    def progress(t, flow):
+        if stream is not None and (t % 600.0 < interval or t >= duration):
+            say(f"  {t / 60.0:5.0f} min: {flow.number_of_particles:6d} particles, "
+                f"{flow.moving_volume:9,.0f} m3 moving")
+
+    extra = {} if particle_height is None else {"particle_height": particle_height}
+    result = two_step_event(grid, rain, duration, interval=interval, progress=progress, **extra)
+    png = output / "two_step.png"
+    fig = plot_two_step(result, png)
+    del fig
+    def plain(value):
+        if isinstance(value, dict):
+            return {k: plain(v) for k, v in value.items() if plain(v) is not None}
+        if isinstance(value, (bool, int, float, str)):
+            return value
+        return None
+
+    figures = {key: plain(value) for key, value in result.items()
+               if plain(value) is not None}
+    figures.update({key: result[key].tolist() for key in
+                    ("times", "soil_past_mouth", "moving_volume", "particles",
+                     "mouth_concentration")})
+    path = output / "two_step.json"
+    path.write_text(json.dumps(figures, indent=1))
+    say(f"Wrote {png}")
+    say(f"Wrote {path}")
+    say("Summary")
+    say(format_two_step(result))
+    result["png"] = png
+    result["json"] = path
+    return result
+
+
 def _positive(text):
     value = float(text)
     if not value > 0.0:
@@ -170,19 +258,30 @@ def _parser():
                       help="print nothing and show no progress bar")
     run = commands.add_parser(
         "demo",
-        help="run a landslide in a synthetic valley; write runout.png and runout.nc",
-        description="Release a landslide in a synthetic valley, run DebrisFlowParticles, "
-                    "and write a map (runout.png) and the time series (runout.nc).",
+        help="rain on a synthetic catchment (the two-step method); write two_step.png",
+        description="The two-step method on a synthetic catchment: the loose deposit of "
+                    "the valley, then rain that turns into a debris flow; writes "
+                    "two_step.png and two_step.json and prints the figures beside the "
+                    "Zhouqu event's. With --landslide: release a landslide in a synthetic "
+                    "valley and write runout.png and runout.nc.",
     )
     run.add_argument("--output", "-o", default="debris_flow_demo", metavar="DIR",
                      help="output folder (default: %(default)s)")
-    run.add_argument("--duration", type=_positive, default=300.0, metavar="S",
-                     help="simulated time in seconds (default: %(default)g)")
-    run.add_argument("--interval", type=_positive, default=5.0, metavar="S",
-                     help="time between recorded snapshots in seconds (default: %(default)g)")
+    run.add_argument("--landslide", action="store_true",
+                     help="the landslide demonstration instead (no rain, no mixing)")
+    run.add_argument("--duration", type=_positive, default=None, metavar="S",
+                     help="simulated time in seconds: of the rain (default: "
+                          f"{RAIN_DEMO['duration']:g}), or with --landslide of the run "
+                          "(default: 300)")
+    run.add_argument("--interval", type=_positive, default=None, metavar="S",
+                     help="time between records in seconds (default: "
+                          f"{RAIN_DEMO['interval']:g}; 5 with --landslide)")
+    run.add_argument("--rain", type=_positive, default=RAIN_DEMO["rain"], metavar="MM",
+                     help="rainfall intensity in mm/hr (default: %(default)g)")
     run.add_argument("--particle-height", type=_positive, default=None, metavar="H",
                      help="nominal particle height in m; smaller means more particles "
-                          f"(default: {DEMO['flow']['particle_height']:g})")
+                          f"(default: {DEMO['flow']['particle_height']:g} with --landslide, "
+                          "else the component's)")
     run.add_argument("--quiet", "-q", action="store_true",
                      help="print nothing and show no progress bar")
     return parser
@@ -206,11 +305,19 @@ def main(argv=None):
         run_case(case, progress=False if args.quiet else None,
                  stream=None if args.quiet else sys.stdout)
         return 0
-    if args.command == "demo":
-        demo(args.output, duration=args.duration, interval=min(args.interval, args.duration),
+    if args.command == "demo" and args.landslide:
+        duration = 300.0 if args.duration is None else args.duration
+        interval = 5.0 if args.interval is None else args.interval
+        demo(args.output, duration=duration, interval=min(interval, duration),
              particle_height=args.particle_height,
              progress=False if args.quiet else None,
              stream=None if args.quiet else sys.stdout)
+    elif args.command == "demo":
+        duration = RAIN_DEMO["duration"] if args.duration is None else args.duration
+        interval = RAIN_DEMO["interval"] if args.interval is None else args.interval
+        rain_demo(args.output, duration=duration, interval=min(interval, duration),
+                  rain=args.rain, particle_height=args.particle_height,
+                  stream=None if args.quiet else sys.stdout)
     return 0
 
 

@@ -1,7 +1,8 @@
-"""The ``landlab-debris`` command: a short demo writes a map and a NetCDF time series."""
+"""The ``landlab-debris`` command: short demos write maps, a NetCDF time series, figures."""
 
 import contextlib
 import io
+import json
 import runpy
 import sys
 
@@ -11,8 +12,8 @@ import xarray as xr
 
 from landlab_debris.cli import main
 
-# A short, coarse variant of the demo: about 1000 particles for 4 s.
-FAST = ["--duration", "4", "--interval", "2", "--particle-height", "1.0"]
+# A short, coarse variant of the landslide demo: about 1000 particles for 4 s.
+FAST = ["--landslide", "--duration", "4", "--interval", "2", "--particle-height", "1.0"]
 
 
 @pytest.fixture(scope="module")
@@ -52,12 +53,29 @@ def test_demo_prints_where_and_summary(demo_run):
 
 
 def test_quiet_demo_prints_nothing(tmp_path, capsys):
-    assert main(["demo", "-o", str(tmp_path / "quiet"), "--duration", "1",
+    assert main(["demo", "--landslide", "-o", str(tmp_path / "quiet"), "--duration", "1",
                  "--particle-height", "2.0", "--quiet"]) == 0
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err == ""
     assert (tmp_path / "quiet" / "runout.nc").stat().st_size > 0
     assert (tmp_path / "quiet" / "runout.png").stat().st_size > 0
+
+
+def test_rain_demo_writes_maps_and_figures(tmp_path):
+    # the two-step demo, cut to one minute of rain (step 1 runs in full)
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        status = main(["demo", "-o", str(tmp_path), "--duration", "60", "--interval", "30"])
+    assert status == 0
+    text = printed.getvalue()
+    png = tmp_path / "two_step.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    figures = json.loads((tmp_path / "two_step.json").read_text())
+    assert figures["times"] == [0.0, 30.0, 60.0]
+    assert figures["step1"]["released_volume"] > 0.0
+    assert figures["relative_error"] < 1e-9
+    for label in ("Step 1", "soil delivered past the mouth", "Zhouqu", f"Wrote {png}"):
+        assert label in text
 
 
 def test_no_command_prints_help(capsys):
