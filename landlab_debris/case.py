@@ -16,6 +16,11 @@ how long to run and what to write::
     [water]
     depth = 0.0                 # m of surface water at t = 0; default 0
 
+    [rain]
+    intensity = 97.0            # mm/hr through the run (number or raster); default 0
+    runoff_coefficient = 1.0    # fraction that runs off (number or raster); default 1
+    cumulative = 0.0            # mm fallen at once at t = 0 (number or raster); default 0
+
     [flow]                      # keywords of DebrisFlowParticles (docs/parameters.md)
     manning_n = 0.1             # number, or a raster for the per-node parameters
     critical_slope = 0.15
@@ -35,9 +40,10 @@ and builds the grid and the component; any problem raises :class:`CaseError`,
 whose message is one line that starts with the key (``flow.manning_n: ...``).
 Nothing is written until :func:`run_case`.
 
-A ``[rain]`` table is reserved for rainfall input (``rainfall__flux``,
-``rainfall_intensity``, ``runoff_coefficient``), which this version does
-not simulate: a case file with one is refused.
+Rain (``[rain]``) is the component's ``rainfall_intensity`` and
+``runoff_coefficient``, and ``cumulative`` is a cumulative-rainfall start
+(:meth:`~landlab_debris.DebrisFlowParticles.add_rainfall`); the depth rain
+gathers before it becomes particles is ``flow.rain_particle_depth``.
 """
 
 import inspect
@@ -64,8 +70,8 @@ class CaseError(ValueError):
 # -- the schema ------------------------------------------------------------------
 # Each table maps its keys to (kind, default); kind is one of "path", "raster"
 # (a number or a raster path), "number", "positive", "bool", "choice:a|b",
-# "time" (ISO 8601), "text". A new table (rain) is one more entry here and one
-# more step in load_case.
+# "time" (ISO 8601), "text". A new table is one more entry here and one more
+# step in load_case.
 _REQUIRED = object()
 
 SCHEMA = {
@@ -73,6 +79,11 @@ SCHEMA = {
     "soil": {"depth": ("raster", _REQUIRED)},
     "release": {"thickness": ("raster", 0.0)},
     "water": {"depth": ("raster", 0.0)},
+    "rain": {
+        "intensity": ("raster", 0.0),
+        "runoff_coefficient": ("raster", 1.0),
+        "cumulative": ("raster", 0.0),
+    },
     "flow": None,  # the component's keywords, read from its signature
     "run": {
         "duration": ("positive", None),
@@ -96,7 +107,7 @@ SCHEMA = {
 DEFAULT_INTERVAL = 5.0
 
 #: Tables kept for later versions: refused with a message saying so.
-RESERVED = {"rain": "rainfall input is not simulated by this version of landlab-debris"}
+RESERVED = {}
 
 #: Names of the peak rasters written, with the node field each holds.
 RASTER_NAMES = {
@@ -348,8 +359,19 @@ def load_case(path, output=None):
     grid.add_field("debris_flow__release_thickness", release, at="node")
     grid.add_field("surface_water__depth", water, at="node")
 
-    keywords = {}
+    rain = {key: _node_values(f"rain.{key}", tables["rain"][key], dem, base, grid)
+            for key in ("intensity", "runoff_coefficient", "cumulative")}
+    for key, values in rain.items():
+        if np.any(values < 0.0):
+            raise CaseError(f"rain.{key}", f"must be >= 0 (min {values.min():g})")
+    if np.any(rain["runoff_coefficient"] > 1.0):
+        raise CaseError("rain.runoff_coefficient", "must be <= 1")
+    keywords = {"rainfall_intensity": rain["intensity"],
+                "runoff_coefficient": rain["runoff_coefficient"]}
     defaults = _flow_keywords()
+    for key in keywords:
+        if key in tables["flow"]:
+            raise CaseError(f"flow.{key}", f"set it in [rain], not in [flow]")
     for key, value in tables["flow"].items():
         if isinstance(value, str) and not isinstance(defaults[key], str):
             value = _node_values(f"flow.{key}", value, dem, base, grid)
@@ -361,6 +383,8 @@ def load_case(path, output=None):
         name, _, rest = message.partition(": ")
         key = _FIELD_KEYS.get(name, f"flow.{name}" if name in defaults else "flow")
         raise CaseError(key, rest if rest and key != "flow" else message) from None
+    if np.any(rain["cumulative"] > 0.0):
+        flow.add_rainfall(rain["cumulative"])
 
     if output is None:
         folder = tables["output"]["folder"]

@@ -268,7 +268,13 @@ BAD_CASES = {
                   "dem.edges"),
     "bad time": (case_text(run="duration = 4.0\nreference_time = 'yesterday'"),
                  "run.reference_time"),
-    "rain not yet": (case_text(extra="[rain]\nrainfall__flux = 20.0\n"), "rain"),
+    "unknown rain key": (case_text(extra="[rain]\nrainfall__flux = 20.0\n"),
+                         "rain.rainfall__flux"),
+    "negative rain": (case_text(extra="[rain]\nintensity = -3.0\n"), "rain.intensity"),
+    "runoff above one": (case_text(extra="[rain]\nrunoff_coefficient = 1.5\n"),
+                         "rain.runoff_coefficient"),
+    "rain in flow": (case_text(flow="[flow]\nrainfall_intensity = 3.0\n"),
+                     "flow.rainfall_intensity"),
     "not toml": ("[dem\npath = 1", "case"),
 }
 
@@ -402,3 +408,20 @@ def test_water_and_rest_speed(tmp_path):
     assert summary["water_added"] == pytest.approx(
         0.02 * 25.0 * len(case.grid.core_nodes) + 0.4 * summary["released_volume"])
     assert sorted(p.name for p in case.output.iterdir()) == ["summary.json", "summary.txt"]
+
+
+def test_rain_table(tmp_path):
+    """[rain]: an intensity through the run and a cumulative start, times the runoff."""
+    write_inputs(tmp_path)
+    text = case_text(output="maps = false\nrasters = false\nnetcdf = false",
+                     extra="[rain]\nintensity = 36.0\nrunoff_coefficient = 0.5\n"
+                           "cumulative = 10.0\n")
+    (tmp_path / "case.toml").write_text(text)
+    case = load_case(tmp_path / "case.toml")
+    np.testing.assert_array_equal(case.flow.rainfall_intensity[case.grid.core_nodes], 36.0)
+    cells = len(case.grid.core_nodes) * case.grid.dx * case.grid.dy
+    assert case.flow.budget.water.pending == pytest.approx(0.005 * cells, rel=1e-12)
+    summary = run_case(case)
+    rain = 0.5 * (10.0 + 36.0 * 4.0 / 3600.0) * 1e-3 * cells
+    assert summary["water_added"] == pytest.approx(rain + 0.4 * summary["released_volume"])
+    assert case.flow.budget.relative_error < 1e-9
