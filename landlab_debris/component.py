@@ -798,7 +798,9 @@ class DebrisFlowParticles(Component):
             self._check_boundaries()
         self._check_bed()
         sources = [name for name in (_RELEASE, _WATER) if name in grid.at_node]
-        for name in sources + [name for name in (_RAIN, _LOOSE) if name in grid.at_node]:
+        # (the loose-deposit field is read once, at construction: between calls
+        # the bed's own record holds, whatever another component did to the soil)
+        for name in sources + ([_RAIN] if _RAIN in grid.at_node else []):
             self._check_source(name)
         # Every check has passed: from here on the fields change.
         if grid.bc_set_code != self._bc_code:

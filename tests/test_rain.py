@@ -172,3 +172,20 @@ def test_step_one_refuses_two_sources_or_none():
     with pytest.raises(ValueError, match="sources: exceeds soil__depth"):
         settle_loose_deposit(grid, sources=np.full(grid.number_of_nodes, 5.0))
     assert steepest_descent(grid).max() == pytest.approx(0.7 + 1.0 / 2.0, rel=1e-12)
+
+
+def test_another_component_may_take_soil_off_a_loose_deposit():
+    """A diffuser lowering soil below the loose thickness takes it off the deposit first."""
+    grid = hillside_with_hollow(2.0)
+    settle_loose_deposit(grid, steeper_than=0.5, critical_slope=0.3, max_time=300.0)
+    flow = DebrisFlowParticles(grid, critical_slope=0.3)
+    loose = grid.at_node["debris_flow__loose_deposit_thickness"]
+    node = int(np.argmax(loose))
+    thick = float(loose[node])
+    assert thick > 0.1
+    soil = grid.at_node["soil__depth"]
+    soil[node] -= 0.5 * thick  # as another component would
+    grid.at_node["topographic__elevation"][node] -= 0.5 * thick
+    flow.run_one_step(1.0)
+    assert loose[node] == pytest.approx(0.5 * thick, rel=1e-9)
+    assert flow.budget.relative_error < 1e-9
