@@ -171,7 +171,8 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
         Called as ``progress(time, flow)`` after every interval of step 2.
     **params
         Parameters of :class:`~landlab_debris.DebrisFlowParticles` for both
-        steps (step 1 runs without mixing); :data:`DEFAULTS` unless given.
+        steps (step 1 runs without mixing: it ignores
+        ``diffusion_coefficient``); :data:`DEFAULTS` unless given.
 
     Returns
     -------
@@ -223,14 +224,15 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
     params = {**DEFAULTS, **params}
     mouth, apex = valley_mouth(grid, fan)
 
-    # step 1: the loose deposit
+    # step 1: the loose deposit (no water, so no mixing)
     soil_before = grid.at_node["soil__depth"].copy()
+    dry = {key: value for key, value in params.items() if key != "diffusion_coefficient"}
     if sources is not None:
         step1 = settle_loose_deposit(grid, sources=sources, max_time=settle_max_time,
-                                     dt=settle_dt, **params)
+                                     dt=settle_dt, **dry)
     else:
         step1 = settle_loose_deposit(grid, steeper_than=steeper_than,
-                                     max_time=settle_max_time, dt=settle_dt, **params)
+                                     max_time=settle_max_time, dt=settle_dt, **dry)
     released_soil = float(step1["component"].budget.soil.released)
     step1 = {key: value for key, value in step1.items() if key != "component"}
 

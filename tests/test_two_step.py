@@ -105,3 +105,12 @@ def test_bad_arguments():
     grid.at_node.pop(ZONE)
     with pytest.raises(ValueError, match="fan"):
         two_step_event(grid, RAIN, 60.0)
+
+
+def test_mixing_keyword_goes_to_step_two_only():
+    # step 1 has no water to mix with; a diffusion_coefficient is for the rain
+    grid = catchment((24, 16), 10.0, branches=2)
+    result = two_step_event(grid, RAIN, 30.0, interval=30.0, settle_max_time=30.0,
+                            diffusion_coefficient=0.01, particle_height=0.5)
+    assert result["component"].diffusion_coefficient == 0.01
+    assert result["relative_error"] < 1e-9
