@@ -29,6 +29,7 @@ instead releases a landslide in a synthetic valley
 """
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -207,6 +208,8 @@ def rain_demo(output="debris_flow_demo", duration=RAIN_DEMO["duration"],
     def plain(value):
         if isinstance(value, dict):
             return {k: plain(v) for k, v in value.items() if plain(v) is not None}
+        if isinstance(value, float) and not math.isfinite(value):
+            return str(value)  # "inf", "nan": JSON has no such numbers
         if isinstance(value, (bool, int, float, str)):
             return value
         return None
