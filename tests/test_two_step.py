@@ -34,7 +34,8 @@ def event():
 def test_the_flow_grew_by_entrainment(event):
     """Soil past the mouth exceeds what moved when the rain began, and the flow is debris.
 
-    Nothing moves when the rain begins (step 1 has settled), so the first
+    Nothing moves when the rain begins (step 1 has settled, or what still
+    moved at its time limit was laid down where it was), so the first
     assertion only says that soil got past the mouth at all. The second is the
     stronger one: across the mouth the flow carried, at its peak, more than a
     third of the soil concentration at which the loose deposit holds on the
