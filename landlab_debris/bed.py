@@ -88,8 +88,11 @@ class Bed:
         self.cell_area = float(cell_area)
         self.max_concentration = float(max_concentration)
         self.saturation = float(saturation)
+        # NODATA (NaN) is allowed at closed nodes: no bed there
+        thickness = _finite(thickness)
         # thickness of loose deposit on top (m), saturated at max_concentration
-        self.loose = np.zeros(thickness.size) if loose is None else np.minimum(loose, thickness)
+        self.loose = (np.zeros(thickness.size) if loose is None
+                      else np.minimum(_finite(loose), thickness))
         self.loose_soil = max_concentration * self.loose * cell_area
         self.loose_water = (1.0 - max_concentration) * self.loose * cell_area
         in_situ = thickness - self.loose
@@ -135,7 +138,7 @@ class Bed:
         (regolith); losses are taken from the top of the column. Returns the
         soil and water volumes added (negative for a loss).
         """
-        change = thickness - self.last_thickness
+        change = _finite(thickness) - _finite(self.last_thickness)
         changed = np.flatnonzero(change)
         if changed.size == 0:
             return 0.0, 0.0
@@ -157,6 +160,13 @@ class Bed:
     def remember(self, thickness):
         """Store the thickness we wrote, to detect outside changes next time."""
         self.last_thickness[:] = thickness
+
+
+def _finite(thickness):
+    """``thickness`` with its non-finite values (NODATA at closed nodes) as zero."""
+    if np.all(np.isfinite(thickness)):
+        return thickness
+    return np.where(np.isfinite(thickness), thickness, 0.0)
 
 
 @njit(cache=True)

@@ -23,11 +23,13 @@ from .solver import (
 )
 from .terrain import INTERIOR, WALL, node_codes
 from .validate import (
+    first_bad,
     node_parameter,
     require_choice,
     require_field_values,
     require_number,
     require_raster,
+    require_zero_off_core,
 )
 
 #: Largest pressure imbalance (in g) left in a relaxed batch of water.
@@ -77,7 +79,10 @@ class DebrisFlowParticles(Component):
     moves as particles with the bed's concentration (``max_concentration``
     for in-situ soil), and ``surface_water__depth`` becomes water particles
     (c = 0); both fields are then set to zero, so that a coupled water
-    component neither loses nor doubles water. Only core nodes release.
+    component neither loses nor doubles water. Only core nodes release or
+    take water: a positive value of either field on a boundary node (open or
+    closed) raises ``ValueError`` naming the field and the first such node,
+    rather than being left silently in the field.
 
     Soil and water mix (``diffusion_coefficient`` D > 0): neighbouring
     particles swap equal volumes of mixture as :math:`\partial c/\partial t =
@@ -604,20 +609,25 @@ class DebrisFlowParticles(Component):
                                  nonnegative=name == "soil__depth")
 
     def _check_source(self, name):
-        require_field_values(self._grid, name, self._grid.core_nodes)
+        grid = self._grid
+        require_field_values(grid, name, grid.core_nodes)
+        if name in (_RELEASE, _WATER):
+            require_zero_off_core(grid, name)
         if name == _LOOSE:
-            active = self._active_nodes()
-            excess = self._grid.at_node[_LOOSE][active] - self._grid.at_node["soil__depth"][active]
+            active = np.flatnonzero(self._active_nodes())
+            excess = grid.at_node[_LOOSE][active] - grid.at_node["soil__depth"][active]
             if np.any(excess > 1e-9):
                 raise ValueError(
-                    f"{_LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s)"
+                    f"{_LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
+                    f"({first_bad(excess > 1e-9, grid.at_node[_LOOSE][active], active)})"
                 )
         if name == _RELEASE:
-            core = self._grid.core_nodes
-            excess = self._grid.at_node[_RELEASE][core] - self._grid.at_node["soil__depth"][core]
+            core = grid.core_nodes
+            excess = grid.at_node[_RELEASE][core] - grid.at_node["soil__depth"][core]
             if np.any(excess > 0.0):
                 raise ValueError(
-                    f"{_RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s)"
+                    f"{_RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
+                    f"({first_bad(excess > 0.0, grid.at_node[_RELEASE][core], core)})"
                 )
 
     def _build_node_code(self):

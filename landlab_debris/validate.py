@@ -64,21 +64,68 @@ def node_parameter(name, value, grid, low, low_open=False):
             f"({grid.number_of_nodes}), got shape {array.shape}"
         )
     if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name}: contains NaN or infinite values")
+        raise ValueError(f"{name}: contains NaN or infinite values "
+                         f"({first_bad(~np.isfinite(array), array)})")
     bad = array <= low if low_open else array < low
     if np.any(bad):
         bound = ">" if low_open else ">="
-        raise ValueError(f"{name}: every value must be {bound} {low}")
+        raise ValueError(f"{name}: every value must be {bound} {low} ({first_bad(bad, array)})")
     return array.copy()
 
 
+def first_bad(bad, values, nodes=None):
+    """``"node N: value"`` for the first True of ``bad``.
+
+    ``bad`` and ``values`` are aligned with ``nodes`` (node ids), or with the
+    nodes themselves when ``nodes`` is None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> first_bad(np.array([False, True, True]), np.array([1.0, -0.5, -2.0]), np.array([4, 7, 9]))
+    'node 7: -0.5'
+    """
+    k = int(np.flatnonzero(bad)[0])
+    node = k if nodes is None else int(nodes[k])
+    return f"node {node}: {float(values[k])!r}"
+
+
+def _node_ids(grid, where):
+    """Node ids of a boolean mask over the nodes, or of an array of ids."""
+    where = np.asarray(where)
+    if where.dtype == bool:
+        return np.flatnonzero(where)
+    return where
+
+
 def require_field_values(grid, name, active, *, nonnegative=True):
-    """A node field must be finite (and >= 0) at the active nodes."""
+    """A node field must be finite (and >= 0) at the active nodes.
+
+    The message names the first offending node and its value.
+    """
     values = grid.at_node[name]
     if values.dtype.kind != "f":
         raise TypeError(f"{name}: must be a float field, got dtype {values.dtype}")
-    sub = values[active]
-    if not np.all(np.isfinite(sub)):
-        raise ValueError(f"{name}: contains NaN or infinite values at open nodes")
+    nodes = _node_ids(grid, active)
+    sub = values[nodes]
+    finite = np.isfinite(sub)
+    if not np.all(finite):
+        raise ValueError(f"{name}: contains NaN or infinite values at open nodes "
+                         f"({first_bad(~finite, sub, nodes)})")
     if nonnegative and np.any(sub < 0.0):
-        raise ValueError(f"{name}: must not be negative (min {sub.min()})")
+        raise ValueError(f"{name}: must not be negative ({first_bad(sub < 0.0, sub, nodes)})")
+
+
+def require_zero_off_core(grid, name):
+    """A source field must hold nothing on a boundary (non-core) node.
+
+    Only core nodes release or take water; a positive value on a boundary
+    node would otherwise be left in the field, silently unused.
+    """
+    values = grid.at_node[name]
+    boundary = grid.boundary_nodes
+    sub = values[boundary]
+    bad = sub > 0.0
+    if np.any(bad):
+        raise ValueError(f"{name}: must be zero on boundary nodes, only core nodes take it "
+                         f"({first_bad(bad, sub, boundary)})")
