@@ -9,6 +9,7 @@ from landlab import Component, NodeStatus
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
+from .particles import X, Y
 from .physics.sph import PAPER
 from .rain import Rain
 from .raster import flow_at_nodes
@@ -578,6 +579,7 @@ class DebrisFlowParticles(Component):
         self._time = 0.0
         self._event_start = 0.0
         self._clock = np.zeros(1)
+        self._stopped = None  # why the state could not go on, once it could not
 
     @staticmethod
     def _default_particle_height(grid):
@@ -801,8 +803,21 @@ class DebrisFlowParticles(Component):
         ----------
         dt : float
             Duration (s), > 0.
+
+        Raises
+        ------
+        ValueError
+            For bad input (a field, ``dt``), before any field changes.
+        FloatingPointError
+            If a sub-step leaves a particle (position, velocity, depth,
+            volume) or the bed non-finite: the message names the time and the
+            place, the grid fields are put back as they were at the start of
+            the call, and every later call raises again.
         """
         dt = require_number("dt", dt, low=0.0, low_open=True)
+        if self._stopped is not None:
+            raise FloatingPointError(f"{self._stopped}; the component cannot go on: build a "
+                                     "new one, or load a saved state")
         grid = self._grid
         if grid.bc_set_code != self._bc_code:
             self._check_boundaries()
@@ -812,7 +827,11 @@ class DebrisFlowParticles(Component):
         # the bed's own record holds, whatever another component did to the soil)
         for name in sources + ([_RAIN] if _RAIN in grid.at_node else []):
             self._check_source(name)
-        # Every check has passed: from here on the fields change.
+        # Every check has passed: from here on the fields change. A copy of
+        # them (a few node arrays: far less than one sub-step) is put back if
+        # the state turns non-finite.
+        last_good = {name: grid.at_node[name].copy() for name in self._info
+                     if name in grid.at_node}
         if grid.bc_set_code != self._bc_code:
             self._node_code = self._build_node_code()
             self._bc_code = grid.bc_set_code
@@ -833,8 +852,17 @@ class DebrisFlowParticles(Component):
         remaining = dt
         while remaining > 0.0 and self._solver.particles.n > 0:
             remaining -= self._solver.step(remaining, arrays, self._bed)
+            bad = self._solver.first_non_finite()
+            if bad >= 0:
+                self._stop(last_good, self._time + dt - remaining, bad)
             if remaining <= 1e-12 * dt:
                 break  # the round-off left by summing the sub-steps
+        active = self._active_nodes()
+        for name in ("soil__depth", "topographic__elevation"):
+            values = fields[name][active]
+            if not np.all(np.isfinite(values)):
+                self._stop(last_good, self._time + dt, None, name,
+                           int(np.flatnonzero(active)[np.flatnonzero(~np.isfinite(values))[0]]))
         self._time += dt
         self._bed.remember(thickness)
         fields[_LOOSE][:] = self._bed.loose
@@ -909,6 +937,34 @@ class DebrisFlowParticles(Component):
         from .state import load
 
         return load(cls, grid, path)
+
+    def _stop(self, last_good, time, particle, field=None, node=None):
+        """Put the fields back as they were at the start of the call and raise.
+
+        ``particle`` is the index of a particle whose state is not finite
+        (:meth:`.ParticleSolver.first_non_finite`), or None with the ``field``
+        and ``node`` that are not finite.
+        """
+        grid = self._grid
+        if particle is None:
+            place = f"{field} at node {node} (x = {grid.x_of_node[node]!r}, " \
+                    f"y = {grid.y_of_node[node]!r})"
+        elif particle >= self._solver.particles.n:
+            place = "a particle that left the flow (a budget counter)"
+        else:
+            p = self._solver.particles.data
+            x, y = float(p[X, particle]), float(p[Y, particle])
+            place = f"particle {particle} at x = {x!r}, y = {y!r}"
+            if np.isfinite(x) and np.isfinite(y):
+                col = int(round((x - grid.x_of_node[0]) / grid.dx))
+                row = int(round((y - grid.y_of_node[0]) / grid.dx))
+                if 0 <= row < grid.shape[0] and 0 <= col < grid.shape[1]:
+                    place += f" (node {row * grid.shape[1] + col})"
+        for name, values in last_good.items():
+            grid.at_node[name][:] = values
+        self._stopped = f"non-finite state at t = {float(time)!r} s: {place}"
+        raise FloatingPointError(f"{self._stopped}; the grid fields are those of the start "
+                                 "of this call")
 
     # -- rain --------------------------------------------------------------------
     @property

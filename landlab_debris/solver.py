@@ -377,6 +377,19 @@ class ParticleSolver:
         self.particle_steps += n
         return dt
 
+    def first_non_finite(self):
+        """Index of the first particle with a non-finite quantity, -1 if none.
+
+        A counter of the budget that is not finite counts as particle ``n``
+        (the particle that made it is gone). One cheap pass over the live
+        columns.
+        """
+        for name in ("outflow_soil", "outflow_water", "deposited_soil", "deposited_water",
+                     "entrained_soil", "entrained_water"):
+            if not math.isfinite(getattr(self, name)):
+                return self.particles.n
+        return int(_first_non_finite(self.particles.data, self.particles.n))
+
     def settle(self, arrays, bed, settle_time, time):
         """Tally the particles that left and let those at rest ``settle_time`` join the bed.
 
@@ -516,6 +529,16 @@ class ParticleSolver:
         batch.row(REST_TIME)[:] = 0.0
         batch.state[: batch.n] = 0
         return step + 1
+
+
+@numba.njit(cache=True)
+def _first_non_finite(data, n):
+    """First column of the first ``n`` of ``data`` holding a NaN or an infinity, or -1."""
+    for k in range(n):
+        for q in range(data.shape[0]):
+            if not np.isfinite(data[q, k]):
+                return k
+    return -1
 
 
 #: H_i = SMOOTHING_FACTOR * sqrt(V_i / h_i) where it exceeds the fixed H:
