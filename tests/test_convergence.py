@@ -223,7 +223,8 @@ def test_landslide_runout_converges(landslides):
 
 
 @pytest.mark.xfail(strict=True, reason="not met: the finer particles leave a sparse tail of "
-                   "5-12 cm deposits on the lower slope; 108 m2 at d0 = dx, 188 m2 at dx/2")
+                   "5-12 cm deposits on the lower slope; 128 m2 at d0 = dx, 144 m2 at dx/2 "
+                   "(108 and 188 before lumps of debris kept their depth)")
 def test_landslide_deposit_area_converges(landslides):
     """Deposit area within 5 % between d0 = dx and d0 = dx/2 (issue 13): NOT met.
 
