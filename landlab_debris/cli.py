@@ -147,7 +147,7 @@ def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_heigh
 
 
 #: Parameters of the two-step demonstration (catchment and rain).
-RAIN_DEMO = {"shape": (72, 48), "spacing": 10.0, "rain": 97.0, "duration": 3600.0,
+RAIN_DEMO = {"shape": (60, 40), "spacing": 10.0, "rain": 97.0, "duration": 3600.0,
              "interval": 60.0}
 
 
