@@ -9,6 +9,7 @@ from landlab import Component, NodeStatus
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
+from .particles import X, Y
 from .physics.sph import PAPER
 from .rain import Rain
 from .raster import flow_at_nodes
@@ -23,11 +24,13 @@ from .solver import (
 )
 from .terrain import INTERIOR, WALL, node_codes
 from .validate import (
+    first_bad,
     node_parameter,
     require_choice,
     require_field_values,
     require_number,
     require_raster,
+    require_zero_off_core,
 )
 
 #: Largest pressure imbalance (in g) left in a relaxed batch of water.
@@ -77,7 +80,10 @@ class DebrisFlowParticles(Component):
     moves as particles with the bed's concentration (``max_concentration``
     for in-situ soil), and ``surface_water__depth`` becomes water particles
     (c = 0); both fields are then set to zero, so that a coupled water
-    component neither loses nor doubles water. Only core nodes release.
+    component neither loses nor doubles water. Only core nodes release or
+    take water: a positive value of either field on a boundary node (open or
+    closed) raises ``ValueError`` naming the field and the first such node,
+    rather than being left silently in the field.
 
     Soil and water mix (``diffusion_coefficient`` D > 0): neighbouring
     particles swap equal volumes of mixture as :math:`\partial c/\partial t =
@@ -573,6 +579,7 @@ class DebrisFlowParticles(Component):
         self._time = 0.0
         self._event_start = 0.0
         self._clock = np.zeros(1)
+        self._stopped = None  # why the state could not go on, once it could not
 
     @staticmethod
     def _default_particle_height(grid):
@@ -604,20 +611,25 @@ class DebrisFlowParticles(Component):
                                  nonnegative=name == "soil__depth")
 
     def _check_source(self, name):
-        require_field_values(self._grid, name, self._grid.core_nodes)
+        grid = self._grid
+        require_field_values(grid, name, grid.core_nodes)
+        if name in (_RELEASE, _WATER):
+            require_zero_off_core(grid, name)
         if name == _LOOSE:
-            active = self._active_nodes()
-            excess = self._grid.at_node[_LOOSE][active] - self._grid.at_node["soil__depth"][active]
+            active = np.flatnonzero(self._active_nodes())
+            excess = grid.at_node[_LOOSE][active] - grid.at_node["soil__depth"][active]
             if np.any(excess > 1e-9):
                 raise ValueError(
-                    f"{_LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s)"
+                    f"{_LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
+                    f"({first_bad(excess > 1e-9, grid.at_node[_LOOSE][active], active)})"
                 )
         if name == _RELEASE:
-            core = self._grid.core_nodes
-            excess = self._grid.at_node[_RELEASE][core] - self._grid.at_node["soil__depth"][core]
+            core = grid.core_nodes
+            excess = grid.at_node[_RELEASE][core] - grid.at_node["soil__depth"][core]
             if np.any(excess > 0.0):
                 raise ValueError(
-                    f"{_RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s)"
+                    f"{_RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
+                    f"({first_bad(excess > 0.0, grid.at_node[_RELEASE][core], core)})"
                 )
 
     def _build_node_code(self):
@@ -791,8 +803,21 @@ class DebrisFlowParticles(Component):
         ----------
         dt : float
             Duration (s), > 0.
+
+        Raises
+        ------
+        ValueError
+            For bad input (a field, ``dt``), before any field changes.
+        FloatingPointError
+            If a sub-step leaves a particle (position, velocity, depth,
+            volume) or the bed non-finite: the message names the time and the
+            place, the grid fields are put back as they were at the start of
+            the call, and every later call raises again.
         """
         dt = require_number("dt", dt, low=0.0, low_open=True)
+        if self._stopped is not None:
+            raise FloatingPointError(f"{self._stopped}; the component cannot go on: build a "
+                                     "new one, or load a saved state")
         grid = self._grid
         if grid.bc_set_code != self._bc_code:
             self._check_boundaries()
@@ -802,7 +827,11 @@ class DebrisFlowParticles(Component):
         # the bed's own record holds, whatever another component did to the soil)
         for name in sources + ([_RAIN] if _RAIN in grid.at_node else []):
             self._check_source(name)
-        # Every check has passed: from here on the fields change.
+        # Every check has passed: from here on the fields change. A copy of
+        # them (a few node arrays: far less than one sub-step) is put back if
+        # the state turns non-finite.
+        last_good = {name: grid.at_node[name].copy() for name in self._info
+                     if name in grid.at_node}
         if grid.bc_set_code != self._bc_code:
             self._node_code = self._build_node_code()
             self._bc_code = grid.bc_set_code
@@ -823,8 +852,17 @@ class DebrisFlowParticles(Component):
         remaining = dt
         while remaining > 0.0 and self._solver.particles.n > 0:
             remaining -= self._solver.step(remaining, arrays, self._bed)
+            bad = self._solver.first_non_finite()
+            if bad >= 0:
+                self._stop(last_good, self._time + dt - remaining, bad)
             if remaining <= 1e-12 * dt:
                 break  # the round-off left by summing the sub-steps
+        active = self._active_nodes()
+        for name in ("soil__depth", "topographic__elevation"):
+            values = fields[name][active]
+            if not np.all(np.isfinite(values)):
+                self._stop(last_good, self._time + dt, None, name,
+                           int(np.flatnonzero(active)[np.flatnonzero(~np.isfinite(values))[0]]))
         self._time += dt
         self._bed.remember(thickness)
         fields[_LOOSE][:] = self._bed.loose
@@ -843,6 +881,90 @@ class DebrisFlowParticles(Component):
         np.subtract(fields["debris_flow__deposit_thickness"],
                     fields["debris_flow__erosion_depth"],
                     out=fields["debris_flow__net_bed_change"])
+
+    # -- save and resume ---------------------------------------------------------
+    def save(self, path):
+        """Write the whole state to the NetCDF file ``path``, atomically.
+
+        A temporary file in the same folder is renamed over ``path``, so a
+        failure part-way leaves a previous file intact. :meth:`load` resumes
+        the run exactly (see :mod:`landlab_debris.state`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+        """
+        from .state import save
+
+        save(self, path)
+
+    @classmethod
+    def load(cls, grid, path):
+        """Resume a run saved with :meth:`save`, on ``grid`` (same shape, spacing, origin).
+
+        The grid's node status and the component's fields are set from the
+        file; continuing gives bitwise the fields of the uninterrupted run.
+        No code is executed from the file.
+
+        Parameters
+        ----------
+        grid : RasterModelGrid
+        path : str or os.PathLike
+
+        Returns
+        -------
+        DebrisFlowParticles
+
+        Raises
+        ------
+        ValueError
+            For a file of another format version, grid shape, spacing or origin.
+
+        Examples
+        --------
+        >>> import os, tempfile
+        >>> from landlab_debris.synthetic import landslide, valley
+        >>> grid = valley((20, 8), 5.0)
+        >>> _ = landslide(grid, (20.0, 70.0), 8.0, 1.0)
+        >>> flow = DebrisFlowParticles(grid, critical_slope=0.3)
+        >>> flow.run_one_step(1.0)
+        >>> path = os.path.join(tempfile.mkdtemp(), "flow.nc")
+        >>> flow.save(path)
+        >>> again = DebrisFlowParticles.load(valley((20, 8), 5.0), path)
+        >>> again.time, again.number_of_particles == flow.number_of_particles
+        (1.0, True)
+        """
+        from .state import load
+
+        return load(cls, grid, path)
+
+    def _stop(self, last_good, time, particle, field=None, node=None):
+        """Put the fields back as they were at the start of the call and raise.
+
+        ``particle`` is the index of a particle whose state is not finite
+        (:meth:`.ParticleSolver.first_non_finite`), or None with the ``field``
+        and ``node`` that are not finite.
+        """
+        grid = self._grid
+        if particle is None:
+            place = f"{field} at node {node} (x = {grid.x_of_node[node]!r}, " \
+                    f"y = {grid.y_of_node[node]!r})"
+        elif particle >= self._solver.particles.n:
+            place = "a particle that left the flow (a budget counter)"
+        else:
+            p = self._solver.particles.data
+            x, y = float(p[X, particle]), float(p[Y, particle])
+            place = f"particle {particle} at x = {x!r}, y = {y!r}"
+            if np.isfinite(x) and np.isfinite(y):
+                col = int(round((x - grid.x_of_node[0]) / grid.dx))
+                row = int(round((y - grid.y_of_node[0]) / grid.dx))
+                if 0 <= row < grid.shape[0] and 0 <= col < grid.shape[1]:
+                    place += f" (node {row * grid.shape[1] + col})"
+        for name, values in last_good.items():
+            grid.at_node[name][:] = values
+        self._stopped = f"non-finite state at t = {float(time)!r} s: {place}"
+        raise FloatingPointError(f"{self._stopped}; the grid fields are those of the start "
+                                 "of this call")
 
     # -- rain --------------------------------------------------------------------
     @property
