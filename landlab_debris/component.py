@@ -662,6 +662,11 @@ class DebrisFlowParticles(Component):
         return self._physics.bed_layer_thickness
 
     @property
+    def bed_soil(self):
+        """Soil volume (m3) in each node's bed column, read-only."""
+        return _read_only(self._bed.soil)
+
+    @property
     def loose_deposit_thickness(self):
         """Thickness of loose deposit (left by flows) at the top of each column (m)."""
         return self._bed.loose_thickness()

@@ -112,7 +112,7 @@ def valley_mouth(grid, fan):
 
 def _bed_soil(flow):
     # soil volume (m3) of each bed column; the component keeps it per node
-    return flow._bed.soil
+    return flow.bed_soil
 
 
 def _soil_past(flow, fan, bed_soil_start):
