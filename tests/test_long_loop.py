@@ -10,17 +10,28 @@ from landlab_debris import DebrisFlowParticles
 def diffuse(grid, diffusivity, dt):
     """One explicit step of linear hillslope diffusion, moving soil (another component).
 
-    (Landlab's LinearDiffuser costs 20 ms a call on this grid, 200 s a loop.)
+    Plain numpy on the raster: Landlab's gradient and divergence functions
+    (and LinearDiffuser) take about 11 ms a call here once numba's thread pool
+    is up, which would make the loop take minutes. Closed edges pass no flux,
+    the open bottom edge takes what reaches it.
     """
-    z = grid.at_node["topographic__elevation"]
-    soil = grid.at_node["soil__depth"]
-    flux = -diffusivity * grid.calc_grad_at_link(z)
-    flux[grid.status_at_link != grid.BC_LINK_IS_ACTIVE] = 0.0
-    change = -grid.calc_flux_div_at_node(flux) * dt
+    z = grid.at_node["topographic__elevation"].reshape(grid.shape)
+    soil = grid.at_node["soil__depth"].reshape(grid.shape)
+    open_ = (grid.status_at_node != grid.BC_NODE_IS_CLOSED).reshape(grid.shape)
+    qy = -diffusivity * np.diff(z, axis=0) / grid.dy  # between rows
+    qy[~(open_[1:] & open_[:-1])] = 0.0
+    qx = -diffusivity * np.diff(z, axis=1) / grid.dx  # between columns
+    qx[~(open_[:, 1:] & open_[:, :-1])] = 0.0
+    gain = np.zeros(grid.shape)  # what each node gains: - div q
+    gain[:-1] -= qy / grid.dy
+    gain[1:] += qy / grid.dy
+    gain[:, :-1] -= qx / grid.dx
+    gain[:, 1:] += qx / grid.dx
+    change = (gain * dt).ravel()
     core = grid.core_nodes
-    change[core] = np.maximum(change[core], -soil[core])
-    z[core] += change[core]
-    soil[core] += change[core]
+    change = np.maximum(change[core], -soil.ravel()[core])
+    grid.at_node["topographic__elevation"][core] += change
+    grid.at_node["soil__depth"][core] += change
 
 
 def test_ten_thousand_coupled_calls_stay_finite_and_closed():
