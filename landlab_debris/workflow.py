@@ -371,7 +371,8 @@ def format_two_step(result):
     ]
     lines.append(f"  {'':36s}{'this run':34s}Zhouqu, 2010 (docs/model.md Section 11)")
     for label, ours, theirs in rows:
-        lines.append(f"  {label:36s}{ours:34s}{theirs}")
+        # a long figure keeps at least two spaces before the Zhouqu column
+        lines.append(f"  {label:36s}{ours:34s}{'  ' if len(ours) >= 34 else ''}{theirs}")
     lines.append(f"  nodes {r['nodes']}, peak particles {r['peak_particles']}, "
                  f"wall {r['wall_time']:.0f} s ({r['wall_per_minute']:.1f} s per simulated "
                  f"minute of rain), budget error {r['relative_error']:.1e}")
