@@ -93,9 +93,10 @@ def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, 
             raise ValueError(f"steeper_than: must be a finite gradient >= 0, got {steeper_than}")
         steep = core[steepest_descent(grid)[core] > steeper_than]
         depth[steep] = soil[steep]
+    # the component first: if it refuses a keyword, the grid is untouched
+    flow = DebrisFlowParticles(grid, diffusion_coefficient=0.0, **keywords)
     if _RELEASE not in grid.at_node:
         grid.add_zeros(_RELEASE, at="node")
-    flow = DebrisFlowParticles(grid, diffusion_coefficient=0.0, **keywords)
     grid.at_node[_RELEASE][:] = depth
     released = float(depth.sum() * grid.dx * grid.dy)
     elapsed = flow.run_until_rest(max_time, dt=dt) if released > 0.0 else 0.0

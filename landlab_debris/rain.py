@@ -63,6 +63,7 @@ class Rain:
         self._particle_depth = require_number("rain_particle_depth", particle_depth, low=0.0,
                                               low_open=True)
         self._pending = np.zeros(grid.number_of_nodes)
+        self._any_pending = False  # nothing to scan for until rain has fallen
 
     @property
     def intensity(self):
@@ -74,6 +75,7 @@ class Rain:
     @intensity.setter
     def intensity(self, value):
         self._intensity = node_parameter("rainfall_intensity", value, self._grid, 0.0)
+        self._raining = bool(np.any(self._intensity[self._core] > 0.0))
 
     @property
     def runoff_coefficient(self):
@@ -97,12 +99,15 @@ class Rain:
 
         Returns the volume (m3) that ran off onto the cells.
         """
+        if flux is None and not self._raining:
+            return 0.0  # no rain: no work over the grid
         core = self._core
         rate = self._intensity[core]
         if flux is not None:
             rate = rate + flux[core]
         depth = rate * self._runoff[core] * (MM_PER_HR * duration)
         self._pending[core] += depth
+        self._any_pending = True
         return float(depth.sum() * self._area)
 
     def add(self, depth_mm):
@@ -114,7 +119,13 @@ class Rain:
         core = self._core
         added = depth[core] * 1e-3 * self._runoff[core]
         self._pending[core] += added
+        self._any_pending = True
         return float(added.sum() * self._area)
+
+    def restore_pending(self, depth):
+        """Set the pending depth (m) at every node, e.g. from a saved state."""
+        self._pending[:] = depth
+        self._any_pending = bool(np.any(self._pending > 0.0))
 
     def ready(self):
         """Nodes whose pending rain reached ``particle_depth``, and that depth (m).
@@ -122,6 +133,8 @@ class Rain:
         Their pending depth is reset to zero: it is now the caller's to seed.
         """
         core = self._core
+        if not self._any_pending:
+            return core[:0], np.zeros(0)
         nodes = core[self._pending[core] >= self._particle_depth]
         depth = self._pending[nodes].copy()
         self._pending[nodes] = 0.0

@@ -286,7 +286,7 @@ def load(cls, grid, path):
         setattr(solver, name, float(_attr(ds, f"solver__{name}", path)))
     for name in _BED_ARRAYS:
         getattr(flow._bed, name)[:] = ds[f"bed__{name}"].values
-    flow._rain._pending[:] = ds["rain__pending"].values
+    flow._rain.restore_pending(ds["rain__pending"].values)
     for name in _COMPONENT_COUNTERS:
         setattr(flow, name, float(_attr(ds, f"component_{name}", path)))
     flow._clock[:] = ds["clock"].values
