@@ -261,6 +261,10 @@ class Case:
         The released volume (m3).
     output : pathlib.Path
         The folder the outputs go to (not yet made).
+    keywords : dict
+        The keywords the component was built with (rain included).
+    cumulative_rain : ndarray or None
+        ``rain.cumulative`` per node (mm), where any is given.
     """
 
     path: Path
@@ -271,6 +275,8 @@ class Case:
     source: np.ndarray
     released: float
     output: Path
+    keywords: dict = field(default_factory=dict)
+    cumulative_rain: object = None
     written: list = field(default_factory=list)
 
 
@@ -383,8 +389,9 @@ def load_case(path, output=None):
         name, _, rest = message.partition(": ")
         key = _FIELD_KEYS.get(name, f"flow.{name}" if name in defaults else "flow")
         raise CaseError(key, rest if rest and key != "flow" else message) from None
-    if np.any(rain["cumulative"] > 0.0):
-        flow.add_rainfall(rain["cumulative"])
+    cumulative = rain["cumulative"] if np.any(rain["cumulative"] > 0.0) else None
+    if cumulative is not None:
+        flow.add_rainfall(cumulative)
 
     if output is None:
         folder = tables["output"]["folder"]
@@ -395,7 +402,8 @@ def load_case(path, output=None):
     source = release > 0.0
     released = float(release.sum() * grid.dx * grid.dy)
     return Case(path=path, tables=tables, dem=dem, grid=grid, flow=flow, source=source,
-                released=released, output=output)
+                released=released, output=output, keywords=keywords,
+                cumulative_rain=cumulative)
 
 
 def run_case(case, progress=None, stream=None):

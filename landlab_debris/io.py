@@ -40,7 +40,8 @@ from tqdm import tqdm
 from .budget import VolumeBudget
 from .component import DebrisFlowParticles
 
-__all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING"]
+__all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING",
+           "cf_crs", "map_coordinates", "map_variables", "global_attributes"]
 
 #: Name of the CF grid-mapping variable written when a CRS is known.
 GRID_MAPPING = "spatial_ref"
@@ -310,8 +311,6 @@ class Recorder:
         flow = self._flow
         grid = flow.grid
         shape = grid.shape
-        x = grid.x_of_node.reshape(shape)[0, :].copy()
-        y = grid.y_of_node.reshape(shape)[:, 0].copy()
         if self._reference_time is None:
             time_attrs = {"units": "s", "long_name": "time since the component was created",
                           "axis": "T"}
@@ -319,16 +318,8 @@ class Recorder:
             time_attrs = {"units": f"seconds since {self._reference_time}",
                           "standard_name": "time", "calendar": "standard",
                           "long_name": "time", "axis": "T"}
-        x_attrs = {"units": "m", "long_name": "x of node", "axis": "X"}
-        y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y"}
-        if self._crs is not None and self._crs[0].is_projected:
-            x_attrs["standard_name"] = "projection_x_coordinate"
-            y_attrs["standard_name"] = "projection_y_coordinate"
-        coords = {
-            "time": ("time", np.array(self._times, dtype=float), time_attrs),
-            "y": ("y", y, y_attrs),
-            "x": ("x", x, x_attrs),
-        }
+        coords = {"time": ("time", np.array(self._times, dtype=float), time_attrs),
+                  **map_coordinates(grid, self._crs)}
         n = len(self._times)
         closed = (np.asarray(grid.status_at_node) == NodeStatus.CLOSED).reshape(shape)
         data = {}
@@ -350,31 +341,10 @@ class Recorder:
             units = "1" if term == "relative_error" else "m3"
             data[key] = ("time", np.array(values, dtype=float),
                          {"units": units, "long_name": f"{material} {_BUDGET_DOC[term]}"})
-        status_attrs = {
-            "long_name": "Landlab node status",
-            "flag_values": np.array([0, 1, 2, 3, 4], dtype=np.int8),
-            "flag_meanings": "core fixed_value fixed_gradient looped closed",
-        }
-        if self._crs is not None:
-            status_attrs["grid_mapping"] = GRID_MAPPING
-        data["status_at_node"] = (
-            ("y", "x"), np.asarray(grid.status_at_node, dtype=np.int8).reshape(shape),
-            status_attrs,
-        )
-        if self._crs is not None:
-            data[GRID_MAPPING] = ((), np.int32(0), self._crs[1])
-        attrs = {
-            "Conventions": "CF-1.8",
-            "title": "Debris-flow run recorded by landlab_debris",
-            "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} "
-                       f"recorded by landlab_debris {_version()}",
-            "references": "Zhang et al. (2016), Simulation of rainfall-induced debris flow "
-                          "considering material entrainment, Engineering Geology; the "
-                          "model: docs/model.md of landlab-debris",
-            "component": type(flow).__name__,
-            "node_spacing": float(grid.dx),
-            "source": f"landlab_debris {_version()}",
-        }
+        data.update(map_variables(grid, self._crs))
+        attrs = global_attributes("Debris-flow run recorded by landlab_debris", "recorded")
+        attrs["component"] = type(flow).__name__
+        attrs["node_spacing"] = float(grid.dx)
         for name in ("manning_n", "critical_slope", "diffusion_coefficient",
                      "max_concentration", "particle_spacing", "particle_height",
                      "grav_accel", "courant_number", "water_density", "sediment_density",
@@ -385,6 +355,89 @@ class Recorder:
                 if value is not None:
                     attrs[name] = value
         return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def cf_crs(crs):
+    """A CRS (anything pyproj reads, or None) as the pair that :func:`map_coordinates` takes."""
+    return None if crs is None else _cf_crs(crs)
+
+
+def map_coordinates(grid, crs=None):
+    """The ``y`` and ``x`` coordinates (m, the node coordinates) of maps of a raster grid.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    crs : tuple, optional
+        From :func:`cf_crs`; a projected CRS gives the coordinates their CF
+        standard names.
+
+    Returns
+    -------
+    dict
+        ``{"y": (dims, values, attrs), "x": ...}`` for :class:`xarray.Dataset`.
+    """
+    shape = grid.shape
+    x_attrs = {"units": "m", "long_name": "x of node", "axis": "X"}
+    y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y"}
+    if crs is not None and crs[0].is_projected:
+        x_attrs["standard_name"] = "projection_x_coordinate"
+        y_attrs["standard_name"] = "projection_y_coordinate"
+    return {"y": ("y", grid.y_of_node.reshape(shape)[:, 0].copy(), y_attrs),
+            "x": ("x", grid.x_of_node.reshape(shape)[0, :].copy(), x_attrs)}
+
+
+def map_variables(grid, crs=None):
+    """``status_at_node`` as a CF flag variable and, with a CRS, the grid-mapping variable.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    crs : tuple, optional
+        From :func:`cf_crs`.
+
+    Returns
+    -------
+    dict
+        Variables for :class:`xarray.Dataset`.
+    """
+    status_attrs = {
+        "long_name": "Landlab node status",
+        "flag_values": np.array([0, 1, 2, 3, 4], dtype=np.int8),
+        "flag_meanings": "core fixed_value fixed_gradient looped closed",
+    }
+    if crs is not None:
+        status_attrs["grid_mapping"] = GRID_MAPPING
+    data = {"status_at_node": (("y", "x"), np.asarray(grid.status_at_node, dtype=np.int8)
+                               .reshape(grid.shape), status_attrs)}
+    if crs is not None:
+        data[GRID_MAPPING] = ((), np.int32(0), crs[1])
+    return data
+
+
+def global_attributes(title, verb):
+    """The CF global attributes of a dataset written by landlab_debris.
+
+    Parameters
+    ----------
+    title : str
+    verb : str
+        What was done, for ``history`` (``"recorded"``, ``"reduced"``).
+
+    Returns
+    -------
+    dict
+    """
+    return {
+        "Conventions": "CF-1.8",
+        "title": title,
+        "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} "
+                   f"{verb} by landlab_debris {_version()}",
+        "references": "Zhang et al. (2016), Simulation of rainfall-induced debris flow "
+                      "considering material entrainment, Engineering Geology; the "
+                      "model: docs/model.md of landlab-debris",
+        "source": f"landlab_debris {_version()}",
+    }
 
 
 def _require_positive(name, value):
