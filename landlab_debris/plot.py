@@ -6,6 +6,8 @@
 (``debris_flow__deposit_thickness``). The outline of the ground that was
 released or entrained (``debris_flow__erosion_depth > 0``) is drawn on both.
 :func:`plot_maps` maps any node fields the same way (one panel each),
+:func:`plot_probability` the probability maps of an ensemble
+(:mod:`landlab_debris.ensemble`),
 :func:`plot_particles` draws the particles coloured by their soil
 concentration, :func:`plot_time_series` the volumes and the front of a
 recorded run against time, :func:`plot_two_step` the two steps of a rainfall
@@ -20,7 +22,7 @@ import numpy as np
 from landlab import NodeStatus
 
 __all__ = ["plot_runout", "plot_maps", "plot_particles", "plot_time_series", "animate",
-           "plot_two_step"]
+           "plot_two_step", "plot_probability"]
 
 _PANELS = (
     ("debris_flow__max_flow_depth", "Largest flow depth", "viridis"),
@@ -224,7 +226,8 @@ def _extent(grid):
             grid.y_of_node.min() - half, grid.y_of_node.max() + half)
 
 
-def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120):
+def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120, titles=None,
+              limits=None, cmap=None):
     """Map node fields over a hillshade, one panel each.
 
     Values whose magnitude is below ``threshold`` and NaN values (an
@@ -246,6 +249,12 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120):
         Panels per row.
     dpi : int, optional
         Resolution of the saved PNG.
+    titles : sequence of str, optional
+        A title per panel, instead of one made from the field's name.
+    limits : tuple of float, optional
+        (low, high) of every colour bar, instead of each field's range.
+    cmap : str, optional
+        The colour map of every panel, instead of each field's own.
 
     Returns
     -------
@@ -275,22 +284,28 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120):
                          ).ravel()
     closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
     extent = _extent(grid)
-    for axis, name in zip(axes, names):
-        title, cmap, diverging = _STYLE.get(name, (name.split("__")[-1].replace("_", " ")
-                                                   .capitalize(), "viridis", False))
+    if titles is not None and len(titles) != len(names):
+        raise ValueError(f"titles: expected {len(names)}, got {len(titles)}")
+    for k, (axis, name) in enumerate(zip(axes, names)):
+        title, colours, diverging = _STYLE.get(name, (name.split("__")[-1].replace("_", " ")
+                                                      .capitalize(), "viridis", False))
+        title = title if titles is None else titles[k]
+        colours = colours if cmap is None else cmap
         _hillshade(axis, grid, closed, extent)
         values = np.asarray(grid.at_node[name], dtype=float).reshape(grid.shape)
         hidden = closed | ~np.isfinite(values) | (np.abs(np.nan_to_num(values)) < threshold)
         shown = values[~hidden]
-        if diverging:
+        if limits is not None:
+            low, high = limits
+        elif diverging:
             top = float(np.abs(shown).max()) if shown.size else 1.0
-            limits = (-top, top)
+            low, high = -top, top
         else:
-            limits = ((float(shown.min()), float(shown.max())) if shown.size else (0.0, 1.0))
-            if limits[0] == limits[1]:
-                limits = (limits[0], limits[0] + 1.0)
-        image = axis.imshow(np.ma.masked_array(values, mask=hidden), cmap=cmap, origin="lower",
-                            extent=extent, vmin=limits[0], vmax=limits[1],
+            low, high = ((float(shown.min()), float(shown.max())) if shown.size else (0.0, 1.0))
+            if low == high:
+                high = low + 1.0
+        image = axis.imshow(np.ma.masked_array(values, mask=hidden), cmap=colours,
+                            origin="lower", extent=extent, vmin=low, vmax=high,
                             interpolation="nearest")
         units = _field_units(grid, name)
         fig.colorbar(image, ax=axis, label=f"{title.lower()} ({units})", shrink=0.85)
@@ -302,6 +317,87 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120):
     if path is not None:
         fig.savefig(path, dpi=dpi, format="png")
     return fig
+
+
+def _grid_of_maps(dataset):
+    """A raster grid with the ``topographic__elevation`` and node status of a map dataset."""
+    from landlab import RasterModelGrid
+
+    x, y = dataset["x"].values, dataset["y"].values
+    grid = RasterModelGrid((y.size, x.size), xy_spacing=float(x[1] - x[0]),
+                           xy_of_lower_left=(float(x[0]), float(y[0])))
+    grid.status_at_node[:] = dataset["status_at_node"].values.ravel()
+    grid.add_field("topographic__elevation",
+                   np.nan_to_num(dataset["topographic__elevation"].values.ravel()), at="node")
+    return grid
+
+
+def plot_probability(dataset, path=None, *, thresholds=None, speed=False, dpi=120):
+    """Map the probabilities of an ensemble: exceedance of thresholds, and being reached.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`landlab_debris.ensemble.reduce_members` (or the NetCDF
+        it was written to).
+    path : str or path-like, optional
+        Save the figure there as PNG.
+    thresholds : sequence of float, optional
+        The thresholds mapped, among the dataset's (default: all).
+    speed : bool, optional
+        Map the exceedance of the largest speed instead of the largest depth.
+    dpi : int, optional
+        Resolution of the saved PNG.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per threshold and one of the probability of being reached;
+        zero probabilities are transparent.
+
+    Examples
+    --------
+    >>> import numpy as np, xarray as xr
+    >>> from landlab_debris.synthetic import valley
+    >>> grid = valley((30, 12), 5.0)
+    >>> p = np.zeros((2, 30, 12))
+    >>> p[:, 10:20, 4:8] = [[[0.5]], [[0.25]]]
+    >>> ds = xr.Dataset({
+    ...     "probability_of_depth_exceedance": (("depth_threshold", "y", "x"), p),
+    ...     "probability_reached": (("y", "x"), p[0]),
+    ...     "topographic__elevation": (("y", "x"),
+    ...                                grid.at_node["topographic__elevation"].reshape(30, 12)),
+    ...     "status_at_node": (("y", "x"), grid.status_at_node.reshape(30, 12))},
+    ...     coords={"depth_threshold": [0.5, 1.0], "y": np.arange(30) * 5.0,
+    ...             "x": np.arange(12) * 5.0})
+    >>> fig = plot_probability(ds)
+    >>> [axis.get_title() for axis in fig.axes[:3]]  # then the colour bars
+    ['P(largest depth > 0.5 m)', 'P(largest depth > 1 m)', 'P(reached)']
+    >>> import matplotlib.pyplot as plt
+    >>> plt.close(fig)
+    """
+    variable, dim, label, units = (
+        ("probability_of_speed_exceedance", "speed_threshold", "largest speed", "m/s")
+        if speed else ("probability_of_depth_exceedance", "depth_threshold", "largest depth",
+                       "m"))
+    available = dataset[dim].values
+    chosen = available if thresholds is None else np.atleast_1d(thresholds)
+    grid = _grid_of_maps(dataset)
+    names, titles = [], []
+    for k, value in enumerate(chosen):
+        if not np.any(np.isclose(available, value)):
+            raise ValueError(f"thresholds: {value:g} is not one of the dataset's "
+                             f"({', '.join(f'{v:g}' for v in available)})")
+        name = f"probability__{dim}_{k}"
+        values = dataset[variable].values[np.argmin(np.abs(available - value))]
+        grid.add_field(name, values.ravel(), at="node", units="1")
+        names.append(name)
+        titles.append(f"P({label} > {value:g} {units})")
+    grid.add_field("probability__reached", dataset["probability_reached"].values.ravel(),
+                   at="node", units="1")
+    return plot_maps(grid, names + ["probability__reached"], path, threshold=1e-9,
+                     columns=min(3, len(names) + 1), dpi=dpi, titles=titles + ["P(reached)"],
+                     limits=(0.0, 1.0), cmap="YlOrRd")
 
 
 def _field_units(grid, name):
