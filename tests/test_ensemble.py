@@ -1,0 +1,230 @@
+"""Ensembles (issue 11): a cluster gives the serial maps, probabilities behave, failures,
+resume, seeds, calibration."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from landlab_debris.ensemble import (
+    Base,
+    LogUniform,
+    Normal,
+    Uniform,
+    calibrate,
+    grid_members,
+    reduce_members,
+    run_member,
+    run_members,
+    sample_members,
+    table_members,
+)
+from landlab_debris.io import write_netcdf
+from landlab_debris.synthetic import landslide, valley
+
+DEPTHS = (0.05, 0.2, 0.5, 1.0, 2.0)
+SPEEDS = (0.5, 1.0, 2.0, 4.0)
+DISTRIBUTIONS = {"critical_slope": Uniform(0.15, 0.45), "manning_n": LogUniform(0.05, 0.2),
+                 "release_factor": Normal(1.0, 0.2, low=0.6, high=1.4)}
+
+
+def small_grid():
+    grid = valley((30, 12), 5.0)
+    landslide(grid, (27.5, 110.0), 12.0, 2.0)
+    return grid
+
+
+@pytest.fixture(scope="module")
+def base():
+    return Base.from_grid(small_grid(), duration=6.0, interval=2.0, particle_height=1.0,
+                          relaxation_steps=30)
+
+
+@pytest.fixture(scope="module")
+def client():
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        yield client
+
+
+@pytest.fixture(scope="module")
+def members():
+    return sample_members(DISTRIBUTIONS, 8, seed=11)
+
+
+@pytest.fixture(scope="module")
+def on_cluster(base, members, client):
+    return run_members(base, members, scheduler=client)
+
+
+@pytest.fixture(scope="module")
+def serial(base, members):
+    return run_members(base, members, scheduler="synchronous")
+
+
+def reduce(base, results):
+    return reduce_members(base, results, depth_thresholds=DEPTHS, speed_thresholds=SPEEDS)
+
+
+MAP_VARIABLES = ("probability_of_depth_exceedance", "probability_of_speed_exceedance",
+                 "probability_reached", "deposit_thickness_mean", "deposit_thickness_quantile",
+                 "erosion_depth_mean")
+
+
+def test_two_workers_give_the_serial_maps(base, on_cluster, serial):
+    assert all(r.ok for r in on_cluster) and all(r.ok for r in serial)
+    assert [r.member for r in on_cluster] == list(range(8))
+    parallel, alone = reduce(base, on_cluster), reduce(base, serial)
+    for name in MAP_VARIABLES:
+        np.testing.assert_allclose(parallel[name], alone[name], rtol=1e-12, atol=1e-12,
+                                   err_msg=name)
+    for name in ("runout_length", "path_runout_length", "deposited_volume", "growth_factor",
+                 "critical_slope", "release_factor"):
+        np.testing.assert_allclose(parallel[name], alone[name], rtol=1e-12, err_msg=name)
+
+
+def test_exceedance_probabilities(base, on_cluster):
+    ds = reduce(base, on_cluster)
+    depth = np.stack([r.maps["max_flow_depth"] for r in on_cluster])
+    closed = base.status == 4
+    for name, dim in (("probability_of_depth_exceedance", "depth_threshold"),
+                      ("probability_of_speed_exceedance", "speed_threshold")):
+        p = ds[name].values.reshape(ds[dim].size, -1)
+        assert np.all(np.isnan(p[:, closed]))
+        p = p[:, ~closed]
+        assert np.all((p >= 0.0) & (p <= 1.0))
+        assert np.all(np.diff(p, axis=0) <= 0.0)  # monotone in the threshold
+        untouched = np.all(depth[:, ~closed] == 0.0, axis=0)
+        assert untouched.any() and np.all(p[:, untouched] == 0.0)
+    p = ds["probability_of_depth_exceedance"].values.reshape(len(DEPTHS), -1)
+    for k, threshold in enumerate(DEPTHS):
+        everyone = np.all(depth > threshold, axis=0)
+        assert np.all(p[k, everyone] == 1.0)
+        some = (depth > threshold).any(axis=0) & ~everyone
+        np.testing.assert_array_equal(p[k, some], (depth[:, some] > threshold).mean(axis=0))
+    assert np.any((p > 0.0) & (p < 1.0))  # the members differ
+    assert ds.attrs["members_completed"] == 8 and ds.attrs["members_failed"] == 0
+    growth = ds["delivered_volume"] / ds["released_volume"]
+    np.testing.assert_allclose(ds["growth_factor"], growth)
+
+
+def test_netcdf_and_plot(base, on_cluster, tmp_path):
+    from landlab_debris.plot import plot_probability
+
+    ds = reduce(base, on_cluster)
+    write_netcdf(ds, tmp_path / "ensemble.nc")
+    back = xr.load_dataset(tmp_path / "ensemble.nc")
+    assert back.attrs["Conventions"] == "CF-1.8"
+    assert back["probability_reached"].attrs["units"] == "1"
+    np.testing.assert_array_equal(back["probability_of_depth_exceedance"],
+                                  ds["probability_of_depth_exceedance"])
+    fig = plot_probability(back, tmp_path / "p.png", thresholds=[0.5, 1.0])
+    assert (tmp_path / "p.png").stat().st_size > 0 and len(fig.axes) == 6
+
+
+def test_a_failing_member_is_reported_and_the_rest_complete(base, client):
+    table = table_members({"critical_slope": [0.2, -1.0, 0.3]})
+    results = run_members(base, table, scheduler=client)
+    assert [r.ok for r in results] == [True, False, True]
+    assert results[1].attempts == 2  # retried once
+    assert results[1].error.startswith("ValueError: critical_slope")
+    ds = reduce(base, results)
+    assert ds.attrs["members_failed"] == 1
+    assert ds["failed"].values.tolist() == [0, 1, 0]
+    assert np.isnan(ds["runout_length"].values[1])
+    assert np.nanmax(ds["probability_reached"]) == 1.0  # from the two that ran
+
+
+def test_resume_skips_finished_members(base, tmp_path):
+    table = table_members({"critical_slope": [0.2, 0.3, 0.4]})
+    first = run_members(base, table.iloc[:2], scheduler="synchronous", folder=tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["member_000000.npz",
+                                                          "member_000001.npz"]
+    again = run_members(base, table, scheduler="synchronous", folder=tmp_path)
+    assert [r.attempts for r in again] == [0, 0, 1]  # 0: read from its file
+    for old, new in zip(first, again):
+        for key in old.maps:
+            np.testing.assert_array_equal(old.maps[key], new.maps[key])
+        assert old.summary["runout_length"] == new.summary["runout_length"]
+    # another parameter, or another base, is run again
+    changed = table_members({"critical_slope": [0.25, 0.3, 0.4]})
+    assert [r.attempts for r in run_members(base, changed, scheduler="synchronous",
+                                            folder=tmp_path)] == [1, 0, 0]
+    other = Base.from_grid(small_grid(), duration=4.0, interval=2.0, particle_height=1.0,
+                           relaxation_steps=30)
+    assert other.fingerprint != base.fingerprint
+    assert all(r.attempts == 1 for r in run_members(other, table.iloc[:1],
+                                                    scheduler="synchronous", folder=tmp_path))
+
+
+def test_seed_fixes_the_members(base):
+    same = sample_members(DISTRIBUTIONS, 8, seed=11)
+    assert same.equals(sample_members(DISTRIBUTIONS, 8, seed=11))
+    other = sample_members(DISTRIBUTIONS, 8, seed=12)
+    assert not np.any(np.isclose(same.values, other.values))
+    # member k does not depend on the number of members: an ensemble can grow
+    assert sample_members(DISTRIBUTIONS, 3, seed=11).equals(same.iloc[:3])
+    latin = sample_members({"critical_slope": Uniform(0.0, 1.0)}, 10, seed=4, sampling="latin")
+    assert sorted(np.floor(latin["critical_slope"] * 10).astype(int)) == list(range(10))
+    one = reduce(base, run_members(base, same.iloc[:2], scheduler="synchronous"))
+    two = reduce(base, run_members(base, same.iloc[:2], scheduler="synchronous"))
+    three = reduce(base, run_members(base, other.iloc[:2], scheduler="synchronous"))
+    for name in MAP_VARIABLES:
+        np.testing.assert_array_equal(one[name], two[name])
+    assert not np.array_equal(one["deposit_thickness_mean"], three["deposit_thickness_mean"],
+                              equal_nan=True)
+
+
+def test_factors_scale_the_release_and_the_rain():
+    grid = small_grid()
+    base = Base.from_grid(grid, duration=2.0, particle_height=1.0, relaxation_steps=30,
+                          rainfall_intensity=200.0, rain_particle_depth=0.002)
+    deeper = run_member(base, {"release_factor": 2.0})["summary"]
+    assert deeper["released_volume"] == pytest.approx(2.0 * base.released)
+    dry = run_member(base, {"rain_factor": 0.0})["summary"]
+    wet = run_member(base, {"rain_factor": 1.0})["summary"]
+    assert dry["water_added"] < wet["water_added"]
+    # the base is not changed by its members
+    np.testing.assert_array_equal(base.fields["soil__depth"], grid.at_node["soil__depth"])
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda b: sample_members({"friction": Uniform(0, 1)}, 4), "friction"),
+    (lambda b: sample_members({"critical_slope": Uniform(0.3, 0.1)}, 4), "high"),
+    (lambda b: sample_members({"critical_slope": 0.2}, 0), "members"),
+    (lambda b: sample_members({"critical_slope": 0.2}, 4, sampling="sobol"), "sampling"),
+    (lambda b: table_members({"critical_slope": ["steep"]}), "critical_slope"),
+    (lambda b: grid_members({"manning_n": []}), "manning_n"),
+    (lambda b: run_members(b, {"critical_slope": [0.2]}, scheduler=3), "scheduler"),
+    (lambda b: run_members(b, {"critical_slope": [0.2]}, scheduler="synchronous", workers=2),
+     "workers"),
+    (lambda b: reduce_members(b, [], depth_thresholds=[-1.0]), "depth_thresholds"),
+    (lambda b: Base.from_grid(small_grid()), "duration"),
+    (lambda b: Base.from_grid(small_grid(), until_rest=True), "max_time"),
+    (lambda b: calibrate(b, np.zeros(3), {"critical_slope": [0.2]}), "observed"),
+])
+def test_bad_input_is_refused_before_anything_runs(base, call, match):
+    with pytest.raises((TypeError, ValueError), match=match):
+        call(base)
+
+
+def test_calibration_recovers_known_parameters(client):
+    base = Base.from_grid(small_grid(), duration=10.0, interval=2.0, particle_height=1.0,
+                          relaxation_steps=30)
+    truth = {"critical_slope": 0.3, "manning_n": 0.1}
+    maps = run_member(base, truth)["maps"]
+    observed = (maps["deposit_thickness"] - maps["erosion_depth"]).reshape(base.shape)
+    slopes, mannings = [0.15, 0.2, 0.25, 0.3, 0.35, 0.4], [0.05, 0.1, 0.2]
+    found = calibrate(base, observed, grid_members({"critical_slope": slopes,
+                                                    "manning_n": mannings}),
+                      scheduler=client, tolerance=0.02)
+    assert len(found.table) == 18 and found.table["error"].eq("").all()
+    assert abs(found.best["critical_slope"] - truth["critical_slope"]) < 0.05 / 2
+    assert abs(found.best["manning_n"] - truth["manning_n"]) < 0.05
+    assert found.table["score"].iloc[0] == pytest.approx(1.0)
+    assert found.table["f1"].iloc[0] == pytest.approx(1.0)
+    spread = found.spread
+    assert spread.loc["critical_slope", "min"] <= 0.3 <= spread.loc["critical_slope", "max"]
+    assert spread.loc["critical_slope", "max"] - spread.loc["critical_slope", "min"] <= 0.1 + 1e-9
+    assert found.table["score"].iloc[-1] < 0.9  # far parameters score worse
