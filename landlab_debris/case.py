@@ -101,6 +101,27 @@ SCHEMA = {
         "animation": ("bool", False),
         "runout_depth": ("positive", 0.1),
     },
+    # landlab-debris ensemble (landlab_debris.ensemble.casefile checks the subtables)
+    "ensemble": {
+        "members": ("count", 100),
+        "seed": ("count0", 0),
+        "sampling": ("choice:random|latin", "random"),
+        "parameters": ("table", None),
+        "table": ("path", None),
+        "depth_thresholds": ("numbers", [0.1, 0.5, 1.0, 2.0]),
+        "speed_thresholds": ("numbers", [0.5, 1.0, 2.0, 5.0]),
+        "quantiles": ("numbers", [0.05, 0.5, 0.95]),
+        "path": ("points", None),
+        "path_width": ("positive", None),
+    },
+    # landlab-debris calibrate
+    "calibration": {
+        "observed": ("path", None),
+        "parameters": ("table", None),
+        "threshold": ("positive", 0.1),
+        "tolerance": ("nonnegative", 0.05),
+        "weights": ("table", None),
+    },
 }
 
 #: Time between snapshots (s) when ``run.interval`` is not given.
@@ -183,6 +204,27 @@ def _check_value(key, kind, value):
         if isinstance(value, str) and value:
             return value
         return _check_value(key, "number", value)
+    if kind in ("count", "count0"):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise CaseError(key, f"expected an integer, got {_type_name(value)}")
+        if value < (1 if kind == "count" else 0):
+            raise CaseError(key, f"must be >= {1 if kind == 'count' else 0}, got {value}")
+        return value
+    if kind == "numbers":
+        if not isinstance(value, list) or not value:
+            raise CaseError(key, f"expected a non-empty array of numbers, got "
+                                 f"{_type_name(value)}")
+        return [_check_value(f"{key}[{k}]", "nonnegative", v) for k, v in enumerate(value)]
+    if kind == "points":
+        if (not isinstance(value, list) or len(value) < 2
+                or not all(isinstance(p, list) and len(p) == 2 for p in value)):
+            raise CaseError(key, "expected an array of at least two [x, y] points")
+        return [[_check_value(f"{key}[{k}]", "number", c) for c in p]
+                for k, p in enumerate(value)]
+    if kind == "table":
+        if not isinstance(value, dict):
+            raise CaseError(key, f"expected a table, got {_type_name(value)}")
+        return value
     raise AssertionError(kind)  # pragma: no cover
 
 
@@ -235,6 +277,9 @@ def _check_tables(document):
         for key in ("max_time", "rest_speed"):
             if run[key] is not None:
                 raise CaseError(f"run.{key}", "only with until_rest = true")
+    from .ensemble.casefile import check_tables
+
+    check_tables(tables, document)
     return tables
 
 

@@ -3,6 +3,10 @@
 ::
 
     landlab-debris run CASE.toml [--output DIR] [--quiet]
+    landlab-debris ensemble CASE.toml [--members N] [--seed S] [--scheduler ADDRESS]
+                            [--workers N] [--output DIR] [--fresh] [--quiet]
+    landlab-debris calibrate CASE.toml [--observed DOD] [--scheduler ADDRESS]
+                             [--workers N] [--output DIR] [--fresh] [--quiet]
     landlab-debris demo [--output DIR] [--duration S] [--interval S] [--rain MM]
                         [--landslide] [--particle-height H] [--quiet]
     landlab-debris --version
@@ -14,6 +18,13 @@ parameters, and the outputs to write. A case file that does not check out
 (unknown key, missing raster, wrong shape, bad value) makes the command exit
 with status 2 and one line on stderr that names the key, before anything is
 written.
+
+``ensemble`` runs members of a case file whose parameters, release volume
+and rain vary (its ``[ensemble]`` table) on a Dask cluster (a LocalCluster,
+or the scheduler at ``--scheduler``) and writes the probability maps as
+NetCDF and as rasters in the DEM's format; ``calibrate`` searches the
+parameters (``[calibration]``) whose run best matches an observed DEM of
+difference (:mod:`landlab_debris.ensemble.casefile`, docs/ensemble.md).
 
 ``demo`` runs the paper's two-step method on a synthetic catchment
 (:func:`landlab_debris.synthetic.catchment`,
@@ -237,6 +248,50 @@ def _positive(text):
     return value
 
 
+def _count(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text}")
+    return value
+
+
+def _count0(text):
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+def _ensemble_command(args):
+    """``ensemble`` and ``calibrate``: the exit status."""
+    from .case import CaseError, load_case
+    from .ensemble.casefile import calibrate_case, ensemble_case
+
+    stream = None if args.quiet else sys.stdout
+    if args.scheduler is not None and args.workers is not None:
+        print("landlab-debris: error: --workers: only without --scheduler", file=sys.stderr)
+        return 2
+    try:
+        case = load_case(args.case, output=args.output)
+        if args.command == "ensemble":
+            ensemble_case(case, members=args.members, seed=args.seed,
+                          scheduler=args.scheduler, workers=args.workers, fresh=args.fresh,
+                          stream=stream)
+        else:
+            calibrate_case(case, observed=args.observed, scheduler=args.scheduler,
+                           workers=args.workers, fresh=args.fresh, stream=stream)
+    except CaseError as error:
+        print(f"landlab-debris: error: {args.case}: {error}", file=sys.stderr)
+        return 2
+    except (OSError, TimeoutError) as error:
+        if args.scheduler is None:
+            raise
+        print(f"landlab-debris: error: --scheduler {args.scheduler}: {error}",
+              file=sys.stderr)
+        return 2
+    return 0
+
+
 def _parser():
     from . import __version__
 
@@ -259,6 +314,34 @@ def _parser():
                            "<case>_output beside it)")
     case.add_argument("--quiet", "-q", action="store_true",
                       help="print nothing and show no progress bar")
+    for name, text in (
+            ("ensemble", "run an ensemble of a case file ([ensemble]) on a Dask cluster; "
+                         "write probability maps"),
+            ("calibrate", "search the parameters ([calibration]) that match an observed "
+                          "DEM of difference")):
+        sub = commands.add_parser(name, help=text, description=f"{text[0].upper()}"
+                                  f"{text[1:]}. See docs/ensemble.md.")
+        sub.add_argument("case", metavar="CASE.toml", help="the case file")
+        if name == "ensemble":
+            sub.add_argument("--members", "-n", type=_count, default=None, metavar="N",
+                             help="number of members (default: ensemble.members)")
+            sub.add_argument("--seed", type=_count0, default=None, metavar="S",
+                             help="seed of the members (default: ensemble.seed)")
+        else:
+            sub.add_argument("--observed", default=None, metavar="DOD",
+                             help="the observed DEM of difference, a raster on the DEM's "
+                                  "pixels (default: calibration.observed)")
+        sub.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                         help="address of a running Dask scheduler (default: a LocalCluster "
+                              "on this machine)")
+        sub.add_argument("--workers", type=_count, default=None, metavar="N",
+                         help="workers of the LocalCluster (default: one per core)")
+        sub.add_argument("--output", "-o", default=None, metavar="DIR",
+                         help="output folder (default: that of the case)")
+        sub.add_argument("--fresh", action="store_true",
+                         help="run every member again instead of resuming from the files "
+                              "of an earlier call")
+        sub.add_argument("--quiet", "-q", action="store_true", help="print nothing")
     run = commands.add_parser(
         "demo",
         help="rain on a synthetic catchment (the two-step method); write two_step.png",
@@ -308,6 +391,8 @@ def main(argv=None):
         run_case(case, progress=False if args.quiet else None,
                  stream=None if args.quiet else sys.stdout)
         return 0
+    if args.command in ("ensemble", "calibrate"):
+        return _ensemble_command(args)
     if args.command == "demo" and args.landslide:
         duration = 300.0 if args.duration is None else args.duration
         interval = 5.0 if args.interval is None else args.interval

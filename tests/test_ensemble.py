@@ -228,3 +228,101 @@ def test_calibration_recovers_known_parameters(client):
     assert spread.loc["critical_slope", "min"] <= 0.3 <= spread.loc["critical_slope", "max"]
     assert spread.loc["critical_slope", "max"] - spread.loc["critical_slope", "min"] <= 0.1 + 1e-9
     assert found.table["score"].iloc[-1] < 0.9  # far parameters score worse
+
+
+# -- the command line -------------------------------------------------------------------
+ENSEMBLE_TABLES = """
+[ensemble]
+members = 6
+seed = 3
+depth_thresholds = [0.2, 1.0]
+speed_thresholds = [1.0]
+
+[ensemble.parameters]
+critical_slope = { distribution = "uniform", low = 0.15, high = 0.4 }
+release_factor = { distribution = "normal", mean = 1.0, sd = 0.2, low = 0.6, high = 1.4 }
+
+[calibration.parameters]
+critical_slope = { low = 0.15, high = 0.35, steps = 5 }
+manning_n = [0.1]
+"""
+
+
+def write_case(folder, flow_slope=0.25, tables=ENSEMBLE_TABLES):
+    from test_case import case_text, write_inputs
+
+    write_inputs(folder, ".tif", crs="EPSG:32610")
+    flow = f"[flow]\ncritical_slope = {flow_slope}\nparticle_height = 1.0\nrelaxation_steps = 30\n"
+    path = folder / "case.toml"
+    path.write_text(case_text(".tif", run="duration = 6.0\ninterval = 2.0", output="",
+                              flow=flow) + tables)
+    return path
+
+
+def test_command_line_ensemble_resumes(tmp_path, client):
+    import pandas as pd
+    import rasterio
+    from test_case import run_cli
+
+    case = write_case(tmp_path)
+    address = client.scheduler.address
+    status, out, err = run_cli("ensemble", str(case), "--members", "4", "--scheduler", address)
+    assert status == 0, err
+    assert "4 completed, 0 failed" in out
+    folder = tmp_path / "out"
+    ds = xr.load_dataset(folder / "ensemble.nc")
+    assert ds.sizes["member"] == 4 and ds["depth_threshold"].values.tolist() == [0.2, 1.0]
+    assert "spatial_ref" in ds and ds["probability_reached"].attrs["grid_mapping"] == "spatial_ref"
+    with rasterio.open(folder / "probability_depth_above_0.2m.tif") as src:
+        assert src.crs.to_epsg() == 32610
+        p = src.read(1, masked=True)
+    assert 0.0 <= p.min() and p.max() == 1.0
+    np.testing.assert_allclose(p.filled(np.nan)[::-1],
+                               ds["probability_of_depth_exceedance"].values[0], rtol=1e-6)
+    assert len(list((folder / "members").glob("member_*.npz"))) == 4
+    status, out, err = run_cli("ensemble", str(case), "--members", "6", "--scheduler", address,
+                               "--quiet")
+    assert status == 0, err
+    table = pd.read_csv(folder / "members.csv", index_col="member")
+    assert table["attempts"].tolist() == [0, 0, 0, 0, 1, 1]  # the first four were read back
+
+
+def test_command_line_calibrate_finds_the_run_of_the_case(tmp_path, client):
+    import json
+
+    from test_case import run_cli
+
+    case = write_case(tmp_path, flow_slope=0.25)
+    status, _, err = run_cli("run", str(case), "--quiet")  # the "observed" DoD
+    assert status == 0, err
+    dod = tmp_path / "out" / "net_bed_change.tif"
+    status, out, err = run_cli("calibrate", str(case), "--observed", str(dod), "--scheduler",
+                               client.scheduler.address, "--output", str(tmp_path / "cal"))
+    assert status == 0, err
+    record = json.loads((tmp_path / "cal" / "calibration.json").read_text())
+    assert record["best"] == {"critical_slope": 0.25, "manning_n": 0.1}
+    assert record["best_scores"]["f1"] == 1.0 and record["best_scores"]["score"] > 0.999
+    assert record["spread"]["critical_slope"]["min"] <= 0.25
+
+
+@pytest.mark.parametrize("tables, key", [
+    ("[ensemble.parameters]\nfriction = 1.0\n", "ensemble.parameters.friction"),
+    ('[ensemble.parameters]\ncritical_slope = { distribution = "uniform", low = 0.3, '
+     'high = 0.1 }\n', "ensemble.parameters.critical_slope.high"),
+    ('[ensemble.parameters]\ncritical_slope = { distribution = "beta" }\n',
+     "ensemble.parameters.critical_slope.distribution"),
+    ("[ensemble]\nquantiles = [0.5, 2.0]\n", "ensemble.quantiles"),
+    ("[ensemble]\nmembers = 0\n", "ensemble.members"),
+    ("[ensemble]\nspread = 1\n", "ensemble.spread"),
+    ("[calibration.parameters]\nmanning_n = { low = 0.1, high = 0.2 }\n",
+     "calibration.parameters.manning_n.steps"),
+    ("[calibration.weights]\nrunout = -1.0\n", "calibration.weights"),
+])
+def test_command_line_refuses_bad_tables_naming_the_key(tmp_path, tables, key):
+    from test_case import run_cli
+
+    case = write_case(tmp_path, tables=tables)
+    status, _, err = run_cli("ensemble", str(case), "--scheduler", "synchronous")
+    assert status == 2
+    assert f": {key}: " in err, err
+    assert not (tmp_path / "out").exists()
