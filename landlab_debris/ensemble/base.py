@@ -50,21 +50,35 @@ def _positive(name, value, *, allow_none=False):
 
 
 def _path_coordinates(nodes_x, nodes_y, path):
-    """Distance along a polyline and from it of each node (AIMEC's s and l)."""
+    """Distance along a polyline and from it of each node (AIMEC's s and l).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s, l = _path_coordinates(np.array([5.0, 12.0]), np.array([1.0, 3.0]),
+    ...                          [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
+    >>> s.tolist(), l.tolist()
+    ([5.0, 13.0], [1.0, 2.0])
+    """
     path = np.asarray(path, dtype=float)
     a, b = path[:-1], path[1:]
-    seg = b - a
+    keep = np.any(a != b, axis=1)  # no zero-length segments
+    a, seg = a[keep], (b - a)[keep]
     length = np.hypot(seg[:, 0], seg[:, 1])
     start = np.concatenate([[0.0], np.cumsum(length)[:-1]])
-    px = nodes_x[:, None] - a[None, :, 0]
-    py = nodes_y[:, None] - a[None, :, 1]
-    t = np.clip((px * seg[None, :, 0] + py * seg[None, :, 1]) / length[None, :] ** 2, 0.0, 1.0)
-    dx = px - t * seg[None, :, 0]
-    dy = py - t * seg[None, :, 1]
-    distance = np.hypot(dx, dy)
-    nearest = np.argmin(distance, axis=1)
-    rows = np.arange(nodes_x.size)
-    return start[nearest] + t[rows, nearest] * length[nearest], distance[rows, nearest]
+    along = np.empty(nodes_x.size)
+    across = np.empty(nodes_x.size)
+    chunk = max(1, 2_000_000 // max(1, len(a)))  # nodes x segments held at once
+    for first in range(0, nodes_x.size, chunk):
+        x = nodes_x[first:first + chunk, None] - a[None, :, 0]
+        y = nodes_y[first:first + chunk, None] - a[None, :, 1]
+        t = np.clip((x * seg[:, 0] + y * seg[:, 1]) / length ** 2, 0.0, 1.0)
+        distance = np.hypot(x - t * seg[:, 0], y - t * seg[:, 1])
+        nearest = np.argmin(distance, axis=1)
+        rows = np.arange(nearest.size)
+        along[first:first + chunk] = start[nearest] + t[rows, nearest] * length[nearest]
+        across[first:first + chunk] = distance[rows, nearest]
+    return along, across
 
 
 def steepest_descent_path(grid, start):
@@ -461,7 +475,7 @@ def run_member(base, parameters):
     # the same calls as `landlab-debris run`, so that a member of the case's own
     # parameters gives the maps of that run; no field is recorded
     recorder = Recorder(flow, fields=[])
-    recorder.run(base.until_rest and base.max_time or base.duration, interval=base.interval,
+    recorder.run(base.max_time if base.until_rest else base.duration, interval=base.interval,
                  progress=False, until_rest=base.until_rest, speed=base.rest_speed)
     summary = event_summary(flow, source, released, base.runout_depth)
     along, across = base.path_coordinates()
