@@ -11,7 +11,10 @@ one thread with numba on one thread. For each cluster it first runs one
 untimed member per worker (the workers import the package and load numba's
 cache), then times the whole ensemble (the base scattered once, the members
 run, their maps gathered) and prints members per minute and the speed-up over
-the first worker count. It then checks that the maps are the same on every
+the first worker count. "Workers busy" is the time the members took on their
+workers over the workers' time: what Dask leaves idle (its start, transfers, the
+last members' tail); a member that takes longer on more workers means the cores
+were not free (another load on the machine). It then checks that the maps are the same on every
 worker count (0 means bitwise equal).
 
 Run it
@@ -83,9 +86,10 @@ def main(argv=None):
         elapsed, results = time_workers(base, members, workers)
         rate = 60.0 * args.members / elapsed
         first = first or rate
-        per_member = np.mean([r.summary["wall_time"] for r in results])
+        busy = sum(r.summary["wall_time"] for r in results)
         print(f"  {workers} worker(s): {elapsed:7.1f} s, {rate:6.1f} members/min, "
-              f"speed-up {rate / first:4.2f} (a member {per_member:.2f} s on its worker)")
+              f"speed-up {rate / first:4.2f}; a member {busy / len(results):.2f} s on its "
+              f"worker, workers busy {100.0 * busy / (workers * elapsed):3.0f} % of the time")
         maps = np.stack([np.concatenate(list(r.maps.values())) for r in results])
         if reference is None:
             reference = maps
