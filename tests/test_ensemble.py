@@ -136,6 +136,49 @@ def test_a_failing_member_is_reported_and_the_rest_complete(base, client):
     assert np.nanmax(ds["probability_reached"]) == 1.0  # from the two that ran
 
 
+def _kill_the_worker_for_negative_slopes(base, member, parameters):
+    """In place of the worker task: a member with critical_slope < 0 ends its worker's process."""
+    import os
+
+    from landlab_debris.ensemble import run
+
+    if parameters["critical_slope"] < 0:
+        os._exit(1)
+    return run._task(base, member, parameters)
+
+
+def test_a_lost_worker_is_retried_once_then_reported(base, monkeypatch):
+    """A member whose worker dies is run again once, then reported; the others are kept.
+
+    The task function is swapped for one that ends its worker's process for
+    the middle member (pickled by value, so the workers run it). Dask's own
+    retries are off (``allowed-failures`` 0), so each death is one attempt.
+    """
+    import sys
+
+    import cloudpickle
+    import dask
+    from distributed import Client, LocalCluster
+
+    from landlab_debris.ensemble import run
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    # the workers import the real module: there run._task is the real task
+    monkeypatch.setattr(run, "_task", _kill_the_worker_for_negative_slopes)
+    table = table_members({"critical_slope": [0.2, -1.0, 0.3]})
+    try:
+        with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+                LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                             dashboard_address=None) as cluster, Client(cluster) as client:
+            results = run_members(base, table, scheduler=client)
+    finally:
+        cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
+    assert [r.ok for r in results] == [True, False, True]
+    assert results[1].attempts == 2
+    assert "KilledWorker" in results[1].error
+    assert results[0].summary["released_volume"] > 0
+
+
 def test_resume_skips_finished_members(base, tmp_path):
     table = table_members({"critical_slope": [0.2, 0.3, 0.4]})
     first = run_members(base, table.iloc[:2], scheduler="synchronous", folder=tmp_path)
