@@ -152,7 +152,9 @@ def test_a_lost_worker_is_retried_once_then_reported(base, monkeypatch):
 
     The task function is swapped for one that ends its worker's process for
     the middle member (pickled by value, so the workers run it). Dask's own
-    retries are off (``allowed-failures`` 0), so each death is one attempt.
+    retries are off (``allowed-failures`` 0), so each death is one attempt, and
+    a worker holds one task at a time (``worker-saturation`` 1), so that no
+    other member waits on the worker that dies (it would be lost with it).
     """
     import sys
 
@@ -167,7 +169,8 @@ def test_a_lost_worker_is_retried_once_then_reported(base, monkeypatch):
     monkeypatch.setattr(run, "_task", _kill_the_worker_for_negative_slopes)
     table = table_members({"critical_slope": [0.2, -1.0, 0.3]})
     try:
-        with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+        with dask.config.set({"distributed.scheduler.allowed-failures": 0,
+                              "distributed.scheduler.worker-saturation": 1.0}), \
                 LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                              dashboard_address=None) as cluster, Client(cluster) as client:
             results = run_members(base, table, scheduler=client)

@@ -274,6 +274,10 @@ def _run_distributed(base, todo, scheduler, workers, retries, finish):
         futures = {}
 
         def submit(member, parameters, attempt):
+            nonlocal shared
+            if shared.status != "finished":
+                # every worker that held the base was lost: send it again
+                shared = client.scatter(base, broadcast=True, hash=False)
             future = client.submit(_task, shared, member, parameters, pure=False,
                                    key=f"member-{base.fingerprint[:12]}-{member}-{attempt}")
             futures[future] = (member, parameters, attempt)
