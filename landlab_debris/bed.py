@@ -270,8 +270,8 @@ def erode(data, state, n, dt, diffusion, layer_thickness, thickness, elevation, 
         h = data[DEPTH, i]
         volume = data[VOLUME, i]
         soil = data[SOIL, i]
-        if h <= 0.0:
-            continue
+        if h * h <= 0.0:
+            continue  # no depth, or a film so thin that its rate D / h**2 overflows
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         on_loose = loose[node] > 0.0
         if on_loose:

@@ -114,9 +114,11 @@ def basal_update(vx, vy, dt, yield_accel, manning_n, grav_accel, depth, hydrauli
         vy *= scale
         speed *= scale
     if manning_n > 0.0 and speed > 0.0:
-        factor = 1.0 + dt * grav_accel * manning_n**2 * speed / (
-            hydraulic_radius ** (1.0 / 3.0) * depth
-        )
+        resistance = hydraulic_radius ** (1.0 / 3.0) * depth
+        if resistance <= 0.0:
+            # a film so thin that R_h**(1/3) h underflows: Manning holds it
+            return 0.0, 0.0, False
+        factor = 1.0 + dt * grav_accel * manning_n**2 * speed / resistance
         vx /= factor
         vy /= factor
     return vx, vy, False
