@@ -10,6 +10,11 @@ import math
 
 from numba import njit
 
+#: ``W(r; H) H**2`` at q = 0 over the polynomial: 7 / (4 pi).
+WENDLAND_NORM = 7.0 / (4.0 * math.pi)
+#: ``-dW/dr H**3 / (q (1 - q/2)**3)``: 35 / (4 pi).
+WENDLAND_SLOPE_NORM = 35.0 / (4.0 * math.pi)
+
 
 @njit(cache=True)
 def wendland(r, smoothing_length):
@@ -37,3 +42,30 @@ def wendland_slope(r, smoothing_length):
         return 0.0
     a = 1.0 - 0.5 * q
     return 35.0 / (4.0 * math.pi * smoothing_length**3) * q * a**3
+
+
+@njit(cache=True)
+def wendland_pair(r, inverse_length):
+    """``W(r; H)`` and ``-dW/dr / r`` (1/m2, 1/m4) for ``inverse_length = 1/H``.
+
+    Both vanish beyond the support ``r >= 2H`` without a branch, and the
+    second needs no division by ``r`` (``-W'/r = 35/(4 pi H**4) (1 - q/2)**3``),
+    so a pair's pressure term ``V_j (-W'/r) (x_i - x_j)`` is defined at
+    ``r = 0`` too (it is zero there). The pair loops call it for every
+    candidate in a cell, inside the support or not: a test that half of the
+    candidates fail would cost more in mispredicted branches than the
+    arithmetic it saves.
+
+    Examples
+    --------
+    >>> w, s = wendland_pair(0.5, 1.0)
+    >>> bool(abs(w - wendland(0.5, 1.0)) < 1e-15), bool(abs(s - wendland_slope(0.5, 1.0) / 0.5) < 1e-15)
+    (True, True)
+    >>> wendland_pair(2.5, 1.0)
+    (0.0, 0.0)
+    """
+    q = r * inverse_length
+    a = max(1.0 - 0.5 * q, 0.0)
+    a3 = a * a * a
+    inv2 = inverse_length * inverse_length
+    return WENDLAND_NORM * inv2 * a3 * a * (2.0 * q + 1.0), WENDLAND_SLOPE_NORM * inv2 * inv2 * a3

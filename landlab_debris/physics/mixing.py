@@ -28,7 +28,7 @@ import math
 
 from numba import njit, prange
 
-from .kernel import wendland_slope
+from .kernel import wendland_pair
 from .neighbours import cell_coordinates
 
 #: Largest explicit mixing step, as a fraction of the inverse exchange rate.
@@ -36,16 +36,17 @@ MIXING_STABILITY = 0.5
 
 
 @njit(cache=True)
-def pair_coefficient(diffusion, volume_i, volume_j, kernel_slope, r, depth_sum):
+def pair_coefficient(diffusion, volume_i, volume_j, slope_over_r, depth_sum):
     """Exchange coefficient ``k_ij`` (m3/s) of a pair: soil moves at ``k_ij (c_j - c_i)``.
 
-    ``kernel_slope`` is ``-dW/dr`` at the pair's distance ``r`` and
-    ``depth_sum`` is ``h_i + h_j``; symmetric in i and j, zero for a pair
-    without depth.
+    ``slope_over_r`` is ``-dW/dr / r`` at the pair's distance (the second
+    value of :func:`.kernel.wendland_pair`) and ``depth_sum`` is
+    ``h_i + h_j``; symmetric in i and j, zero for a pair without depth or
+    beyond the support.
     """
-    if depth_sum <= 0.0 or kernel_slope <= 0.0:
+    if depth_sum <= 0.0:
         return 0.0
-    return 4.0 * diffusion * volume_i * volume_j * kernel_slope / (r * depth_sum)
+    return 4.0 * diffusion * volume_i * volume_j * slope_over_r / depth_sum
 
 
 @njit(parallel=True, cache=True)
@@ -79,7 +80,7 @@ def mix_particles(
     rate ``sum_j k_ij / V_i`` (1/s) met, so that the caller can check the
     explicit bound.
     """
-    support2 = (2.0 * smoothing_length) ** 2
+    inverse_length = 1.0 / smoothing_length
     rate_max = 0.0
     for i in prange(n):
         xi = x[i]
@@ -93,16 +94,15 @@ def mix_particles(
                 c = jy * ncx + jx
                 for k in range(cell_start[c], cell_start[c + 1]):
                     j = cell_items[k]
-                    if j >= n_sources or j == i:
+                    if j >= n_sources:
                         continue
                     dx = xi - x[j]
                     dy = yi - y[j]
                     r2 = dx * dx + dy * dy
-                    if r2 >= support2 or r2 == 0.0:
-                        continue
-                    r = math.sqrt(r2)
-                    k_ij = pair_coefficient(diffusion, volume[i], volume[j],
-                                            wendland_slope(r, smoothing_length), r,
+                    if r2 == 0.0:
+                        continue  # itself, or a coincident point
+                    slope_r = wendland_pair(math.sqrt(r2), inverse_length)[1]
+                    k_ij = pair_coefficient(diffusion, volume[i], volume[j], slope_r,
                                             depth[i] + depth[j])
                     gain += k_ij * (soil[j] / volume[j] - ci)
                     rate += k_ij
