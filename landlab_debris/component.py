@@ -187,7 +187,13 @@ class DebrisFlowParticles(Component):
     grav_accel : float, optional
         g (m/s2).
     courant_number : float, optional
-        C in the time step ``dt <= C d0 / (sqrt(g h_max) + |v|_max)``.
+        C in the time step ``dt <= C H / max_i (sqrt(g h_i) + max_j |v_i - v_j|)``,
+        H the fixed smoothing length (half the kernel support; ``d0`` at
+        the default ``kernel_support``) and j the neighbours of i: the
+        speed of the flow as a whole does not shorten it, only its waves
+        and its shear; a particle also crosses at most half a grid cell per
+        step. The default 0.2 is the largest at which a lake stays at rest
+        with the variable smoothing length (docs/model.md Section 9).
     pressure_model : {"sph", "paper"}, optional
         Shallow-water SPH (default) or the paper's pair force (stable only on
         a hexagonal packing of one particle per d0**2, see docs/model.md).
@@ -451,7 +457,7 @@ class DebrisFlowParticles(Component):
         water_density=1000.0,
         sediment_density=2650.0,
         grav_accel=9.81,
-        courant_number=0.15,
+        courant_number=0.2,
         pressure_model="sph",
         hydraulic_radius="depth",
         gravity_model="projected",

@@ -179,7 +179,7 @@ class ParticleSolver:
         self.entrained_soil = 0.0
         self.entrained_water = 0.0
         self.mixing_substeps = 0
-        self.scratch = np.zeros((2, 0))
+        self.scratch = np.zeros((3, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
 
     # -- forces -----------------------------------------------------------------
@@ -215,8 +215,8 @@ class ParticleSolver:
         data = particles.data
         if self.ghost_source.size < n_ghosts:
             self.ghost_source = np.zeros(max(n_ghosts, 2 * self.ghost_source.size), dtype=np.int64)
-        fill_ghosts(data[X], data[Y], data[VOLUME], n, counts, offsets, reach, node_code,
-                    *geo.args(), self.ghost_source)
+        fill_ghosts(data[X], data[Y], data[VX], data[VY], data[VOLUME], n, counts, offsets,
+                    reach, node_code, *geo.args(), self.ghost_source)
         return n_ghosts
 
     def cell_work_rows(self, n):
@@ -302,26 +302,35 @@ class ParticleSolver:
         new_depth = self.scratch_row(n, 0)
         rates = self.scratch_row(n, 1)
         depth_and_pressure(
-            data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH], n, ox, oy, ncx, ncy,
-            cell_size, start, items, smoothing, cell_max, reach_of_cell, ph.grav_accel, ph.pressure_model,
+            data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH], n,
+            ox, oy, ncx, ncy, cell_size, start, items, smoothing, cell_max, reach_of_cell,
+            ph.grav_accel, ph.pressure_model,
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
-            new_depth, data[AX], data[AY], data[SOIL_GAIN], rates,
+            new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
         )
         data[DEPTH, :n] = new_depth
         return (cells, cell_size), float(rates.max()) if mixing else 0.0
 
     def scratch_row(self, n, which=0):
-        """Work vector number ``which`` (0 or 1) of length ``n``, reused between steps."""
+        """Work vector number ``which`` of length ``n``, reused between steps.
+
+        Rows 0 and 1 are free between two uses; row 2 holds the signal speeds
+        of the last force pass, for :meth:`time_step`.
+        """
         if self.scratch.shape[1] < n:
-            self.scratch = np.zeros((2, max(n, int(1.25 * self.scratch.shape[1]))))
+            grown = np.zeros((3, max(n, int(1.25 * self.scratch.shape[1]))))
+            grown[:, :self.scratch.shape[1]] = self.scratch
+            self.scratch = grown
         return self.scratch[which, :n]
 
     def time_step(self, particles):
+        """The stable step (s) of ``particles``, whose forces must be current."""
         data = particles.data
         ph = self.physics
-        return stable_time_step(data[VX], data[VY], data[DEPTH], particles.n, ph.grav_accel,
-                                ph.particle_spacing, ph.courant_number)
+        return stable_time_step(self.scratch_row(particles.n, 2), data[VX], data[VY],
+                                particles.n, ph.smoothing_length, self.geometry.dx,
+                                ph.courant_number)
 
     def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True):
         """One application of :func:`advance` (forces must be current)."""
@@ -531,14 +540,17 @@ class ParticleSolver:
         return step + 1
 
 
-@numba.njit(cache=True)
+@numba.njit(parallel=True, cache=True)
 def _first_non_finite(data, n):
     """First column of the first ``n`` of ``data`` holding a NaN or an infinity, or -1."""
-    for k in range(n):
+    first = n
+    for k in numba.prange(n):
+        bad = False
         for q in range(data.shape[0]):
-            if not np.isfinite(data[q, k]):
-                return k
-    return -1
+            bad |= not np.isfinite(data[q, k])
+        if bad:
+            first = min(first, k)
+    return first if first < n else -1
 
 
 #: H_i = SMOOTHING_FACTOR * sqrt(V_i / h_i) where it exceeds the fixed H:

@@ -214,14 +214,17 @@ def count_ghosts(x, y, n, reach, node_code, near_wall, x0, y0, dx, nrows, ncols,
 
 
 @njit(parallel=True, cache=True)
-def fill_ghosts(x, y, volume, n, counts, offsets, reach, node_code, x0, y0, dx, nrows,
-                ncols, source):
+def fill_ghosts(x, y, vx, vy, volume, n, counts, offsets, reach, node_code, x0, y0, dx,
+                nrows, ncols, source):
     """Append the wall images after the ``n`` particles.
 
     ``offsets[i]`` is where the images of particle ``i`` start (``n`` plus the
     running sum of :func:`count_ghosts`); ``source`` receives, for each image,
-    the particle it mirrors. ``x``, ``y`` and ``volume`` must hold room for
-    the images.
+    the particle it mirrors. An image moves as the mirror image of its
+    particle (the velocity component normal to the face reversed), so that
+    a particle running at a wall closes on its image at twice its normal
+    speed. ``x``, ``y``, ``vx``, ``vy`` and ``volume`` must hold room for the
+    images.
     """
     for i in prange(n):
         if counts[i] == 0:
@@ -234,17 +237,23 @@ def fill_ghosts(x, y, volume, n, counts, offsets, reach, node_code, x0, y0, dx, 
             if not np.isnan(faces[a]):
                 x[g] = 2.0 * faces[a] - px
                 y[g] = py
+                vx[g] = -vx[i]
+                vy[g] = vy[i]
                 g += 1
         for b in range(2, 4):
             if not np.isnan(faces[b]):
                 x[g] = px
                 y[g] = 2.0 * faces[b] - py
+                vx[g] = vx[i]
+                vy[g] = -vy[i]
                 g += 1
         for a in range(2):
             for b in range(2, 4):
                 if not (np.isnan(faces[a]) or np.isnan(faces[b])):
                     x[g] = 2.0 * faces[a] - px
                     y[g] = 2.0 * faces[b] - py
+                    vx[g] = -vx[i]
+                    vy[g] = -vy[i]
                     g += 1
         for k in range(offsets[i], g):
             volume[k] = volume[i]

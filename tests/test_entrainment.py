@@ -57,7 +57,7 @@ def test_takahashi_relation_sets_its_own_equilibrium():
 def test_eroded_volume_does_not_depend_on_the_time_step():
     """Halving the internal step changes the eroded volume by less than 5 %."""
     eroded = []
-    for courant in (0.15, 0.075):
+    for courant in (0.2, 0.1):
         grid = flume(0.35, **FLUME)
         flow, _ = run_inflow(grid, 28.0, **INFLOW, **FLOW, courant_number=courant)
         budget = flow.budget
@@ -196,18 +196,18 @@ def channel_uptake(dx, d0, courant):
 
 @pytest.fixture(scope="module")
 def reference_uptake():
-    return channel_uptake(2.0, 2.0, 0.15)
+    return channel_uptake(2.0, 2.0, 0.2)
 
 
-@pytest.mark.parametrize("dx, d0, courant", [(4.0, 4.0, 0.15), (1.0, 1.0, 0.15),
-                                              (2.0, 1.0, 0.15), (2.0, 2.0, 0.075)],
+@pytest.mark.parametrize("dx, d0, courant", [(4.0, 4.0, 0.2), (1.0, 1.0, 0.2),
+                                              (2.0, 1.0, 0.2), (2.0, 2.0, 0.1)],
                          ids=["d0=dx=4", "d0=dx=1", "d0=dx/2", "half-step"])
 def test_uptake_does_not_depend_on_the_particle_size(dx, d0, courant, reference_uptake):
     """The same inflow over the same loose channel takes up the same bed soil (15 %).
 
     4 m3/s of water for 30 s on a 0.25 channel of 2 m loose soil
     (critical_slope 0.7, so c_eq = 0.214 and at most 0.27 m3 of soil per m3
-    of water). The reference is d0 = dx = 2 m at courant 0.15 (measured
+    of water). The reference is d0 = dx = 2 m at courant 0.2 (measured
     0.201 m3/m3; 0.206, 0.199, 0.205 and 0.203 in the four cases here); the
     first build took up 4x more per halving of d0.
     """

@@ -170,18 +170,39 @@ def advance(
     return n_left
 
 
+#: Largest fraction of a grid cell a particle crosses in one step: every
+#: node under its path is visited at least twice (its slope, bed and
+#: maxima), and :func:`.terrain.confine` needs less than one cell.
+ADVECTION_COURANT = 0.5
+
+
 @njit(parallel=True, cache=True)
-def stable_time_step(vx, vy, depth, n, grav_accel, particle_spacing, courant_number):
-    """CFL bound ``C d0 / (sqrt(g h_max) + |v|_max)`` (s); inf with no particles."""
-    h_max = 0.0
+def stable_time_step(signal, vx, vy, n, smoothing_length, cell_size, courant_number):
+    """The step (s) of the first ``n`` particles; inf with no particles.
+
+    The smaller of two bounds:
+
+    - the SPH bound ``C H / max_i s_i``, with ``s_i`` the signal speed of
+      each particle (``sqrt(g h_i)`` plus the fastest relative speed of its
+      neighbours, from :func:`.sph.depth_and_pressure`) and ``H`` the
+      smallest smoothing length (half the kernel support): no wave and no
+      pair crosses more than ``C`` of a smoothing length within a step.
+      It does not depend on the speed of the flow as a whole: a flow sliding
+      fast and unsheared has the step of one at rest;
+    - the advection bound ``ADVECTION_COURANT dx / |v|_max``: no particle
+      crosses more than half a grid cell of ``cell_size`` (m).
+    """
+    signal_max = 0.0
     v2_max = 0.0
     for i in prange(n):
-        h_max = max(h_max, depth[i])
+        signal_max = max(signal_max, signal[i])
         v2_max = max(v2_max, vx[i] * vx[i] + vy[i] * vy[i])
-    signal = math.sqrt(grav_accel * h_max) + math.sqrt(v2_max)
-    if signal <= 0.0:
-        return np.inf
-    return courant_number * particle_spacing / signal
+    dt = np.inf
+    if signal_max > 0.0:
+        dt = courant_number * smoothing_length / signal_max
+    if v2_max > 0.0:
+        dt = min(dt, ADVECTION_COURANT * cell_size / math.sqrt(v2_max))
+    return dt
 
 
 @njit(cache=True)

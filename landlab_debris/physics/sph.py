@@ -143,7 +143,7 @@ def variable_smoothing_lengths(volume, soil, x, y, last_depth, n, factor, h_min,
 PILE_SLOPE = 35.0 / (4.0 * math.pi) * 0.5 * 0.75**3
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, cell_max, out):
     """Largest smoothing length in each cell, and within reach of each cell.
 
@@ -153,11 +153,10 @@ def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, cell_max,
     all): every point that can interact with a point of cell ``c``
     (``r < H_i + H_j <= 2 H_max``) lies in that window, so a target of
     smoothing length ``H_i`` in cell ``c`` finds all its neighbours within
-    ``H_i + out[c]``, and none in a cell ``c'`` further than
-    ``H_i + cell_max[c']``. Both hold ``ncx * ncy`` entries. Returns H_max.
+    ``H_i + out[c]``. Both hold ``ncx * ncy`` entries. Returns H_max.
     """
     h_max = 0.0
-    for c in range(ncx * ncy):
+    for c in prange(ncx * ncy):
         m = 0.0
         for k in range(cell_start[c], cell_start[c + 1]):
             m = max(m, smoothing[cell_items[k]])
@@ -166,13 +165,13 @@ def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, cell_max,
     work = np.empty(ncx * ncy)
     window = int(math.ceil(2.0 * h_max / cell_size))
     # a separable running maximum: along the rows, then along the columns
-    for cy in range(ncy):
+    for cy in prange(ncy):
         for cx in range(ncx):
             m = 0.0
             for jx in range(max(cx - window, 0), min(cx + window + 1, ncx)):
                 m = max(m, cell_max[cy * ncx + jx])
             work[cy * ncx + cx] = m
-    for cy in range(ncy):
+    for cy in prange(ncy):
         for cx in range(ncx):
             m = 0.0
             for jy in range(max(cy - window, 0), min(cy + window + 1, ncy)):
@@ -207,10 +206,20 @@ def paper_pair_force(r):
 PAIR_FASTMATH = {"contract", "arcp"}
 
 
+@njit(cache=True)
+def _cell_beyond(column, gap_y, xi, hi, origin_x, cell_size, largest):
+    """Whether the cell of ``column`` (in a row ``gap_y`` away) lies beyond ``hi + largest``."""
+    gap_x = max(origin_x + column * cell_size - xi, xi - origin_x - (column + 1) * cell_size, 0.0)
+    limit = hi + largest
+    return gap_x * gap_x + gap_y * gap_y >= limit * limit
+
+
 @njit(parallel=True, cache=True, fastmath=PAIR_FASTMATH)
 def depth_and_pressure(
     x,
     y,
+    vx,
+    vy,
     volume,
     soil,
     last_depth,
@@ -236,6 +245,7 @@ def depth_and_pressure(
     ay_out,
     gain_out,
     rate_out,
+    signal_out,
 ):
     """Kernel depth, pressure acceleration and mixing rate of the first ``n_targets`` points.
 
@@ -251,8 +261,10 @@ def depth_and_pressure(
 
     Parameters
     ----------
-    x, y, volume : ndarray of float
-        Positions (m) and volumes (m3) of particles followed by ghosts.
+    x, y, vx, vy, volume : ndarray of float
+        Positions (m), velocities (m/s) and volumes (m3) of particles
+        followed by ghosts (an image moves as the mirror image of its
+        particle).
     soil, last_depth : ndarray of float
         Soil volume (m3) and previous kernel depth (m) of the particles
         (mixing only).
@@ -284,6 +296,13 @@ def depth_and_pressure(
         ``diffusion`` > 0, the soil gain rate (m3/s) and the exchange rate
         ``sum_j k_ij / V_i`` (1/s) of each target. ``depth_out`` must not be
         ``last_depth``.
+    signal_out : ndarray of float
+        Written: the signal speed of each target (m/s), ``sqrt(g h_i) +
+        max_j |v_i - v_j|`` over the points within the support of the pair
+        (the wave speed plus the fastest closing or parting of its
+        neighbours): what its pair forces can change by within a step,
+        whatever the speed of the flow as a whole
+        (:func:`.integrate.stable_time_step`).
     """
     mixing = diffusion > 0.0
     sph = pressure_model == SPH
@@ -292,14 +311,20 @@ def depth_and_pressure(
         yi = y[i]
         hi = smoothing[i]
         vi = volume[i]
+        vxi = vx[i]
+        vyi = vy[i]
         cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
         reach = hi + reach_of_cell[cy * ncx + cx]
+        # a larger H within reach than the target's own: test each cell
+        # against H_i + the largest H in it, and skip those beyond
+        skip = reach > 2.0 * hi
         span = max(int(math.ceil(reach / cell_size)), 1)
         depth = 0.0
         ax = 0.0
         ay = 0.0
         gain = 0.0
         rate = 0.0
+        closing2 = 0.0
         ci = soil[i] / vi
         depth_i = last_depth[i]
         for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
@@ -310,37 +335,60 @@ def depth_and_pressure(
             # consecutive, and so are their points in ``cell_items``: one loop
             # over all of them (one loop exit per row, not per cell).
             half = math.sqrt(reach * reach - gap_y * gap_y)
-            lo = jy * ncx + max(int(math.floor((xi - half - origin_x) / cell_size)), 0)
-            hi_cell = jy * ncx + min(int(math.floor((xi + half - origin_x) / cell_size)), ncx - 1)
-            # Every candidate is summed, in its support or not
-            # (:func:`.kernel.wendland_pair` is zero beyond it): no branch on
-            # the distance.
-            for k in range(cell_start[lo], cell_start[hi_cell + 1]):
-                j = cell_items[k]
-                dx = xi - x[j]
-                dy = yi - y[j]
-                r2 = dx * dx + dy * dy
-                r = math.sqrt(r2)
-                w, slope_r = wendland_pair(r, 2.0 / (hi + smoothing[j]))
-                vj = volume[j]
-                depth += vj * w
-                if sph:
-                    f = grav_accel * vj * slope_r
-                elif r > 1e-12 * hi:
-                    f = (paper_stiffness * vj / particle_volume
-                         * paper_pair_force(r / particle_spacing) / r)
-                else:
-                    f = 0.0  # itself, or a coincident point: no direction
-                ax += f * dx
-                ay += f * dy
-                if mixing and j < n_targets and r2 > 0.0:
-                    k_ij = pair_coefficient(diffusion, vi, vj, slope_r,
-                                            depth_i + last_depth[j])
-                    gain += k_ij * (soil[j] / vj - ci)
-                    rate += k_ij
+            row = jy * ncx
+            lo = row + max(int(math.floor((xi - half - origin_x) / cell_size)), 0)
+            end = row + min(int(math.floor((xi + half - origin_x) / cell_size)), ncx - 1) + 1
+            # runs of consecutive cells, each one loop: the whole strip, or
+            # (``skip``) the runs of cells within reach of a larger H
+            c = lo
+            while c < end:
+                a = c
+                b = end
+                if skip:
+                    while a < end and _cell_beyond(a - row, gap_y, xi, hi, origin_x, cell_size,
+                                                   cell_max[a]):
+                        a += 1
+                    b = a
+                    while b < end and not _cell_beyond(b - row, gap_y, xi, hi, origin_x,
+                                                       cell_size, cell_max[b]):
+                        b += 1
+                # Every candidate is summed, in its support or not
+                # (:func:`.kernel.wendland_pair` is zero beyond it): no branch
+                # on the distance.
+                for k in range(cell_start[a], cell_start[b]):
+                    j = cell_items[k]
+                    dx = xi - x[j]
+                    dy = yi - y[j]
+                    r2 = dx * dx + dy * dy
+                    r = math.sqrt(r2)
+                    w, slope_r = wendland_pair(r, 2.0 / (hi + smoothing[j]))
+                    vj = volume[j]
+                    depth += vj * w
+                    dvx = vxi - vx[j]
+                    dvy = vyi - vy[j]
+                    # |v_i - v_j|**2 of the pairs within the support (w > 0):
+                    # min(w * 1e300, 1) is 1 there and 0 beyond, without the
+                    # branch that a conditional costs here (a third of the loop)
+                    closing2 = max(closing2, (dvx * dvx + dvy * dvy) * min(w * 1e300, 1.0))
+                    if sph:
+                        f = grav_accel * vj * slope_r
+                    elif r > 1e-12 * hi:
+                        f = (paper_stiffness * vj / particle_volume
+                             * paper_pair_force(r / particle_spacing) / r)
+                    else:
+                        f = 0.0  # itself, or a coincident point: no direction
+                    ax += f * dx
+                    ay += f * dy
+                    if mixing and j < n_targets and r2 > 0.0:
+                        k_ij = pair_coefficient(diffusion, vi, vj, slope_r,
+                                                depth_i + last_depth[j])
+                        gain += k_ij * (soil[j] / vj - ci)
+                        rate += k_ij
+                c = b
         depth_out[i] = depth
         ax_out[i] = ax
         ay_out[i] = ay
+        signal_out[i] = math.sqrt(grav_accel * depth) + math.sqrt(closing2)
         if mixing:
             gain_out[i] = gain
             rate_out[i] = rate / vi
