@@ -1,54 +1,47 @@
-"""Side-by-side performance benchmark: ``DebrisFlowParticles`` vs AvaFrame com1DFA.
+"""Time to solution beside AvaFrame com1DFA: one run of each, on the same case.
 
-Both models are run once, in one invocation, on the *same* terrain
-(a parabolic slope with a flat foreland built by AvaFrame's own
-``avaframe.in3Utils.generateTopo``, ``demType = PF``), with the *same*
-release volume, approximately the same number of particles and the same
-simulated time. The script prints, for each model, the particle count, the
-number of time steps, the simulated time, the wall time, the throughput in
-particle-steps per second and the runout length, followed by the ratio
-ours / theirs.
+Both models are run once, in one invocation, on the *same* terrain built by
+AvaFrame's own ``avaframe.in3Utils.generateTopo``: by default its hockey
+stick (``demType = HS``: an inclined plane, a circular transition and a flat
+foreland), or its parabola (``--dem PF``). Both get the same release, the
+same kernel length and, by default, are run to a finished runout. The script
+prints, for each model, the particle count, the number of time steps, the
+simulated time, the wall time, the throughput in particle-steps per second,
+the runout length and the deposit footprint, followed by the ratio ours /
+theirs.
 
 Installation
 ------------
 AvaFrame is needed only for this benchmark and is never installed for the
-test suite. It comes with the optional ``bench`` extra, which needs the pip
-requirement ``avaframe>=2.1`` (it brings numpy, scipy, rasterio, pyshp,
-shapely, pandas, matplotlib, ... with it)::
-
-    pip install .[bench]
-    # or, without the extra:
-    pip install . "avaframe>=2.1"
-
-AvaFrame pins ``numpy<2``; use a separate virtual environment for the
-benchmark if the development environment runs numpy 2.
+test suite. It comes with the optional ``bench`` extra (``pip install
+.[bench]``, or ``pip install . "avaframe>=2.1"``). AvaFrame 2.1 pins
+``numpy<2`` and its compiled kernels do not import under numpy 2: use a
+separate virtual environment for the benchmark, with ``numpy<2``, and
+``landlab_debris`` importable there (``pip install -e .`` or ``PYTHONPATH``).
 
 Usage
 -----
 ::
 
-    python benchmarks/compare_avaframe.py                   # 1e5 particles, 15 s
-    python benchmarks/compare_avaframe.py --particles 20000 --end-time 60
-    python benchmarks/compare_avaframe.py --numba-threads 1 # single core each
-    python benchmarks/compare_avaframe.py --skip-ours       # AvaFrame only
+    python benchmarks/compare_avaframe.py                    # hockey stick, finished runouts
+    python benchmarks/compare_avaframe.py --kernel count --particles 100000 --end-time 15
+    python benchmarks/compare_avaframe.py --numba-threads 1  # single core each
+    python benchmarks/compare_avaframe.py --skip-avaframe    # ours only
     python benchmarks/compare_avaframe.py --help
 
-``landlab_debris`` must be importable (``pip install .[bench]`` or
-``pip install -e .``); if it is not, only the AvaFrame half runs. The
-default run takes about 3.5 minutes on a 2-core machine. At 15 s the flow
-is still moving (it stops after about 50 s on the default terrain), so the
-runout lengths are front positions at the end time; ``--end-time 60`` gives
-the final runout. All AvaFrame
-input/output files are written to a temporary directory that is removed at
-the end (use ``--work-dir`` to keep them).
+The default run takes about two minutes on a 2-core machine, most of it
+AvaFrame's. All AvaFrame input/output files are written to a temporary
+directory that is removed at the end (use ``--work-dir`` to keep them).
 
 Set-up of the comparison
 ------------------------
 Terrain
-    ``generateTopo`` parabola ``PF`` without channel: fall height ``--drop``
-    (default 400 m) reached over ``fLen = drop / tan(--mean-alpha)``, flat
-    foreland beyond, cell size ``--dx`` (default 5 m). The DEM AvaFrame wrote
-    is read back and put on a Landlab ``RasterModelGrid`` for our model.
+    ``generateTopo`` without channel. ``HS`` (default): a plane of
+    ``--mean-alpha`` (34 degrees, AvaFrame's default) falling ``--drop``
+    metres to a flat foreland, joined by a circle of radius ``--r-circ``.
+    ``PF``: a parabola of fall height ``--drop`` reached over ``drop /
+    tan(mean-alpha)``. Cell size ``--dx`` (5 m, AvaFrame's default). The DEM
+    AvaFrame wrote is read back and put on a Landlab ``RasterModelGrid``.
 Release
     A rectangle near the top of the slope, ``--release-length`` (along x,
     horizontal projection) by ``--release-width`` (across), slope-normal
@@ -56,44 +49,54 @@ Release
     ``debris_flow__release_thickness`` is uniform on the same rectangle and
     scaled so that our release volume equals the volume AvaFrame reports
     (initial particle mass / rho).
+Kernel length (``--kernel``)
+    ``length`` (default): the same kernel length. com1DFA's SPH kernel
+    radius is one cell (``sphKernelRadius = meshCellSize``), ours is the
+    support ``2 d0`` (``kernel_support`` 2), so ``d0 = dx / 2`` and
+    ``particle_height`` is the release thickness: 4 particles per release
+    cell. com1DFA gets the same count with its default
+    ``massPerParticleDeterminationMethod = MPPDH`` and ``deltaTh`` a quarter
+    of the release thickness. ``count``: the same number of particles,
+    ``--particles`` (com1DFA ``MPPDIR``, our ``d0 = sqrt(V / (N h0))``).
 Friction
     AvaFrame uses the Voellmy model with ``mu = critical_slope`` (our yield
     term is a Coulomb-like ``rho g h i_cr``) and ``xsi = h0**(1/3) / n**2``,
     which equals our Manning term ``g n**2 u**2 / h**(1/3)`` at the release
     thickness ``h0``. The two models remain different (our yield slope
     depends on concentration, AvaFrame's SPH pressure differs from ours, ...):
-    the runout lengths are printed as a sanity check, not as a validation.
-Particle count
-    AvaFrame: ``massPerParticleDeterminationMethod = MPPDIR`` with
-    ``massPerPart = rho * V / --particles``; particles are placed randomly in
-    the release cells (at least one per cell), no entrainment, so no
-    splitting. Ours: ``particle_height`` is the release thickness and
-    ``particle_spacing = sqrt(V / (N * particle_height))``, so that
-    ``N ~ V / (particle_height * particle_spacing**2)`` matches AvaFrame's
-    actual count.
-Time
-    Both are run for ``--end-time`` seconds of simulated time. AvaFrame uses
-    its fixed time step ``dt`` (``--avaframe-dt``, default 0.1 s, AvaFrame's
-    default) and its kinetic-energy stop criterion is disabled
-    (``stopCrit = 0``) so that it does not stop earlier. Ours sub-steps
-    internally.
+    the runouts are compared as a check that both solved the same problem,
+    not as a validation.
+Time (``--end-time``)
+    0 (default): a finished runout. com1DFA stops with its own default
+    criterion, kinetic energy below 1 % of its peak (``stopCrit = 0.01``,
+    ``tEnd = 400``); ours is run in calls of ``--check-interval`` seconds
+    until the same criterion holds or nothing moves (every particle joined
+    the bed or left). A positive ``--end-time`` runs both for that time
+    instead, com1DFA's stop criterion off. AvaFrame uses its fixed time step
+    ``dt`` (``--avaframe-dt``, default 0.1 s, AvaFrame's default); ours
+    sub-steps internally.
 Timing
     Wall times are measured with ``time.perf_counter`` around
     ``com1DFA.com1DFAMain`` (all of AvaFrame: reading inputs, particle
     initialisation, time loop, writing peak files; plots and reports are
     switched off as far as AvaFrame allows) and around
-    ``DebrisFlowParticles(...)`` + ``run_one_step``. AvaFrame's own
-    time-loop timer (``timeLoop``) is printed as well, and the throughput is
-    given for both the total and the loop-only wall time. Numba compilation
-    is excluded from our timing by a small warm-up run first (its duration is
-    printed; ``--no-warmup`` to include it). AvaFrame runs on one core (its
-    kernels are serial Cython); the number of numba threads for ours is
-    printed (``--numba-threads 1`` for a single-core comparison).
-Runout
-    Horizontal distance in x from the upper (uphill) edge of the release
-    rectangle to the farthest cell/node where the peak flow thickness
-    (AvaFrame ``pft``; ours ``debris_flow__max_flow_depth``) exceeds
-    ``--runout-threshold`` (default 0.1 m).
+    ``DebrisFlowParticles(...)`` + the runs. AvaFrame's own time-loop timer
+    (``timeLoop``) is printed as well, and the throughput is given for both
+    the total and the loop-only wall time. Numba compilation is excluded
+    from our timing by a small warm-up run first (its duration is printed;
+    ``--no-warmup`` to include it). AvaFrame runs on one core (its kernels
+    are serial Cython); the number of numba threads for ours is printed
+    (``--numba-threads 1`` for a single-core comparison).
+Runout and footprint
+    Runout: horizontal distance in x from the upper (uphill) edge of the
+    release rectangle to the farthest cell/node where the peak flow
+    thickness (AvaFrame ``pft``; ours ``debris_flow__max_flow_depth``)
+    exceeds ``--runout-threshold`` (default 0.1 m). Footprint: the plan area
+    (m2) and the x range of the cells where the material lies thicker than
+    the same threshold at the end: AvaFrame's final flow thickness ``FT``;
+    ours ``debris_flow__deposit_thickness`` after ``deposit_moving`` has
+    laid down what still moves (material left in the release area counts,
+    as it does in ``FT``).
 """
 
 import argparse
@@ -110,90 +113,66 @@ import time
 import numpy as np
 
 RHO = 2000.0  # kg/m3; only converts volume <-> mass for AvaFrame
+#: Particles per release cell at the same kernel length (d0 = dx / 2).
+PER_CELL = 4
 
 
 def parse_args(argv=None):
     parser = argparse.ArgumentParser(
-        description="Benchmark DebrisFlowParticles against AvaFrame com1DFA."
+        description="Time to solution of DebrisFlowParticles beside AvaFrame com1DFA."
     )
-    parser.add_argument(
-        "--particles", type=int, default=100_000, help="target number of particles"
-    )
-    parser.add_argument(
-        "--end-time", type=float, default=15.0, help="simulated time [s]"
-    )
+    parser.add_argument("--dem", choices=["HS", "PF"], default="HS",
+                        help="generateTopo terrain: HS hockey stick (default), PF parabola")
+    parser.add_argument("--kernel", choices=["length", "count"], default="length",
+                        help="same kernel length (d0 = dx/2, default) or same particle count")
+    parser.add_argument("--particles", type=int, default=100_000,
+                        help="target number of particles (--kernel count only)")
+    parser.add_argument("--end-time", type=float, default=0.0,
+                        help="simulated time [s]; 0 (default): to a finished runout")
+    parser.add_argument("--max-time", type=float, default=400.0,
+                        help="longest simulated time of a finished runout [s] (AvaFrame tEnd)")
+    parser.add_argument("--stop-fraction", type=float, default=0.01,
+                        help="finished once the kinetic energy is below this fraction of "
+                             "its peak (AvaFrame stopCrit, default 0.01)")
+    parser.add_argument("--check-interval", type=float, default=1.0,
+                        help="our simulated time between two checks of the stop [s]")
     parser.add_argument("--dx", type=float, default=5.0, help="cell size [m]")
-    parser.add_argument(
-        "--drop", type=float, default=400.0, help="fall height of the parabola [m]"
-    )
-    parser.add_argument(
-        "--mean-alpha",
-        type=float,
-        default=30.0,
-        help="mean slope of the parabola down to the flat foreland [deg]",
-    )
-    parser.add_argument(
-        "--length", type=float, default=1000.0, help="domain length in x [m]"
-    )
-    parser.add_argument(
-        "--width", type=float, default=600.0, help="domain width in y [m]"
-    )
-    parser.add_argument(
-        "--release-start",
-        type=float,
-        default=50.0,
-        help="x of the uphill edge of the release [m from the top]",
-    )
-    parser.add_argument(
-        "--release-length",
-        type=float,
-        default=200.0,
-        help="horizontal length of the release in x [m]",
-    )
-    parser.add_argument(
-        "--release-width", type=float, default=300.0, help="release width in y [m]"
-    )
-    parser.add_argument(
-        "--release-thickness",
-        type=float,
-        default=1.0,
-        help="release thickness [m] (slope normal in AvaFrame)",
-    )
+    parser.add_argument("--drop", type=float, default=400.0,
+                        help="fall height of the slope [m] (HS: z0; PF: C)")
+    parser.add_argument("--mean-alpha", type=float, default=34.0,
+                        help="slope (HS) or mean slope down to the foreland (PF) [deg]")
+    parser.add_argument("--r-circ", type=float, default=200.0,
+                        help="radius of the transition circle (HS) [m]")
+    parser.add_argument("--length", type=float, default=1500.0, help="domain length in x [m]")
+    parser.add_argument("--width", type=float, default=600.0, help="domain width in y [m]")
+    parser.add_argument("--release-start", type=float, default=50.0,
+                        help="x of the uphill edge of the release [m from the top]")
+    parser.add_argument("--release-length", type=float, default=200.0,
+                        help="horizontal length of the release in x [m]")
+    parser.add_argument("--release-width", type=float, default=300.0,
+                        help="release width in y [m]")
+    parser.add_argument("--release-thickness", type=float, default=1.0,
+                        help="release thickness [m] (slope normal in AvaFrame)")
     parser.add_argument("--manning-n", type=float, default=0.05)
     parser.add_argument("--diffusion", type=float, default=0.004,
                         help="our diffusion_coefficient D [m2/s]: mixing on (default 0.004)")
     parser.add_argument("--critical-slope", type=float, default=0.36)
-    parser.add_argument(
-        "--avaframe-dt", type=float, default=0.1, help="AvaFrame time step [s]"
-    )
-    parser.add_argument(
-        "--runout-threshold",
-        type=float,
-        default=0.1,
-        help="peak flow thickness that counts as reached [m]",
-    )
-    parser.add_argument(
-        "--work-dir",
-        type=pathlib.Path,
-        default=None,
-        help="keep AvaFrame's avalanche directory here (default: temporary)",
-    )
+    parser.add_argument("--avaframe-dt", type=float, default=0.1,
+                        help="AvaFrame time step [s]")
+    parser.add_argument("--runout-threshold", type=float, default=0.1,
+                        help="peak (runout) and final (footprint) thickness that counts [m]")
+    parser.add_argument("--work-dir", type=pathlib.Path, default=None,
+                        help="keep AvaFrame's avalanche directory here (default: temporary)")
     parser.add_argument("--skip-ours", action="store_true")
     parser.add_argument("--skip-avaframe", action="store_true")
-    parser.add_argument(
-        "--no-warmup",
-        action="store_true",
-        help="do not exclude numba compilation from our wall time",
-    )
-    parser.add_argument(
-        "--numba-threads",
-        type=int,
-        default=None,
-        help="numba threads for our model (default: all; 1 for a single-core comparison)",
-    )
-    parser.add_argument(
-        "--verbose", action="store_true", help="show AvaFrame's log and progress"
-    )
+    parser.add_argument("--no-warmup", action="store_true",
+                        help="do not exclude numba compilation from our wall time")
+    parser.add_argument("--numba-threads", type=int, default=None,
+                        help="numba threads for our model (default: all; 1 for one core)")
+    parser.add_argument("--courant-number", type=float, default=None,
+                        help="our courant_number (default: the component's)")
+    parser.add_argument("--verbose", action="store_true",
+                        help="show AvaFrame's log and progress")
     return parser.parse_args(argv)
 
 
@@ -218,11 +197,13 @@ def build_avalanche_dir(args, ava_dir):
     init_proj.initializeFolderStruct(str(ava_dir), removeExisting=True)
 
     cfg_topo = cfgUtils.getModuleConfig(generateTopo, onlyDefault=True, toPrint=False)
-    cfg_topo["TOPO"]["demType"] = "PF"
+    cfg_topo["TOPO"]["demType"] = args.dem
     cfg_topo["TOPO"]["dx"] = str(args.dx)
     cfg_topo["TOPO"]["xEnd"] = str(args.length)
     cfg_topo["TOPO"]["yEnd"] = str(args.width)
     cfg_topo["TOPO"]["C"] = str(args.drop)
+    cfg_topo["TOPO"]["z0"] = str(args.drop)
+    cfg_topo["TOPO"]["rCirc"] = str(args.r_circ)
     cfg_topo["TOPO"]["meanAlpha"] = str(args.mean_alpha)
     cfg_topo["TOPO"]["channel"] = "False"
     cfg_topo["TOPO"]["dam"] = "False"
@@ -239,7 +220,7 @@ def build_avalanche_dir(args, ava_dir):
     x1 = args.release_start + args.release_length
     y0 = y_mid - 0.5 * args.release_width
     y1 = y_mid + 0.5 * args.release_width
-    writer = shapefile.Writer(str(ava_dir / "Inputs" / "REL" / "release1PF"))
+    writer = shapefile.Writer(str(ava_dir / "Inputs" / "REL" / f"release1{args.dem}"))
     writer.field("ID", "C", 40)
     writer.field("Name", "C", 40)
     writer.field("thickness", "N", decimal=4)
@@ -260,7 +241,6 @@ def release_volume_estimate(args, dem_file, rect):
 
 def run_avaframe(args, ava_dir, rect, volume_guess):
     from avaframe.com1DFA import com1DFA
-    from avaframe.in2Trans import rasterUtils
     from avaframe.in3Utils import cfgUtils
 
     cfg_main = cfgUtils.getGeneralConfig()
@@ -275,16 +255,25 @@ def run_avaframe(args, ava_dir, rect, volume_guess):
     gen = cfg["GENERAL"]
     gen["simTypeList"] = "null"
     gen["secRelArea"] = "False"
-    gen["resType"] = "pft|pfv"
+    gen["resType"] = "pft|pfv|FT"
     gen["tSteps"] = ""
-    gen["tEnd"] = str(args.end_time)
+    finished = args.end_time <= 0.0
+    gen["tEnd"] = str(args.max_time if finished else args.end_time)
     gen["dt"] = str(args.avaframe_dt)
     gen["sphKernelRadiusTimeStepping"] = "False"
-    gen["stopCrit"] = "0.0"
+    gen["stopCritType"] = "kinEnergy"
+    gen["stopCrit"] = str(args.stop_fraction) if finished else "0.0"
     gen["rho"] = str(RHO)
     gen["meshCellSize"] = str(args.dx)
-    gen["massPerParticleDeterminationMethod"] = "MPPDIR"
-    gen["massPerPart"] = str(RHO * volume_guess / args.particles)
+    gen["sphKernelRadius"] = "meshCellSize"
+    if args.kernel == "length":
+        # AvaFrame's default: a particle per deltaTh of release thickness and
+        # cell, 4 per cell as ours at d0 = dx/2
+        gen["massPerParticleDeterminationMethod"] = "MPPDH"
+        gen["deltaTh"] = str(args.release_thickness / PER_CELL)
+    else:
+        gen["massPerParticleDeterminationMethod"] = "MPPDIR"
+        gen["massPerPart"] = str(RHO * volume_guess / args.particles)
     gen["frictModel"] = "Voellmy"
     gen["muvoellmy"] = str(args.critical_slope)
     gen["xsivoellmy"] = str(args.release_thickness ** (1.0 / 3.0) / args.manning_n**2)
@@ -308,26 +297,55 @@ def run_avaframe(args, ava_dir, rect, volume_guess):
     sim_par = report_list[0]["Simulation Parameters"]
     volume = float(sim_par["Initial mass [kg]"]) / RHO
 
-    peak_dir = ava_dir / "Outputs" / "com1DFA" / "peakFiles"
-    pft_file = sorted(peak_dir.glob("*_pft.*"))[0]
-    pft = rasterUtils.readRaster(pft_file)
-    header = pft["header"]
-    ny, nx = pft["rasterData"].shape
-    x = header["xllcenter"] + header["cellsize"] * np.arange(nx)
-    reached = np.nan_to_num(pft["rasterData"]) > args.runout_threshold
-    cols = np.nonzero(reached.any(axis=0))[0]
-    runout = float(x[cols.max()] - rect[0]) if cols.size else 0.0
-
+    out = ava_dir / "Outputs" / "com1DFA" / "peakFiles"
+    pft, x, y = _read_result(sorted(out.glob("*_pft.*"))[0])
+    finals = sorted((out / "timeSteps").glob("*_FT_t*"), key=_time_of_file)
+    ft, _, _ = _read_result(finals[-1])
     return {
         "model": "AvaFrame com1DFA",
         "particles": n_part,
         "steps": n_steps,
-        "sim_time": n_steps * args.avaframe_dt,
+        "sim_time": _time_of_file(finals[-1]),
         "wall": wall,
         "loop_wall": loop_time,
         "particle_steps": n_part * n_steps,
-        "runout": runout,
         "volume": volume,
+        **extent(pft, ft, x, y, args.dx, rect, args.runout_threshold),
+    }
+
+
+def _time_of_file(path):
+    """The time of an exported AvaFrame field, from its name (``..._t12.30.asc``)."""
+    return float(path.stem.rsplit("_t", 1)[1])
+
+
+def _read_result(path):
+    """An AvaFrame result raster as (values, x of columns, y of rows), rows south first."""
+    from avaframe.in2Trans import rasterUtils
+
+    raster = rasterUtils.readRaster(path)
+    header = raster["header"]
+    values = np.nan_to_num(np.asarray(raster["rasterData"], dtype=float))
+    ny, nx = values.shape
+    x = header["xllcenter"] + header["cellsize"] * np.arange(nx)
+    y = header["yllcenter"] + header["cellsize"] * np.arange(ny)
+    return values, x, y
+
+
+def extent(peak, final, x, y, dx, rect, threshold):
+    """Runout (from the peak thickness) and deposit footprint (from the final one).
+
+    ``peak`` and ``final`` are (rows, cols) rasters on columns ``x``; only
+    the x of a cell is used, so the row order does not matter.
+    """
+    xx = np.broadcast_to(x, peak.shape)
+    reached = peak > threshold
+    lying = final > threshold
+    return {
+        "runout": float(xx[reached].max() - rect[0]) if reached.any() else 0.0,
+        "footprint": float(lying.sum() * dx * dx),
+        "deposit_x": (float(xx[lying].min()), float(xx[lying].max())) if lying.any()
+        else (math.nan, math.nan),
     }
 
 
@@ -386,10 +404,14 @@ def run_ours(args, dem_file, rect, volume, n_target):
     if args.numba_threads:
         numba.set_num_threads(args.numba_threads)
     z, x, y, dx = read_dem(dem_file)
+    extra = {} if args.courant_number is None else {"courant_number": args.courant_number}
 
     def make(zz, xx, yy, vol, n):
         grid, h0 = _make_grid(zz, xx, yy, dx, rect, vol)
-        spacing = math.sqrt(vol / (n * h0))
+        if args.kernel == "length":
+            spacing = dx / math.sqrt(PER_CELL)  # support 2 d0 = one cell
+        else:
+            spacing = math.sqrt(vol / (n * h0))
         flow = DebrisFlowParticles(
             grid,
             manning_n=args.manning_n,
@@ -397,6 +419,7 @@ def run_ours(args, dem_file, rect, volume, n_target):
             particle_spacing=spacing,
             particle_height=h0,
             diffusion_coefficient=args.diffusion,
+            **extra,
         )
         return grid, flow
 
@@ -417,30 +440,51 @@ def run_ours(args, dem_file, rect, volume, n_target):
     flow.run_one_step(SEED_STEP)
     t1 = time.perf_counter()
     p0 = flow.particle_steps
-    flow.run_one_step(args.end_time - SEED_STEP)
-    t2 = time.perf_counter()
-    wall = t2 - t0
-
     n_part = int(flow.number_of_particles)
+    if args.end_time > 0.0:
+        flow.run_one_step(args.end_time - SEED_STEP)
+    else:
+        # AvaFrame's criterion: kinetic energy below a fraction of its peak
+        peak = kinetic_energy(flow)
+        while flow.time < args.max_time and flow.is_moving:
+            flow.run_one_step(min(args.check_interval, args.max_time - flow.time))
+            energy = kinetic_energy(flow)
+            peak = max(peak, energy)
+            if energy < args.stop_fraction * peak:
+                break
+    t2 = time.perf_counter()
+    sim_time = flow.time
+    flow.deposit_moving()
+    wall = time.perf_counter() - t0
+
     steps = int(flow.number_of_substeps)
-    depth = grid.at_node["debris_flow__max_flow_depth"]
-    reached = depth > args.runout_threshold
-    runout = float(grid.x_of_node[reached].max() - rect[0]) if reached.any() else 0.0
+    shape = grid.shape
+    nodes_x = grid.x_of_node.reshape(shape)[0]
+    nodes_y = grid.y_of_node.reshape(shape)[:, 0]
     threads = numba.get_num_threads()
     return {
         "model": "DebrisFlowParticles",
         "particles": n_part,
         "steps": steps,
-        "sim_time": args.end_time,
+        "sim_time": sim_time,
         "wall": wall,
         "loop_wall": t2 - t1,
         "loop_particle_steps": int(flow.particle_steps - p0),
         "particle_steps": int(flow.particle_steps),
-        "runout": runout,
         "volume": volume,
         "compile": compile_time,
         "threads": threads,
+        "spacing": flow.particle_spacing,
+        **extent(grid.at_node["debris_flow__max_flow_depth"].reshape(shape),
+                 grid.at_node["debris_flow__deposit_thickness"].reshape(shape),
+                 nodes_x, nodes_y, dx, rect, args.runout_threshold),
     }
+
+
+def kinetic_energy(flow):
+    """Kinetic energy of the particles over the density, sum V |v|**2 / 2 (m5/s2)."""
+    p = flow.particles
+    return float(0.5 * np.sum(p["volume"] * (p["vx"] ** 2 + p["vy"] ** 2)))
 
 
 # --------------------------------------------------------------------------
@@ -449,16 +493,18 @@ def run_ours(args, dem_file, rect, volume, n_target):
 def print_table(results):
     head = (
         f"{'model':<22}{'particles':>10}{'steps':>8}{'t_sim [s]':>10}"
-        f"{'wall [s]':>10}{'p-steps/s':>12}{'runout [m]':>12}{'volume [m3]':>13}"
+        f"{'wall [s]':>10}{'p-steps/s':>12}{'runout [m]':>12}{'footprint [m2]':>16}"
+        f"{'deposit x [m]':>16}{'volume [m3]':>13}"
     )
     print(head)
     print("-" * len(head))
     for r in results:
+        lo, hi = r["deposit_x"]
         print(
             f"{r['model']:<22}{r['particles']:>10d}{r['steps']:>8d}"
             f"{r['sim_time']:>10.1f}{r['wall']:>10.2f}"
             f"{r['particle_steps'] / r['wall']:>12.3g}{r['runout']:>12.1f}"
-            f"{r['volume']:>13.0f}"
+            f"{r['footprint']:>16.0f}{f'{lo:.0f}-{hi:.0f}':>16}{r['volume']:>13.0f}"
         )
 
 
@@ -515,8 +561,22 @@ def main(argv=None):
             shutil.rmtree(tmp, ignore_errors=True)
 
     print()
-    print(f"terrain: generateTopo PF, {args.length:.0f} m x {args.width:.0f} m, "
-          f"dx = {args.dx} m, drop {args.drop} m; end time {args.end_time} s")
+    import platform
+    import os
+
+    load = ", ".join(f"{v:.2f}" for v in os.getloadavg()) if hasattr(os, "getloadavg") else "?"
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, load average {load}")
+    when = ("to a finished runout (kinetic energy below "
+            f"{args.stop_fraction:g} of its peak, at most {args.max_time:g} s)"
+            if args.end_time <= 0.0 else f"for {args.end_time:g} s")
+    kernel = ("same kernel length: com1DFA kernel radius dx, our support 2 d0"
+              if args.kernel == "length" else "same particle count")
+    print(f"terrain: generateTopo {args.dem}, {args.length:.0f} m x {args.width:.0f} m, "
+          f"dx = {args.dx:g} m, drop {args.drop:g} m, slope {args.mean_alpha:g} deg; "
+          f"release {args.release_length:g} x {args.release_width:g} m x "
+          f"{args.release_thickness:g} m; {kernel}; run {when}")
+    if not args.skip_ours and results and results[-1]["model"] == "DebrisFlowParticles":
+        print(f"ours: d0 = {results[-1]['spacing']:.3g} m, {results[-1]['threads']} thread(s)")
     print_table(results)
     if len(results) == 2:
         theirs, ours = results
@@ -525,14 +585,19 @@ def main(argv=None):
         loop_t = theirs["particle_steps"] / theirs["loop_wall"]
         loop_o = ours["loop_particle_steps"] / ours["loop_wall"]
         runout_ratio = ours["runout"] / theirs["runout"] if theirs["runout"] else math.nan
+        footprint_ratio = (ours["footprint"] / theirs["footprint"] if theirs["footprint"]
+                           else math.nan)
         print()
         print(f"time loops alone (seeding and set-up excluded): AvaFrame {loop_t:.3g}, "
               f"ours {loop_o:.3g} particle-steps/s")
         print(
-            f"ratio ours/theirs: particle-steps/s {loop_o / loop_t:.3g} (time loops), "
-            f"{ps_o / ps_t:.3g} (whole runs); wall time {ours['wall'] / theirs['wall']:.3g}; "
-            f"runout {runout_ratio:.3g}"
+            f"time to solution: AvaFrame {theirs['wall']:.2f} s, ours {ours['wall']:.2f} s: "
+            f"{theirs['wall'] / ours['wall']:.3g}x shorter; runout ours/theirs "
+            f"{runout_ratio:.4f} ({100 * (runout_ratio - 1):+.1f} %), deposit footprint "
+            f"{footprint_ratio:.3g}"
         )
+        print(f"ratio ours/theirs: particle-steps/s {loop_o / loop_t:.3g} (time loops), "
+              f"{ps_o / ps_t:.3g} (whole runs); steps {ours['steps'] / theirs['steps']:.3g}")
     return results
 
 
