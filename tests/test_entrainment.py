@@ -138,7 +138,9 @@ def test_coupling_with_depth_dependent_diffuser():
     release[(grid.x_of_node >= 7) & (grid.x_of_node <= 9) & (grid.status_at_node == 0)] = 0.5
     flow = DebrisFlowParticles(grid, diffusion_coefficient=0.01, critical_slope=0.3,
                                particle_height=0.25, bed_saturation=0.5)
-    flow.run_one_step(2.0)
+    # shorter than settle_time (1 s): nothing has joined the bed yet, so every
+    # node the diffuser changes holds in-situ soil, whatever the step
+    flow.run_one_step(0.5)
     diffuser = DepthDependentDiffuser(grid, linear_diffusivity=5.0, soil_transport_decay_depth=0.5)
     before = soil.copy()
     diffuser.run_one_step(5.0)

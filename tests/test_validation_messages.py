@@ -105,7 +105,9 @@ def test_nodata_holes_may_hold_nan_when_closed():
     grid.at_node["soil__depth"][CORE] = np.nan
     grid.at_node["debris_flow__release_thickness"][CORE + 9] = 0.5
     flow = DebrisFlowParticles(grid, particle_height=0.25, relaxation_steps=10)
-    flow.run_one_step(1.0)
+    # (shorter than settle_time, 1 s: the released block, at rest, is still
+    # made of particles, however the call is sub-stepped)
+    flow.run_one_step(0.5)
     assert flow.number_of_particles > 0
     assert np.isfinite(flow.budget.soil.initial_bed)
     assert flow.budget.relative_error < 1e-12
