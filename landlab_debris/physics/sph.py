@@ -60,9 +60,11 @@ pair forces stay antisymmetric. An isolated particle then reads
 :math:`0.56 V/H_{max}^2` (0.035 of ``particle_height``), and a sparse sheet,
 whose particles lie about :math:`\sqrt{V/h}` apart, reads its true depth.
 The neighbour search uses a cell list of side :math:`H_{min}` (half the
-fixed support); each target searches as many cells as its own H plus the
-largest H within reach (:func:`cell_reach`) require, skipping the cells
-further than its own H plus the largest H in the cell.
+fixed support). Each target searches the rows of cells within its own H
+plus the largest H within reach (:func:`cell_reach`), one loop over the
+consecutive cells of each row that the disc of reach meets; where a larger
+H than its own is within reach, it skips the cells further than its own H
+plus the largest H in the cell.
 """
 
 import math
