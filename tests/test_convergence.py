@@ -251,10 +251,10 @@ def test_landslide_runout_and_deposit_area_converge(landslides, case):
     """Runout and deposit area within 5 % between d0 = dx and d0 = dx/2, and at half the step.
 
     On 1 m cells, and on 2 m cells against d0 = dx there. Measured (runout,
-    area above 0.15 m): 14.2 m, 107 m2 at d0 = dx = 1 m; 14.2 m, 107 m2 at
-    d0 = 0.5 m; 14.2 m, 105 m2 at half the step; 14.8 m, 103 m2 and 14.7 m,
-    106 m2 on 2 m cells. The area above 5 cm does not converge between
-    d0 = dx and dx/2 (147 against 164 m2; 171 at dx/4): that rim is thinner
+    area above 0.15 m): 14.2 m, 106 m2 at d0 = dx = 1 m; 14.2 m, 107 m2 at
+    d0 = 0.5 m; 14.3 m, 105 m2 at half the step; 14.8 m, 103 m2 and 14.7 m,
+    107 m2 on 2 m cells. The area above 5 cm does not converge between
+    d0 = dx and dx/2 (147 against 165 m2; 170 at dx/4): that rim is thinner
     than one particle can lay at d0 = dx (:data:`DEPOSIT_THRESHOLD`).
     """
     runout, area = landslides[case]
@@ -267,7 +267,7 @@ def test_landslide_runout_and_deposit_area_converge(landslides, case):
 def test_landslide_deposit_is_the_same_on_both_grids(landslides):
     """d0 = dx on 1 m and 2 m cells: runout within 6 %, area above 0.15 m within 5 %.
 
-    Measured: 14.2 and 14.8 m (4.6 %), 107 and 103 m2 (3.7 %). The runout's
+    Measured: 14.2 and 14.8 m (4.2 %), 106 and 103 m2 (2.3 %). The runout's
     tolerance is wider than between particle sizes: on 2 m cells the 99 %
     point is read from cells of 2 m, each 14 % of the runout.
     """
