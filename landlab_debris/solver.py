@@ -45,6 +45,7 @@ from .physics.friction import LINEAR, TAKAHASHI
 from .physics.integrate import (
     HALTED,
     advance,
+    carry_depth,
     fire_turn,
     stable_time_step,
     subtract_layer_pressure,
@@ -179,7 +180,7 @@ class ParticleSolver:
         self.entrained_soil = 0.0
         self.entrained_water = 0.0
         self.mixing_substeps = 0
-        self.scratch = np.zeros((3, 0))
+        self.scratch = np.zeros((4, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
 
     # -- forces -----------------------------------------------------------------
@@ -308,6 +309,7 @@ class ParticleSolver:
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
             new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
+            self.scratch_row(n, 3),
         )
         data[DEPTH, :n] = new_depth
         return (cells, cell_size), float(rates.max()) if mixing else 0.0
@@ -316,10 +318,11 @@ class ParticleSolver:
         """Work vector number ``which`` of length ``n``, reused between steps.
 
         Rows 0 and 1 are free between two uses; row 2 holds the signal speeds
-        of the last force pass, for :meth:`time_step`.
+        of the last force pass, for :meth:`time_step`, row 3 its depth rates,
+        for the depth carried over the move.
         """
         if self.scratch.shape[1] < n:
-            grown = np.zeros((3, max(n, int(1.25 * self.scratch.shape[1]))))
+            grown = np.zeros((4, max(n, int(1.25 * self.scratch.shape[1]))))
             grown[:, :self.scratch.shape[1]] = self.scratch
             self.scratch = grown
         return self.scratch[which, :n]
@@ -380,6 +383,8 @@ class ParticleSolver:
         self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
         if mixing:
             self.exchange_with_bed(p, dt, arrays, bed)
+        if ph.variable_smoothing:
+            carry_depth(p.data[DEPTH], self.scratch_row(n, 3), n, dt)
         self.settle(arrays, bed, ph.settle_time, arrays.clock[0] + dt)
         arrays.clock[0] += dt
         self.substeps += 1

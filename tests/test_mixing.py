@@ -54,7 +54,7 @@ def test_step_in_concentration_spreads_like_the_diffusion_equation():
     depth_and_pressure(ex, ey, still, still, volume, volume, volume, n, ox, oy, ncx, ncy, 2.0,
                        start, items, np.full(ex.size, 1.0), np.full(ncx * ncy, 1.0),
                        np.full(ncx * ncy, 1.0), G, SPH, 0.0, 1.0, 1.0,
-                       0.0, depth, ax, ay, np.empty(n), np.empty(n), np.empty(n))
+                       0.0, depth, ax, ay, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     full_depth = depth[source]
     diffusion = 0.5
     total_time = 12.0  # 6 d0**2 / D

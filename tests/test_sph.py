@@ -60,7 +60,7 @@ def periodic_forces(x, y, volume, box, reach, smoothing, model, stiffness, d0, v
     depth_and_pressure(ex, ey, still, still, ev, ev, ev, n, ox, oy, ncx, ncy, reach, start,
                        items, np.full(ex.size, smoothing), np.full(ncx * ncy, smoothing),
                        np.full(ncx * ncy, smoothing), G, model, stiffness, d0, v0, 0.0, depth,
-                       ax, ay, np.empty(n), np.empty(n), np.empty(n))
+                       ax, ay, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     return depth, ax, ay
 
 

@@ -205,6 +205,31 @@ def stable_time_step(signal, vx, vy, n, smoothing_length, cell_size, courant_num
     return dt
 
 
+@njit(parallel=True, cache=True)
+def carry_depth(depth, depth_rate, n, dt):
+    """Carry each depth over a step with its rate: ``h <- h exp(dt dh/dt / h)``.
+
+    ``depth_rate`` is the SPH continuity rate of the summed depth
+    (:func:`.sph.depth_and_pressure`). The exponential form keeps the depth
+    positive for any step and is exact for a uniform divergence. Used only
+    to set the next smoothing lengths (``H = sqrt(2 V / h)``): taken from the
+    depth before the move, they lag one step behind the flow, which feeds
+    the motion back into the pressure and bounds the stable step.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> h = np.array([1.0, 0.5, 0.0])
+    >>> carry_depth(h, np.array([0.1, -0.5, 1.0]), 3, 0.2)
+    >>> [round(float(v), 6) for v in h]
+    [1.020201, 0.40937, 0.0]
+    """
+    for i in prange(n):
+        h = depth[i]
+        if h > 0.0:
+            depth[i] = h * math.exp(dt * depth_rate[i] / h)
+
+
 @njit(cache=True)
 def fire_turn(vx, vy, ax, ay, n, alpha):
     """The FIRE velocity update used to relax a seeded packing.

@@ -248,6 +248,7 @@ def depth_and_pressure(
     gain_out,
     rate_out,
     signal_out,
+    depth_rate_out,
 ):
     """Kernel depth, pressure acceleration and mixing rate of the first ``n_targets`` points.
 
@@ -305,6 +306,13 @@ def depth_and_pressure(
         neighbours): what its pair forces can change by within a step,
         whatever the speed of the flow as a whole
         (:func:`.integrate.stable_time_step`).
+    depth_rate_out : ndarray of float
+        Written: the rate of change of each target's depth (m/s) that the
+        relative motion of its neighbours makes, ``dh_i/dt = sum_j V_j
+        dW_ij/dt = -sum_j V_j (-W'/r) (x_i - x_j) . (v_i - v_j)`` (the SPH
+        continuity equation of the summed depth): with it the depth is carried
+        to the particles' new positions after a step, so that the next
+        smoothing lengths do not lag one step behind the flow.
     """
     mixing = diffusion > 0.0
     sph = pressure_model == SPH
@@ -327,6 +335,7 @@ def depth_and_pressure(
         gain = 0.0
         rate = 0.0
         closing2 = 0.0
+        depth_rate = 0.0
         ci = soil[i] / vi
         depth_i = last_depth[i]
         for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
@@ -372,6 +381,7 @@ def depth_and_pressure(
                     # min(w * 1e300, 1) is 1 there and 0 beyond, without the
                     # branch that a conditional costs here (a third of the loop)
                     closing2 = max(closing2, (dvx * dvx + dvy * dvy) * min(w * 1e300, 1.0))
+                    depth_rate -= vj * slope_r * (dx * dvx + dy * dvy)
                     if sph:
                         f = grav_accel * vj * slope_r
                     elif r > 1e-12 * hi:
@@ -391,6 +401,7 @@ def depth_and_pressure(
         ax_out[i] = ax
         ay_out[i] = ay
         signal_out[i] = math.sqrt(grav_accel * depth) + math.sqrt(closing2)
+        depth_rate_out[i] = depth_rate
         if mixing:
             gain_out[i] = gain
             rate_out[i] = rate / vi
