@@ -184,7 +184,7 @@ def test_isolated_particle_depth_floor_and_volume():
 DEPOSIT_THRESHOLD = 0.15
 
 
-def landslide(d0, dx=1.0, **kwargs):
+def landslide(d0, dx=1.0, threshold=DEPOSIT_THRESHOLD, **kwargs):
     """A block of loose soil released on a 30-degree plane that ends in a flat.
 
     The plane falls along x for 30 m to its foot into a flat 40 m long, 40 m
@@ -195,9 +195,9 @@ def landslide(d0, dx=1.0, **kwargs):
     ``particle_height`` 0.25 (the default, a quarter of the layer). Run until
     every particle has joined the bed (or 60 s). Returns the runout past the
     foot (the distance along x behind which 99 % of the deposited volume
-    lies) and the deposit area (m2 thicker than :data:`DEPOSIT_THRESHOLD`,
-    between nodes by bilinear interpolation, so that the area is not counted
-    in whole cells).
+    lies) and the deposit area (m2 thicker than ``threshold``, between nodes
+    by bilinear interpolation, so that the area is not counted in whole
+    cells).
     """
     nx, ny = int(70 / dx), int(40 / dx)
     grid = flat_grid((ny + 2, nx + 2), dx=dx)
@@ -223,7 +223,7 @@ def landslide(d0, dx=1.0, **kwargs):
     # runout: the volume behind each cell's downstream edge, interpolated
     behind = np.cumsum(deposit.sum(axis=0)) / deposit.sum()
     runout = np.interp(0.99, behind, grid.x_of_node[: grid.shape[1]] + 0.5 * dx) - foot
-    return float(runout), interpolated_area(deposit, dx, DEPOSIT_THRESHOLD)
+    return float(runout), interpolated_area(deposit, dx, threshold)
 
 
 def interpolated_area(field, dx, threshold, samples=8):
@@ -262,6 +262,19 @@ def test_landslide_runout_and_deposit_area_converge(landslides, case):
     assert reference[0] > 10.0  # it did run out onto the flat
     assert runout == pytest.approx(reference[0], rel=0.05)
     assert area == pytest.approx(reference[1], rel=0.05)
+
+
+@pytest.mark.slow
+def test_a_thin_deposit_converges_once_one_particle_is_thinner_than_it():
+    """The area above 5 cm: within 5 % between d0 = dx/2 and dx/4 (1 m cells).
+
+    One particle lays 0.035 m at d0 = dx/2 and 0.009 m at dx/4, both below
+    the threshold (at d0 = dx it lays 0.14 m, and the 5 cm rim is not drawn:
+    147 m2 against 165). Measured: 165 and 170 m2.
+    """
+    half = landslide(0.5, threshold=0.05)[1]
+    quarter = landslide(0.25, threshold=0.05)[1]
+    assert quarter == pytest.approx(half, rel=0.05)
 
 
 def test_landslide_deposit_is_the_same_on_both_grids(landslides):
