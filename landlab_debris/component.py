@@ -192,8 +192,9 @@ class DebrisFlowParticles(Component):
         the default ``kernel_support``) and j the neighbours of i: the
         speed of the flow as a whole does not shorten it, only its waves
         and its shear; a particle also crosses at most half a grid cell per
-        step. The default 0.2 is the largest at which a lake stays at rest
-        with the variable smoothing length (docs/model.md Section 9).
+        step. The default 0.4: the dam break and Mangeney's incline pass at
+        0.5, a lake at rest (1 to 4 particles per cell) and every physics
+        check at 0.4 and at half of it (docs/model.md Section 9).
     pressure_model : {"sph", "paper"}, optional
         Shallow-water SPH (default) or the paper's pair force (stable only on
         a hexagonal packing of one particle per d0**2, see docs/model.md).
@@ -457,7 +458,7 @@ class DebrisFlowParticles(Component):
         water_density=1000.0,
         sediment_density=2650.0,
         grav_accel=9.81,
-        courant_number=0.2,
+        courant_number=0.4,
         pressure_model="sph",
         hydraulic_radius="depth",
         gravity_model="projected",

@@ -513,7 +513,8 @@ class ParticleSolver:
                                     node_code, *geo.args(), ph.grav_accel)
 
         residual_forces()
-        dt = self.time_step(batch)
+        # FIRE's own step, whatever the flow's courant_number
+        dt = self.time_step(batch) * RELAX_COURANT / ph.courant_number
         dt_max = FIRE_DT_GROWTH_LIMIT * dt
         best, best_step = np.inf, 0
         for step in range(max_steps):
@@ -583,6 +584,10 @@ FIRE_ALPHA_START = 0.1
 FIRE_PATIENCE = 600
 FIRE_PROGRESS = 0.95
 FIRE_DT_GROWTH_LIMIT = 4.0
+#: Courant number of the relaxation's first step, whatever the flow's own: a
+#: FIRE started at the flow's step of 0.3-0.4 stalled short of its tolerance
+#: at 2-3 particles per cell, and the lake then moved at 1e-2 m/s.
+RELAX_COURANT = 0.2
 
 
 def relation_code(name):

@@ -1,11 +1,17 @@
 """Set-ups shared by the physics tests: grids, layers and analytic solutions."""
 
+import inspect
+
 import numpy as np
 from landlab import RasterModelGrid
 
 from landlab_debris import DebrisFlowParticles
 
 G = 9.81
+#: The component's default courant_number, and half of it: every physical
+#: result is tested at both steps.
+COURANT = inspect.signature(DebrisFlowParticles).parameters["courant_number"].default
+HALF_COURANT = 0.5 * COURANT
 
 
 def flat_grid(shape, dx=1.0, closed=True):

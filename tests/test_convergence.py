@@ -5,13 +5,12 @@ and isolated particles, and a landslide's runout on a 30-degree plane
 (docs/model.md Sections 1, 3 and 10).
 """
 
-import inspect
 import math
 
 import numpy as np
 import pytest
 
-from cases import dam_break, flat_grid, ritter_errors
+from cases import HALF_COURANT, dam_break, flat_grid, ritter_errors
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.particles import AX, AY, DEPTH, VOLUME, ParticleSet
 from landlab_debris.physics.kernel import wendland
@@ -20,7 +19,6 @@ from landlab_debris.raster import flow_at_nodes
 H_RES = 2.0
 T = 6.0
 DAM = 4.0 / 9.0
-COURANT = inspect.signature(DebrisFlowParticles).parameters["courant_number"].default
 
 
 def ritter_case(d0, cells=1.0):
@@ -242,7 +240,7 @@ def interpolated_area(field, dx, threshold, samples=8):
 @pytest.fixture(scope="module")
 def landslides():
     return {"d0=dx": landslide(1.0), "d0=dx/2": landslide(0.5),
-            "half step": landslide(1.0, courant_number=0.5 * COURANT),
+            "half step": landslide(1.0, courant_number=HALF_COURANT),
             "2 m cells, d0=dx": landslide(2.0, dx=2.0), "2 m cells, d0=dx/2": landslide(1.0, dx=2.0)}
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import G, contour_position
+from cases import COURANT, HALF_COURANT, G, contour_position
 from landlab_debris import DebrisFlowParticles
 
 TAN30 = np.tan(np.radians(30.0))
@@ -36,7 +36,7 @@ def release(grid, where, thickness):
     field[where] = thickness
 
 
-def slide_and_settle(dx, d0, courant=0.2, critical_slope=0.3, particle_height=0.1):
+def slide_and_settle(dx, d0, courant=COURANT, critical_slope=0.3, particle_height=0.1):
     grid = plane_onto_flat(dx)
     x, y = grid.x_of_node, grid.y_of_node
     block = (grid.status_at_node == 0) & (x >= 55) & (x <= 65) & (np.abs(y - 10) <= 4)
@@ -51,8 +51,8 @@ def slide_and_settle(dx, d0, courant=0.2, critical_slope=0.3, particle_height=0.
     return grid, flow, block.sum() * dx * dx
 
 
-@pytest.mark.parametrize("dx, d0, courant", [(1.0, 1.0, 0.2), (2.0, 2.0, 0.2),
-                                              (1.0, 1.0, 0.1)],
+@pytest.mark.parametrize("dx, d0, courant", [(1.0, 1.0, COURANT), (2.0, 2.0, COURANT),
+                                              (1.0, 1.0, HALF_COURANT)],
                          ids=["d0=dx=1", "d0=dx=2", "half-step"])
 def test_a_block_settles_into_a_smooth_deposit(dx, d0, courant):
     """Thickness takes many values; surface <= critical_slope + 10 % (95 % of nodes); volume.
@@ -96,7 +96,7 @@ def test_runout_and_deposit_area_converge():
     assert a2 == pytest.approx(a1, rel=0.05)
 
 
-def mangeney_contour(dx, d0, phi_deg, times, courant=0.2, delta_deg=15.0, h0n=1.0):
+def mangeney_contour(dx, d0, phi_deg, times, courant=COURANT, delta_deg=15.0, h0n=1.0):
     """Dam break on an incline: the 0.1 h0 contour along the slope, beside its exact value.
 
     A 26 m (horizontal) reservoir of bed-normal depth ``h0n`` sits on a plane
@@ -139,10 +139,10 @@ def mangeney_contour(dx, d0, phi_deg, times, courant=0.2, delta_deg=15.0, h0n=1.
     return out
 
 
-@pytest.mark.parametrize("dx, d0, courant, phi", [(1.0, 1.0, 0.2, 30.0),
-                                                   (0.5, 0.5, 0.2, 30.0),
-                                                   (1.0, 1.0, 0.1, 30.0),
-                                                   (1.0, 1.0, 0.2, 35.0)],
+@pytest.mark.parametrize("dx, d0, courant, phi", [(1.0, 1.0, COURANT, 30.0),
+                                                   (0.5, 0.5, COURANT, 30.0),
+                                                   (1.0, 1.0, HALF_COURANT, 30.0),
+                                                   (1.0, 1.0, COURANT, 35.0)],
                          ids=["d0=1", "d0=0.5", "half-step", "35deg"])
 def test_incline_dam_break_follows_mangeney(dx, d0, courant, phi):
     """The 0.1 h0 contour within 5 % of Mangeney et al. (2000) at t = 3 and 4 s."""

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import flat_grid
+from cases import COURANT, HALF_COURANT, flat_grid
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.loose_deposit import settle_loose_deposit, steepest_descent
 
@@ -126,7 +126,7 @@ def hillside_with_hollow(dx):
     return grid
 
 
-@pytest.mark.parametrize("dx, courant", [(2.0, 0.2), (1.0, 0.2), (2.0, 0.1)])
+@pytest.mark.parametrize("dx, courant", [(2.0, COURANT), (1.0, COURANT), (2.0, HALF_COURANT)])
 def test_step_one_settles_the_source_as_loose_deposit(dx, courant):
     """Volume to 1e-9, surface <= critical slope + 10 % (95 % of the nodes), centroid lower."""
     grid = hillside_with_hollow(dx)

@@ -222,7 +222,7 @@ def carry_depth(depth, depth_rate, n, dt):
     >>> h = np.array([1.0, 0.5, 0.0])
     >>> carry_depth(h, np.array([0.1, -0.5, 1.0]), 3, 0.2)
     >>> [round(float(v), 6) for v in h]
-    [1.020201, 0.40937, 0.0]
+    [1.020201, 0.409365, 0.0]
     """
     for i in prange(n):
         h = depth[i]
