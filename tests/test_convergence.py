@@ -55,10 +55,10 @@ def test_dam_break_converges(d0):
     """Contour within 5 % at d0 <= 1 m, dam depth within 5 %, mean error falling.
 
     Tolerances are the issue's targets. Measured (variable smoothing length,
-    defaults): contour of the flow depth +4.1 / -0.7 / -0.7 % and of the
-    maximum depth +4.1 / +0.2 / -0.1 % at d0 = 2 / 1 / 0.5 m; dam depth
-    0.450 / 0.439 / 0.439 h0 (5 % of 4/9 h0 is 0.022 h0); mean error
-    0.025 / 0.016 / 0.009 h0. With the fixed kernel the maximum-depth contour
+    defaults, courant_number 0.4): contour of the flow depth +5.7 / +0.4 /
+    +0.2 % and of the maximum depth +5.7 / +1.9 / +0.6 % at d0 = 2 / 1 /
+    0.5 m; dam depth 0.449 / 0.440 / 0.437 h0 (5 % of 4/9 h0 is 0.022 h0);
+    mean error 0.025 / 0.018 / 0.011 h0. With the fixed kernel the maximum-depth contour
     was +3 / +17 / +32 % and the dam depth 0.40-0.43 h0. At d0 = 2 m (7
     particles across the channel) the contour is only required within 10 %
     (docs/model.md Section 10.4).
