@@ -55,10 +55,10 @@ def test_dam_break_converges(d0):
     """Contour within 5 % at d0 <= 1 m, dam depth within 5 %, mean error falling.
 
     Tolerances are the issue's targets. Measured (variable smoothing length,
-    defaults, courant_number 0.4): contour of the flow depth +5.7 / +0.4 /
-    +0.2 % and of the maximum depth +5.7 / +1.9 / +0.6 % at d0 = 2 / 1 /
-    0.5 m; dam depth 0.449 / 0.440 / 0.437 h0 (5 % of 4/9 h0 is 0.022 h0);
-    mean error 0.025 / 0.018 / 0.011 h0. With the fixed kernel the maximum-depth contour
+    defaults): contour of the flow depth +4.5 / -0.7 / +0.4 % and of the
+    maximum depth +4.5 / +1.9 / +1.0 % at d0 = 2 / 1 / 0.5 m; dam depth
+    0.449 / 0.439 / 0.436 h0 (5 % of 4/9 h0 is 0.022 h0); mean error
+    0.025 / 0.018 / 0.011 h0. With the fixed kernel the maximum-depth contour
     was +3 / +17 / +32 % and the dam depth 0.40-0.43 h0. At d0 = 2 m (7
     particles across the channel) the contour is only required within 10 %
     (docs/model.md Section 10.4).
@@ -249,10 +249,10 @@ def test_landslide_runout_and_deposit_area_converge(landslides, case):
     """Runout and deposit area within 5 % between d0 = dx and d0 = dx/2, and at half the step.
 
     On 1 m cells, and on 2 m cells against d0 = dx there. Measured (runout,
-    area above 0.15 m): 14.1 m, 107 m2 at d0 = dx = 1 m; 14.1 m, 107 m2 at
-    d0 = 0.5 m; 14.2 m, 106 m2 at half the step; 14.7 m, 105 m2 and 14.7 m,
-    106 m2 on 2 m cells. The area above 5 cm does not converge between
-    d0 = dx and dx/2 (146 against 164 m2; 170 at dx/4): that rim is thinner
+    area above 0.15 m): 14.2 m, 106 m2 at d0 = dx = 1 m; 14.2 m, 107 m2 at
+    d0 = 0.5 m; 14.2 m, 106 m2 at half the step; 14.8 m, 103 m2 and 14.7 m,
+    107 m2 on 2 m cells. The area above 5 cm does not converge between
+    d0 = dx and dx/2 (147 against 165 m2; 170 at dx/4): that rim is thinner
     than one particle can lay at d0 = dx (:data:`DEPOSIT_THRESHOLD`).
     """
     runout, area = landslides[case]
@@ -268,7 +268,7 @@ def test_a_thin_deposit_converges_once_one_particle_is_thinner_than_it():
 
     One particle lays 0.035 m at d0 = dx/2 and 0.009 m at dx/4, both below
     the threshold (at d0 = dx it lays 0.14 m, and the 5 cm rim is not drawn:
-    146 m2 against 164). Measured: 164 and 170 m2.
+    147 m2 against 165). Measured: 165 and 170 m2.
     """
     half = landslide(0.5, threshold=0.05)[1]
     quarter = landslide(0.25, threshold=0.05)[1]
@@ -278,7 +278,7 @@ def test_a_thin_deposit_converges_once_one_particle_is_thinner_than_it():
 def test_landslide_deposit_is_the_same_on_both_grids(landslides):
     """d0 = dx on 1 m and 2 m cells: runout within 6 %, area above 0.15 m within 5 %.
 
-    Measured: 14.1 and 14.7 m (4.5 %), 107 and 105 m2 (1.6 %). The runout's
+    Measured: 14.2 and 14.8 m (4.2 %), 106 and 103 m2 (2.3 %). The runout's
     tolerance is wider than between particle sizes: on 2 m cells the 99 %
     point is read from cells of 2 m, each 14 % of the runout.
     """
