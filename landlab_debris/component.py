@@ -195,7 +195,7 @@ class DebrisFlowParticles(Component):
         step. The default 0.2: every physics check passes at 0.4 as well
         (the dam break and Mangeney's incline at 0.5), about twice as fast,
         but the soil a long two-step event delivers still moves with the
-        step, by 3.5 % from 0.1 to 0.2 and by 12 % from 0.2 to 0.4
+        step, by 1 % from 0.1 to 0.2 and by 7.5 % from 0.2 to 0.4
         (docs/model.md Section 9).
     pressure_model : {"sph", "paper"}, optional
         Shallow-water SPH (default) or the paper's pair force (stable only on
