@@ -327,13 +327,18 @@ class ParticleSolver:
             self.scratch = grown
         return self.scratch[which, :n]
 
-    def time_step(self, particles):
-        """The stable step (s) of ``particles``, whose forces must be current."""
+    def time_step(self, particles, courant_number=None):
+        """The stable step (s) of ``particles``, whose forces must be current.
+
+        ``courant_number`` defaults to the flow's own.
+        """
         data = particles.data
         ph = self.physics
+        if courant_number is None:
+            courant_number = ph.courant_number
         return stable_time_step(self.scratch_row(particles.n, 2), data[VX], data[VY],
                                 particles.n, ph.smoothing_length, self.geometry.dx,
-                                ph.courant_number)
+                                courant_number)
 
     def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True):
         """One application of :func:`advance` (forces must be current)."""
@@ -513,8 +518,7 @@ class ParticleSolver:
                                     node_code, *geo.args(), ph.grav_accel)
 
         residual_forces()
-        # FIRE's own step, whatever the flow's courant_number
-        dt = self.time_step(batch) * RELAX_COURANT / ph.courant_number
+        dt = self.time_step(batch, RELAX_COURANT)  # FIRE's own, whatever the flow's
         dt_max = FIRE_DT_GROWTH_LIMIT * dt
         best, best_step = np.inf, 0
         for step in range(max_steps):
