@@ -47,11 +47,14 @@ spacing,
 
 .. math::
 
-    H_i = \min\left(H_{max}, \max\left(H_{min}, \sqrt{V_i / h_i}\right)\right),
+    H_i = \min\left(H_{max}, \max\left(H_{min}, \sqrt{2 V_i / h_i}\right)\right),
     \qquad H_{ij} = (H_i + H_j)/2,
 
-computed from the depth of the previous pass (a fixed-point iteration that
-follows the flow; a new particle, of no depth yet, starts at :math:`H_{max}`),
+computed from the depth of the previous pass, carried over the move by the
+continuity equation (``depth_rate_out`` of :func:`depth_and_pressure`), so
+that it follows the flow without a step's lag; a new particle, of no depth
+yet, starts at :math:`H_{max}`, and a particle with a yield stress no flatter
+than it can stand (:func:`variable_smoothing_lengths`),
 with :math:`H_{min}` the fixed smoothing length (``kernel_support * d0 / 2``:
 where particles are at least that dense nothing changes) and
 :math:`H_{max}` = ``MAX_SMOOTHING`` d0. Every pair uses the symmetric
