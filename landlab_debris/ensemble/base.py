@@ -17,6 +17,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from landlab import NodeStatus
 
 __all__ = ["Base", "run_member", "MAPS"]
 
@@ -105,7 +106,7 @@ def steepest_descent_path(grid, start):
     ([20.0, 85.0], [20.0, 0.0])
     """
     z = np.asarray(grid.at_node["topographic__elevation"], dtype=float)
-    closed = np.asarray(grid.status_at_node) == 4
+    closed = np.asarray(grid.status_at_node) == NodeStatus.CLOSED
     nrows, ncols = grid.shape
     node = int(start)
     nodes = [node]
@@ -331,6 +332,11 @@ class Base:
                              runout_depth=case.tables["output"]["runout_depth"],
                              crs=case.dem.crs, cumulative_rain=case.cumulative_rain,
                              **timing, **overrides, **case.keywords)
+
+    @property
+    def closed(self):
+        """Whether each node is closed (no data, no flow)."""
+        return self.status == NodeStatus.CLOSED
 
     @property
     def source(self):

@@ -40,7 +40,7 @@ def _relative_error(modelled, observed):
 
 
 def _footprint(base, dod, threshold):
-    changed = (np.abs(np.nan_to_num(dod)) >= threshold) & (base.status != 4)
+    changed = (np.abs(np.nan_to_num(dod)) >= threshold) & ~base.closed
     area = base.spacing ** 2
     deposited = float(np.sum(np.where(changed & (dod > 0.0), dod, 0.0)) * area)
     eroded = float(-np.sum(np.where(changed & (dod < 0.0), dod, 0.0)) * area)

@@ -280,7 +280,7 @@ def ensemble_case(case, *, members=None, seed=None, scheduler=None, workers=None
     columns = [name for name in maps.data_vars if maps[name].dims == ("member",)]
     maps[columns].to_dataframe().to_csv(folder / "members.csv")
     files.append(folder / "members.csv")
-    closed = base.status == 4
+    closed = base.closed
     for name, (variable, index) in raster_names(maps, case.dem.suffix).items():
         values = maps[variable].values if index is None else maps[variable].values[index]
         files.append(write_raster(folder / name, values.ravel(), case.dem, closed=closed))

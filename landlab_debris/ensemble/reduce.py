@@ -136,7 +136,7 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
         reached += maps["max_flow_depth"] >= base.runout_depth
         erosion += maps["erosion_depth"]
         deposits[k] = maps["deposit_thickness"]
-    closed = base.status == 4
+    closed = base.closed
     completed = len(good)
 
     def as_map(values):
