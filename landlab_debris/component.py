@@ -144,8 +144,10 @@ class DebrisFlowParticles(Component):
     rainfall_intensity : float or array_like, optional
         Rain (mm/hr) on the core nodes, scalar or per node, added to the
         optional field ``rainfall__flux``; settable between calls, so that a
-        hyetograph is a loop. :meth:`add_rainfall` adds a cumulative depth at
-        once.
+        hyetograph is a loop. The rain of every 5 s of simulated time
+        (:data:`.rain.RAIN_INTERVAL`) is added at its end, so the flow does
+        not depend on the length of the calls. :meth:`add_rainfall` adds a
+        cumulative depth at once.
     runoff_coefficient : float or array_like, optional
         Fraction (0 to 1) of the rain that runs off as surface water, scalar
         or per node; the rest infiltrates and leaves the model.
@@ -856,21 +858,26 @@ class DebrisFlowParticles(Component):
         self._external_water += water_change
         for name in sources:
             self._seed(name)
-        flux = grid.at_node[_RAIN] if _RAIN in grid.at_node else None
-        self._added_water += self._rain.fall(dt, flux)
-        self._seed_rain()
+        if self._rain.take_poured():
+            self._seed_rain()  # a cumulative rainfall (add_rainfall) fell before this call
 
         fields = grid.at_node
         arrays = self._grid_arrays()
         self._clock[0] = self._time - self._event_start
-        remaining = dt
-        while remaining > 0.0 and self._solver.particles.n > 0:
-            remaining -= self._solver.step(remaining, arrays, self._bed)
-            bad = self._solver.first_non_finite()
-            if bad >= 0:
-                self._stop(last_good, self._time + dt - remaining, bad)
-            if remaining <= 1e-12 * dt:
-                break  # the round-off left by summing the sub-steps
+        # Rain falls in event time (rain.py): the rain of each interval is
+        # seeded at its end, whatever the length of this call.
+        flux = grid.at_node[_RAIN] if _RAIN in grid.at_node else None
+        end = self._time + dt
+        ticks = Rain.ticks(self._time, end) if flux is not None or self._rain.is_raining else []
+        start = self._time
+        for tick in ticks:
+            tick = min(tick, end)
+            self._added_water += self._rain.fall(tick - start, flux)
+            self._flow_for(start, tick - start, arrays, last_good)
+            self._seed_rain()
+            start = tick
+        self._added_water += self._rain.fall(end - start, flux)
+        self._flow_for(start, end - start, arrays, last_good)
         active = self._active_nodes()
         for name in ("soil__depth", "topographic__elevation"):
             values = fields[name][active]
@@ -895,6 +902,21 @@ class DebrisFlowParticles(Component):
         np.subtract(fields["debris_flow__deposit_thickness"],
                     fields["debris_flow__erosion_depth"],
                     out=fields["debris_flow__net_bed_change"])
+
+    def _flow_for(self, start, duration, arrays, last_good):
+        """Sub-step the flow over ``duration`` seconds from the time ``start`` (s).
+
+        A non-finite state stops the component (:meth:`_stop`) with the
+        fields of ``last_good``.
+        """
+        remaining = duration
+        while remaining > 0.0 and self._solver.particles.n > 0:
+            remaining -= self._solver.step(remaining, arrays, self._bed)
+            bad = self._solver.first_non_finite()
+            if bad >= 0:
+                self._stop(last_good, start + duration - remaining, bad)
+            if remaining <= 1e-12 * duration:
+                break  # the round-off left by summing the sub-steps
 
     # -- save and resume ---------------------------------------------------------
     def save(self, path):

@@ -12,8 +12,17 @@ that nothing is lost to rounding:
 
     moving + bed + outflow + pending == initial_bed + added + external
 
-Rain that falls during a call is on the ground at the call's start.
+Rain falls in event time, not by the call: the component adds the rain of
+each ``RAIN_INTERVAL`` seconds of simulated time at its end, and seeds the
+cells that are ready then (:meth:`Rain.ticks` gives those times within a
+call). Which particles enter, and when, therefore does not depend on how a
+user splits a run into calls of ``run_one_step``. (Until 15 Dec 2026 the rain
+of a whole call was on the ground at the call's start: the soil a one-hour
+storm delivered then moved by 4 % between calls of 30 s and of 60 s, and by
+0.5 % once the 30 s calls were given the rain in 60 s lumps.)
 """
+
+import math
 
 import numpy as np
 
@@ -21,6 +30,15 @@ from .validate import node_parameter, require_number
 
 #: mm/hr to m/s.
 MM_PER_HR = 1e-3 / 3600.0
+#: Simulated time (s) between two additions of rain: the rain that falls
+#: within one is seeded at its end. Much shorter than the time a cell takes to
+#: gather ``rain_particle_depth`` (3 minutes at 97 mm/hr and 5 mm), so that
+#: the depth a cell seeds overshoots that threshold by little; the work per
+#: addition is one pass over the core nodes.
+RAIN_INTERVAL = 5.0
+#: Relative tolerance on event times: a tick within it of a call's end
+#: belongs to that call (the times are sums of the calls' lengths).
+TIME_TOLERANCE = 1e-9
 
 
 class Rain:
@@ -64,6 +82,7 @@ class Rain:
                                               low_open=True)
         self._pending = np.zeros(grid.number_of_nodes)
         self._any_pending = False  # nothing to scan for until rain has fallen
+        self._poured = False  # a cumulative rainfall waits to be seeded
 
     @property
     def intensity(self):
@@ -110,6 +129,33 @@ class Rain:
         self._any_pending = True
         return float(depth.sum() * self._area)
 
+    @property
+    def is_raining(self):
+        """Whether rain falls at the intensity alone (without ``rainfall__flux``)."""
+        return self._raining
+
+    @staticmethod
+    def ticks(start, end):
+        """The event times within ``(start, end]`` (s) at which rain is added.
+
+        Multiples of :data:`RAIN_INTERVAL`; a multiple within round-off of
+        ``end`` belongs to this call, one within round-off of ``start`` to the
+        call before.
+
+        Examples
+        --------
+        >>> Rain.ticks(0.0, 12.0)
+        [5.0, 10.0]
+        >>> Rain.ticks(5.0, 10.0 - 1e-12)
+        [10.0]
+        >>> Rain.ticks(10.0 - 1e-12, 12.0)
+        []
+        """
+        eps = TIME_TOLERANCE * max(1.0, abs(end))
+        first = math.floor((start + eps) / RAIN_INTERVAL) + 1
+        last = math.floor((end + eps) / RAIN_INTERVAL)
+        return [k * RAIN_INTERVAL for k in range(first, last + 1)]
+
     def add(self, depth_mm):
         """A cumulative rainfall of ``depth_mm`` (mm, scalar or per node) at once.
 
@@ -120,7 +166,17 @@ class Rain:
         added = depth[core] * 1e-3 * self._runoff[core]
         self._pending[core] += added
         self._any_pending = True
+        self._poured = True
         return float(added.sum() * self._area)
+
+    def take_poured(self):
+        """Whether :meth:`add` was called since the last call of this (then reset).
+
+        A cumulative rainfall is seeded at the start of the next call, not at
+        the next tick: it fell before the run goes on.
+        """
+        poured, self._poured = self._poured, False
+        return poured
 
     def restore_pending(self, depth):
         """Set the pending depth (m) at every node, e.g. from a saved state."""

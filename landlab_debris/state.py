@@ -121,6 +121,8 @@ def state_dataset(flow):
         "grid__y_of_lower_left": float(grid.y_of_node[0]),
         "rng__state": json.dumps(flow._rng.bit_generator.state),
         "fields": json.dumps(_grid_fields(flow)),
+        # a cumulative rainfall given since the last call, seeded at the next
+        "rain__poured": int(flow._rain._poured),
     }
     for name, get in _SCALAR_PARAMETERS.items():
         value = get(flow)
@@ -287,6 +289,7 @@ def load(cls, grid, path):
     for name in _BED_ARRAYS:
         getattr(flow._bed, name)[:] = ds[f"bed__{name}"].values
     flow._rain.restore_pending(ds["rain__pending"].values)
+    flow._rain._poured = bool(ds.attrs.get("rain__poured", 0))  # absent before Dec 2026
     for name in _COMPONENT_COUNTERS:
         setattr(flow, name, float(_attr(ds, f"component_{name}", path)))
     flow._clock[:] = ds["clock"].values

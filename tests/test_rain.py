@@ -66,6 +66,44 @@ def test_a_cumulative_rainfall_is_one_call():
     assert flow.budget.water.moving == pytest.approx(0.019 * cells, rel=1e-12)
 
 
+@pytest.mark.parametrize("calls", [(60.0,), (20.0, 20.0, 20.0), (7.5,) * 8,
+                                   (13.0, 0.5, 31.0, 15.5)])
+def test_rain_enters_in_event_time_whatever_the_calls(calls):
+    """The rain seeded by t = 60 s does not depend on how the minute is split.
+
+    97 mm/hr gathers the 1 mm threshold in 37 s: the cells become ready at the
+    tick of 40 s, so by 60 s exactly the rain of 40 s is particles and the
+    rest is pending, to round-off. (Before rain fell in event time, one call
+    of 60 s seeded 1.6 mm at once at t = 0.)
+    """
+    grid = flat_grid((8, 8), dx=2.0)
+    flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, rain_particle_depth=0.001,
+                               particle_height=0.01)
+    for dt in calls:
+        flow.run_one_step(dt)
+    cells = grid.core_nodes.size * grid.dx * grid.dy
+    per_second = 97.0e-3 / 3600.0 * cells
+    assert flow.time == pytest.approx(60.0, rel=1e-12)
+    assert flow.budget.water.moving == pytest.approx(40.0 * per_second, rel=1e-12)
+    assert flow.budget.water.pending == pytest.approx(20.0 * per_second, rel=1e-9)
+    assert flow.budget.relative_error < 1e-12
+
+
+def test_a_storm_runs_off_the_same_in_short_and_long_calls():
+    """Outflow of 5 minutes of rain on a 0.2 plane within 2 % for calls of 60 s and 10 s."""
+    outflow = []
+    for dt in (60.0, 10.0):
+        grid = plane((8, 16), 0.2)
+        flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, particle_height=0.01,
+                                   rain_particle_depth=0.001)
+        for _ in range(int(round(300.0 / dt))):
+            flow.run_one_step(dt)
+        assert flow.budget.relative_error < 1e-9
+        outflow.append(flow.budget.water.outflow)
+    assert outflow[0] > 0.0
+    assert outflow[1] == pytest.approx(outflow[0], rel=0.02)
+
+
 @pytest.mark.parametrize("runoff", [1.0, 0.4])
 def test_rain_on_a_closed_basin_makes_a_lake_at_rest(runoff):
     """Depth = rain x runoff coefficient (within one threshold depth), and at rest."""
