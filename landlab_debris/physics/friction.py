@@ -103,6 +103,21 @@ def basal_update(vx, vy, dt, yield_accel, manning_n, grav_accel, depth, hydrauli
         The new velocity.
     stopped : bool
         True where the yield term held the particle at rest.
+
+    Examples
+    --------
+    The Manning term is implicit in the speed at the end of the step, so a
+    film driven at ``a`` settles at its Manning speed whatever ``dt``:
+
+    >>> g, n, h, a = 9.81, 0.1, 0.005, 2.8
+    >>> exact = (a * h ** (4.0 / 3.0) / (g * n * n)) ** 0.5
+    >>> for dt in (0.01, 0.1):
+    ...     u = 0.0
+    ...     for _ in range(5000):
+    ...         u, _, _ = basal_update(u + dt * a, 0.0, dt, 0.0, n, g, h, h, 0.01)
+    ...     print(round(u / exact, 9))
+    1.0
+    1.0
     """
     speed = math.sqrt(vx * vx + vy * vy)
     if yield_accel > 0.0:
@@ -118,7 +133,14 @@ def basal_update(vx, vy, dt, yield_accel, manning_n, grav_accel, depth, hydrauli
         if resistance <= 0.0:
             # a film so thin that R_h**(1/3) h underflows: Manning holds it
             return 0.0, 0.0, False
-        factor = 1.0 + dt * grav_accel * manning_n**2 * speed / resistance
+        # Backward Euler of dv/dt = -k |v| v with the speed s at the end of
+        # the step, s (1 + dt k s) = s0: the root of that quadratic. Taking
+        # |v| at the start instead (factor 1 + dt k s0) held a flow at
+        # s (s + dt a) = s_true**2 under a driving a, below its Manning speed
+        # by a fraction that grows with dt k: 35 % for a 5 mm film at dt 0.05 s,
+        # 9 % at 5 cm; this root gives s_true at every step.
+        stiffness = 4.0 * dt * grav_accel * manning_n**2 * speed / resistance
+        factor = 0.5 * (1.0 + math.sqrt(1.0 + stiffness))
         vx /= factor
         vy /= factor
     return vx, vy, False
