@@ -889,16 +889,11 @@ class DebrisFlowParticles(Component):
         fields[_LOOSE][:] = self._bed.loose
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
-        np.maximum(fields["debris_flow__max_flow_depth"], fields["debris_flow__flow_depth"],
-                   out=fields["debris_flow__max_flow_depth"])
-        np.maximum(fields["debris_flow__max_speed"], fields["debris_flow__speed"],
-                   out=fields["debris_flow__max_speed"])
-        np.maximum(fields["debris_flow__max_momentum_flux"],
-                   fields["debris_flow__flow_depth"] * fields["debris_flow__speed"] ** 2,
-                   out=fields["debris_flow__max_momentum_flux"])
-        arrival = fields["debris_flow__arrival_time"]
-        reached = np.isnan(arrival) & (fields["debris_flow__flow_depth"] >= self._arrival_depth)
-        arrival[reached] = self._time - self._event_start
+        # The event maps (maxima, arrival) are raised at every sub-step from
+        # the particles (.bed.settle_and_remove), and only there: folding in
+        # the node map above at the end of each call made them depend on how
+        # often a user calls (a node's peak 0.07 m with calls of 300 s, 0.12 m
+        # with calls of 100 s).
         np.subtract(fields["debris_flow__deposit_thickness"],
                     fields["debris_flow__erosion_depth"],
                     out=fields["debris_flow__net_bed_change"])

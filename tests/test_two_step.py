@@ -19,9 +19,9 @@ RAIN = 97.0      # mm/hr, Zhouqu's hour (docs/model.md Section 11)
 DURATION = 1800.0
 
 
-def _run(**keywords):
+def _run(interval=300.0, **keywords):
     grid = catchment(SHAPE, 10.0, branches=2)
-    result = two_step_event(grid, RAIN, DURATION, interval=300.0, steeper_than=0.75,
+    result = two_step_event(grid, RAIN, DURATION, interval=interval, steeper_than=0.75,
                             particle_height=0.25, **keywords)
     return grid, result
 
@@ -48,6 +48,23 @@ def test_the_flow_grew_by_entrainment(event):
     assert r["delivered_soil"] > 0.0
     assert r["mouth_concentration"].max() > 0.12
     assert r["runout_beyond_mouth"] > 0.0
+
+
+def test_the_event_does_not_depend_on_the_length_of_the_calls(event):
+    """Calls of 100 s instead of 300 s give the same event, bit for bit.
+
+    The rain falls in event time (every 5 s of simulated time, whatever the
+    calls: :mod:`landlab_debris.rain`), and the flow's sub-steps do not see
+    where a call ends that falls on one of those times. (When the rain of a
+    call fell at its start, calls of 30 s and 60 s moved the soil the demo
+    delivers by 4 %.)
+    """
+    grid, r = event
+    grid_short, short = _run(interval=100.0)
+    assert short["delivered_soil"] == r["delivered_soil"]
+    assert short["entrained_soil"] == r["entrained_soil"]
+    for name in ("debris_flow__net_bed_change", "debris_flow__max_flow_depth", "soil__depth"):
+        np.testing.assert_array_equal(grid_short.at_node[name], grid.at_node[name], err_msg=name)
 
 
 def test_the_deposit_is_on_the_fan_and_the_lower_channel(event):
