@@ -60,6 +60,7 @@ from .physics.sph import (
     SPH,
     cell_reach,
     depth_and_pressure,
+    pair_work,
     variable_smoothing_lengths,
 )
 from .terrain import count_ghosts, fill_ghosts, near_wall_mask
@@ -182,6 +183,7 @@ class ParticleSolver:
         self.mixing_substeps = 0
         self.scratch = np.zeros((4, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
+        self.pair_work = pair_work(0)
 
     # -- forces -----------------------------------------------------------------
     def build_ghosts(self, particles, node_code, reach=None):
@@ -309,10 +311,16 @@ class ParticleSolver:
             PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
             ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
             new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
-            self.scratch_row(n, 3),
+            self.scratch_row(n, 3), self.pair_work_for(n + n_ghosts),
         )
         data[DEPTH, :n] = new_depth
         return (cells, cell_size), float(rates.max()) if mixing else 0.0
+
+    def pair_work_for(self, n_points):
+        """The work arrays of the pair pass (:func:`.physics.sph.pair_work`), reused."""
+        if self.pair_work[0].shape[1] <= n_points:
+            self.pair_work = pair_work(max(n_points, int(1.25 * self.pair_work[0].shape[1])))
+        return self.pair_work
 
     def scratch_row(self, n, which=0):
         """Work vector number ``which`` of length ``n``, reused between steps.

@@ -67,18 +67,23 @@ fixed support). Each target searches the rows of cells within its own H
 plus the largest H within reach (:func:`cell_reach`), one loop over the
 consecutive cells of each row that the disc of reach meets; where a larger
 H than its own is within reach, it skips the cells further than its own H
-plus the largest H in the cell.
+plus the largest H in the cell. The points are copied in cell order once
+a pass (:func:`pack_points`); a target lists the copies within its reach
+and sums over the list in vector lanes (:func:`_pair_sums`).
 """
 
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from ..terrain import node_of
 from .friction import critical_slope_of
 from .kernel import wendland, wendland_pair
-from .mixing import pair_coefficient
 from .neighbours import cell_coordinates
 
 SPH = 0
@@ -205,10 +210,22 @@ def paper_pair_force(r):
 
 
 #: Floating-point licence of the pair loop: fused multiply-adds and
-#: reciprocals (12 % faster, measured); no reassociation, so each sum is
-#: still taken in the order of the cell list, and no assumption that values
-#: are finite, so a NaN still propagates to the checks of the step.
+#: reciprocals (12 % faster, measured); no assumption that values are
+#: finite, so a NaN still propagates to the checks of the step.
 PAIR_FASTMATH = {"contract", "arcp"}
+#: That of the sums over a target's candidates (:func:`_pair_sums`), which
+#: may also reassociate, so that LLVM can sum them in vector lanes (the pair
+#: pass 1.4x faster, measured): each sum is then taken in an order set by
+#: the list of candidates alone, the same on any number of threads, and it
+#: differs from the serial order by round-off.
+PAIR_SUM_FASTMATH = {"contract", "arcp", "reassoc"}
+#: Candidates a target lists before it sums them, a multiple of
+#: ``PAIR_LANES``; a target with more sums them in chunks of this many.
+PAIR_CHUNK = 256
+#: The list is padded to a multiple of this many with a null point
+#: (:func:`pack_points`): a vector loop of that many lanes then has no
+#: scalar remainder (LLVM takes 4 lanes of 2 interleaved iterations here).
+PAIR_LANES = 8
 
 
 @njit(cache=True)
@@ -219,7 +236,171 @@ def _cell_beyond(column, gap_y, xi, hi, origin_x, cell_size, largest):
     return gap_x * gap_x + gap_y * gap_y >= limit * limit
 
 
-@njit(parallel=True, cache=True, fastmath=PAIR_FASTMATH)
+#: Rows of the packed copy of the points that the pair loop reads
+#: (:func:`pack_points`): position, velocity, volume, smoothing length, and,
+#: for the mixing, soil concentration, last depth and the volume that mixes
+#: (the particle's own, 0 for a wall image, which is closed to soil and water).
+PACK_X, PACK_Y, PACK_VX, PACK_VY, PACK_V, PACK_H, PACK_C, PACK_D, PACK_MIX = range(9)
+PACK_ROWS = 9
+#: Coordinate of the null point: far enough from any target that every pair
+#: term is exactly 0, near enough that its squared distance is finite.
+NULL_DISTANCE = 1e150
+
+
+@njit(parallel=True, cache=True)
+def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing, soil,
+                last_depth, out):
+    """Copy what the pair loop reads of the points into ``out``, in cell order.
+
+    ``out[PACK_*, k]`` holds the values of point ``cell_items[k]``, for the
+    first ``n_points`` entries of the cell list: the pair loop reads its
+    candidates from these nine contiguous rows, one gather per point and
+    sub-step instead of one per pair through ``cell_items``. The
+    concentration ``soil / volume`` is taken here once per point; soil,
+    depth and mixing volume of a wall image (``cell_items[k] >= n_targets``)
+    are 0. Column ``n_points`` (``out`` has at least ``n_points + 1``) is
+    the null point that pads a list of candidates: no volume, no mixing, at
+    ``NULL_DISTANCE``, so that each of its terms is exactly 0 (not a NaN).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> out = np.empty((PACK_ROWS, 3))
+    >>> v = np.array([1.0, 2.0])
+    >>> pack_points(np.array([1, 0]), 2, 1, v, v, v, v, v, v, v, v, out)
+    >>> out[PACK_X].tolist(), out[PACK_C].tolist(), out[PACK_MIX].tolist()
+    ([2.0, 1.0, 1e+150], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0])
+    """
+    for k in prange(n_points):
+        j = cell_items[k]
+        out[PACK_X, k] = x[j]
+        out[PACK_Y, k] = y[j]
+        out[PACK_VX, k] = vx[j]
+        out[PACK_VY, k] = vy[j]
+        out[PACK_V, k] = volume[j]
+        out[PACK_H, k] = smoothing[j]
+        if j < n_targets:
+            out[PACK_C, k] = soil[j] / volume[j]
+            out[PACK_D, k] = last_depth[j]
+            out[PACK_MIX, k] = volume[j]
+        else:
+            out[PACK_C, k] = 0.0
+            out[PACK_D, k] = 0.0
+            out[PACK_MIX, k] = 0.0
+    for q in range(PACK_ROWS):
+        out[q, n_points] = 0.0
+    out[PACK_X, n_points] = NULL_DISTANCE
+    out[PACK_Y, n_points] = NULL_DISTANCE
+    out[PACK_H, n_points] = 1.0
+
+
+@intrinsic
+def _maximum(typingctx, a, b):
+    """``llvm.maximum`` of two floats: the larger, or a NaN if either is one.
+
+    The one maximum that LLVM sums in vector lanes without assuming that no
+    value is a NaN (numba's ``max`` is a compare and select, which it does
+    not).
+    """
+    if not (a == types.float64 and b == types.float64):
+        return None
+
+    def codegen(context, builder, signature, args):
+        double = args[0].type
+        function = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(double, [double, double]), "llvm.maximum.f64")
+        return builder.call(function, args)
+
+    return types.float64(types.float64, types.float64), codegen
+
+
+@njit(cache=True, fastmath=PAIR_SUM_FASTMATH, error_model="numpy")
+def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
+               coefficient_i, grav_accel, sph, paper_stiffness, particle_spacing,
+               particle_volume):
+    """The pair sums of one target over the packed points ``candidates[:n]``.
+
+    ``n`` is a multiple of ``PAIR_LANES`` (the list padded with the null
+    point). One loop without a branch on the data over all of them, so that
+    LLVM vectorises it: the numpy error model drops the check of a division
+    by zero (no H is 0), and the pair's mixing terms are selected out rather
+    than branched over, and the largest closing speed is taken with
+    :func:`_maximum`.
+
+    Returns the sums of depth, pressure acceleration (x, y), soil gain,
+    exchange rate and depth rate, and the largest squared closing speed.
+    """
+    px = packed[PACK_X]
+    py = packed[PACK_Y]
+    pvx = packed[PACK_VX]
+    pvy = packed[PACK_VY]
+    pv = packed[PACK_V]
+    ph = packed[PACK_H]
+    pc = packed[PACK_C]
+    pd = packed[PACK_D]
+    pmix = packed[PACK_MIX]
+    depth = 0.0
+    ax = 0.0
+    ay = 0.0
+    gain = 0.0
+    rate = 0.0
+    depth_rate = 0.0
+    closing2 = 0.0
+    for m in range(n):
+        k = candidates[m]
+        dx = xi - px[k]
+        dy = yi - py[k]
+        r2 = dx * dx + dy * dy
+        r = math.sqrt(r2)
+        # Every candidate is summed, in its support or not
+        # (:func:`.kernel.wendland_pair` is zero beyond it): no branch
+        # on the distance.
+        w, slope_r = wendland_pair(r, 2.0 / (hi + ph[k]))
+        vj = pv[k]
+        depth += vj * w
+        dvx = vxi - pvx[k]
+        dvy = vyi - pvy[k]
+        # |v_i - v_j|**2 of the pairs within the support (w > 0): min(w *
+        # 1e300, 1) is 1 there and 0 beyond, without a branch
+        closing2 = _maximum(closing2, (dvx * dvx + dvy * dvy) * min(w * 1e300, 1.0))
+        depth_rate -= vj * slope_r * (dx * dvx + dy * dvy)
+        if sph:
+            f = grav_accel * vj * slope_r
+        elif r > 1e-12 * hi:
+            f = (paper_stiffness * vj / particle_volume
+                 * paper_pair_force(r / particle_spacing) / r)
+        else:
+            f = 0.0  # itself, or a coincident point: no direction
+        ax += f * dx
+        ay += f * dy
+        # k_ij of :func:`.mixing.pair_coefficient`, 0 for a wall image (no
+        # mixing volume), and selected out for a pair without depth and for
+        # a point with itself
+        depth_sum = depth_i + pd[k]
+        k_ij = coefficient_i * pmix[k] * slope_r / depth_sum
+        k_ij = k_ij if (depth_sum > 0.0) & (r2 > 0.0) else 0.0
+        gain += k_ij * (pc[k] - ci)
+        rate += k_ij
+    return depth, ax, ay, gain, rate, depth_rate, closing2
+
+
+@njit(cache=True)
+def _add_sums(total, sums):
+    """``total`` plus the sums of :func:`_pair_sums`, and the larger maximum."""
+    return (total[0] + sums[0], total[1] + sums[1], total[2] + sums[2], total[3] + sums[3],
+            total[4] + sums[4], total[5] + sums[5], max(total[6], sums[6]))
+
+
+def pair_work(n_points):
+    """Work arrays of :func:`depth_and_pressure` for ``n_points`` points.
+
+    The packed copy of the points (with the null point after them) and,
+    per numba thread, a list of candidates. Returns ``(packed, candidates)``.
+    """
+    return (np.empty((PACK_ROWS, n_points + 1)),
+            np.empty((numba.config.NUMBA_NUM_THREADS, PAIR_CHUNK), dtype=np.int64))
+
+
 def depth_and_pressure(
     x,
     y,
@@ -252,6 +433,7 @@ def depth_and_pressure(
     rate_out,
     signal_out,
     depth_rate_out,
+    work=None,
 ):
     """Kernel depth, pressure acceleration and mixing rate of the first ``n_targets`` points.
 
@@ -264,6 +446,10 @@ def depth_and_pressure(
     is the rate (m3/s) at which particle ``i`` gains soil, with the pair
     coefficients built on ``last_depth`` (the depths of the previous pass),
     so that no second pass over the neighbours is needed.
+
+    The points are first copied in cell order (:func:`pack_points`); each
+    target lists the packed points of the cells within its reach and sums
+    over the list (:func:`_pair_sums`).
 
     Parameters
     ----------
@@ -316,10 +502,40 @@ def depth_and_pressure(
         continuity equation of the summed depth): with it the depth is carried
         to the particles' new positions after a step, so that the next
         smoothing lengths do not lag one step behind the flow.
+    work : tuple of ndarray, optional
+        :func:`pair_work` of at least as many points, reused between calls;
+        allocated if not given.
+    """
+    n_points = int(cell_start[ncx * ncy])
+    if work is None or work[0].shape[1] <= n_points:
+        work = pair_work(n_points)
+    packed, candidates = work
+    pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing, soil,
+                last_depth, packed)
+    _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_depth, origin_x,
+               origin_y, ncx, ncy, cell_size, cell_start, smoothing, cell_max, reach_of_cell,
+               grav_accel, pressure_model, paper_stiffness, particle_spacing, particle_volume,
+               diffusion, depth_out, ax_out, ay_out, gain_out, rate_out, signal_out,
+               depth_rate_out, candidates)
+
+
+@njit(parallel=True, cache=True, fastmath=PAIR_FASTMATH)
+def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_depth, origin_x,
+               origin_y, ncx, ncy, cell_size, cell_start, smoothing, cell_max, reach_of_cell,
+               grav_accel, pressure_model, paper_stiffness, particle_spacing, particle_volume,
+               diffusion, depth_out, ax_out, ay_out, gain_out, rate_out, signal_out,
+               depth_rate_out, candidates):
+    """The loop over the targets of :func:`depth_and_pressure`.
+
+    ``candidates`` holds a row per numba thread (:func:`pair_work`): each
+    target lists the packed points of the cells
+    within its reach in its thread's row, and sums over them in chunks of
+    ``PAIR_CHUNK`` (:func:`_pair_sums`).
     """
     mixing = diffusion > 0.0
     sph = pressure_model == SPH
     for i in prange(n_targets):
+        listed = candidates[numba.get_thread_id()]
         xi = x[i]
         yi = y[i]
         hi = smoothing[i]
@@ -332,28 +548,23 @@ def depth_and_pressure(
         # against H_i + the largest H in it, and skip those beyond
         skip = reach > 2.0 * hi
         span = max(int(math.ceil(reach / cell_size)), 1)
-        depth = 0.0
-        ax = 0.0
-        ay = 0.0
-        gain = 0.0
-        rate = 0.0
-        closing2 = 0.0
-        depth_rate = 0.0
         ci = soil[i] / vi
         depth_i = last_depth[i]
+        coefficient_i = 4.0 * diffusion * vi if mixing else 0.0
+        # depth, ax, ay, gain, rate, depth rate, largest squared closing speed
+        total = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        n = 0
         for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
             gap_y = max(origin_y + jy * cell_size - yi, yi - origin_y - (jy + 1) * cell_size, 0.0)
             if gap_y >= reach:
                 continue
             # The cells of this row that the disc of reach meets are
-            # consecutive, and so are their points in ``cell_items``: one loop
-            # over all of them (one loop exit per row, not per cell).
+            # consecutive, and so are their points: the whole strip, or
+            # (``skip``) the runs of cells within reach of a larger H
             half = math.sqrt(reach * reach - gap_y * gap_y)
             row = jy * ncx
             lo = row + max(int(math.floor((xi - half - origin_x) / cell_size)), 0)
             end = row + min(int(math.floor((xi + half - origin_x) / cell_size)), ncx - 1) + 1
-            # runs of consecutive cells, each one loop: the whole strip, or
-            # (``skip``) the runs of cells within reach of a larger H
             c = lo
             while c < end:
                 a = c
@@ -366,40 +577,26 @@ def depth_and_pressure(
                     while b < end and not _cell_beyond(b - row, gap_y, xi, hi, origin_x,
                                                        cell_size, cell_max[b]):
                         b += 1
-                # Every candidate is summed, in its support or not
-                # (:func:`.kernel.wendland_pair` is zero beyond it): no branch
-                # on the distance.
+                # listed, not summed: a row's run is a few points, too
+                # short for a vector loop; the whole list is not
                 for k in range(cell_start[a], cell_start[b]):
-                    j = cell_items[k]
-                    dx = xi - x[j]
-                    dy = yi - y[j]
-                    r2 = dx * dx + dy * dy
-                    r = math.sqrt(r2)
-                    w, slope_r = wendland_pair(r, 2.0 / (hi + smoothing[j]))
-                    vj = volume[j]
-                    depth += vj * w
-                    dvx = vxi - vx[j]
-                    dvy = vyi - vy[j]
-                    # |v_i - v_j|**2 of the pairs within the support (w > 0):
-                    # min(w * 1e300, 1) is 1 there and 0 beyond, without the
-                    # branch that a conditional costs here (a third of the loop)
-                    closing2 = max(closing2, (dvx * dvx + dvy * dvy) * min(w * 1e300, 1.0))
-                    depth_rate -= vj * slope_r * (dx * dvx + dy * dvy)
-                    if sph:
-                        f = grav_accel * vj * slope_r
-                    elif r > 1e-12 * hi:
-                        f = (paper_stiffness * vj / particle_volume
-                             * paper_pair_force(r / particle_spacing) / r)
-                    else:
-                        f = 0.0  # itself, or a coincident point: no direction
-                    ax += f * dx
-                    ay += f * dy
-                    if mixing and j < n_targets and r2 > 0.0:
-                        k_ij = pair_coefficient(diffusion, vi, vj, slope_r,
-                                                depth_i + last_depth[j])
-                        gain += k_ij * (soil[j] / vj - ci)
-                        rate += k_ij
+                    listed[n] = k
+                    n += 1
+                    if n == PAIR_CHUNK:
+                        total = _add_sums(total, _pair_sums(
+                            listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
+                            coefficient_i, grav_accel, sph, paper_stiffness, particle_spacing,
+                            particle_volume))
+                        n = 0
                 c = b
+        if n > 0:
+            while n % PAIR_LANES:
+                listed[n] = n_points  # the null point
+                n += 1
+            total = _add_sums(total, _pair_sums(
+                listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i, coefficient_i,
+                grav_accel, sph, paper_stiffness, particle_spacing, particle_volume))
+        depth, ax, ay, gain, rate, depth_rate, closing2 = total
         depth_out[i] = depth
         ax_out[i] = ax
         ay_out[i] = ay
