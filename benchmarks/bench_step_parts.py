@@ -14,7 +14,8 @@ seconds and the share of the wall time of each stage:
 - ``ghosts``: the wall images (count and fill, serial) and their H;
 - ``cells``: the cell list of particles and images (serial counting sort);
 - ``reach``: the largest H per cell and within reach (serial; variable H only);
-- ``forces``: the pair pass, depth, pressure and mixing (parallel);
+- ``forces``: the pair pass, depth, pressure and mixing, with the copy of the
+  points in cell order that it reads (parallel);
 - ``time step``: the CFL bound (parallel reduction);
 - ``mixing``: the soil-water exchange applied over the step;
 - ``move``: :func:`advance` (parallel);

@@ -76,8 +76,8 @@ import math
 
 import numba
 import numpy as np
-from numba import njit, prange
 from llvmlite import ir
+from numba import njit, prange
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
