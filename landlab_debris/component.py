@@ -194,11 +194,10 @@ class DebrisFlowParticles(Component):
         the default ``kernel_support``) and j the neighbours of i: the
         speed of the flow as a whole does not shorten it, only its waves
         and its shear; a particle also crosses at most half a grid cell per
-        step. The default 0.2: every physics check passes at 0.4 as well
-        (the dam break and Mangeney's incline at 0.5), about twice as fast,
-        but the soil a long two-step event delivers still moves with the
-        step, by 1 % from 0.1 to 0.2 and by 7.5 % from 0.2 to 0.4
-        (docs/model.md Section 9).
+        step. The default 0.4: every physics check passes at 0.4 and at
+        0.2 (the dam break and Mangeney's incline up to 0.5), and the soil
+        a one-hour two-step event delivers is the same at 0.2 and 0.4
+        within the spread of its seeds (docs/model.md Section 9).
     pressure_model : {"sph", "paper"}, optional
         Shallow-water SPH (default) or the paper's pair force (stable only on
         a hexagonal packing of one particle per d0**2, see docs/model.md).
@@ -462,7 +461,7 @@ class DebrisFlowParticles(Component):
         water_density=1000.0,
         sediment_density=2650.0,
         grav_accel=9.81,
-        courant_number=0.2,
+        courant_number=0.4,
         pressure_model="sph",
         hydraulic_radius="depth",
         gravity_model="projected",
