@@ -21,6 +21,7 @@ elevation, the bed thickness and the per-node parameters, all updated in place.
 """
 
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numba
@@ -183,6 +184,7 @@ class ParticleSolver:
         self.mixing_substeps = 0
         self.scratch = np.zeros((4, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
+        self._threads = None  # the caller's numba thread count, while a step runs
         self.pair_work = pair_work(0)
 
     # -- forces -----------------------------------------------------------------
@@ -304,15 +306,16 @@ class ParticleSolver:
             cell_max = reach_of_cell
         new_depth = self.scratch_row(n, 0)
         rates = self.scratch_row(n, 1)
-        depth_and_pressure(
-            data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH], n,
-            ox, oy, ncx, ncy, cell_size, start, items, smoothing, cell_max, reach_of_cell,
-            ph.grav_accel, ph.pressure_model,
-            PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
-            ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
-            new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
-            self.scratch_row(n, 3), self.pair_work_for(n + n_ghosts),
-        )
+        with self.kernel_threads(n, heavy=True):
+            depth_and_pressure(
+                data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH], n,
+                ox, oy, ncx, ncy, cell_size, start, items, smoothing, cell_max, reach_of_cell,
+                ph.grav_accel, ph.pressure_model,
+                PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
+                ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
+                new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
+                self.scratch_row(n, 3), self.pair_work_for(n + n_ghosts),
+            )
         data[DEPTH, :n] = new_depth
         return (cells, cell_size), float(rates.max()) if mixing else 0.0
 
@@ -348,18 +351,45 @@ class ParticleSolver:
                                 particles.n, ph.smoothing_length, self.geometry.dx,
                                 courant_number)
 
+    @contextmanager
+    def kernel_threads(self, n, heavy):
+        """Within it, numba runs kernels over ``n`` particles on as many threads as pay.
+
+        Waking the second thread of a parallel loop costs about 100 us on
+        this project's 2-core virtual machines (libgomp's threads sleep
+        between loops, ``OMP_WAIT_POLICY=passive`` as the package sets it:
+        measured 115 us for a loop that takes 15 us on one thread), and a
+        sub-step runs a dozen loops. The pair pass and the
+        move (``heavy``) use every thread of the caller from
+        ``HEAVY_PARALLEL_MIN`` particles, the light loops (smoothing lengths,
+        wall images, cell reach, time step, depth carried over, finite
+        check) only from ``LIGHT_PARALLEL_MIN``; below, one thread. Results
+        do not depend on the number of threads. The caller's own count (that
+        of :meth:`step` or :meth:`relax` while they run) is the most used,
+        and it is restored on exit.
+        """
+        before = numba.get_num_threads()
+        threads = self._threads or before
+        limit = HEAVY_PARALLEL_MIN if heavy else LIGHT_PARALLEL_MIN
+        numba.set_num_threads(threads if n >= limit else 1)
+        try:
+            yield
+        finally:
+            numba.set_num_threads(before)
+
     def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True):
         """One application of :func:`advance` (forces must be current)."""
         ph = self.physics
         data = particles.data
-        return advance(
-            data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH],
-            data[AX], data[AY], data[REST_TIME], particles.state, particles.n, dt, surface,
-            node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
-            ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
-            ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
-            gravity_on, REST_FROUDE,
-        )
+        with self.kernel_threads(particles.n, heavy=True):
+            return advance(
+                data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH],
+                data[AX], data[AY], data[REST_TIME], particles.state, particles.n, dt, surface,
+                node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
+                ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
+                ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
+                gravity_on, REST_FROUDE,
+            )
 
     # -- the flow ------------------------------------------------------------------
     def step(self, dt_max, arrays, bed):
@@ -371,8 +401,13 @@ class ParticleSolver:
         # parts, and the particles are ordered by place, so equal halves of
         # the index range are unequal work. Every particle's result is its
         # own, so the result does not depend on the schedule.
-        with numba.parallel_chunksize(PARALLEL_CHUNK):
-            return self._step(dt_max, arrays, bed)
+        self._threads = numba.get_num_threads()
+        try:
+            with (numba.parallel_chunksize(PARALLEL_CHUNK),
+                  self.kernel_threads(self.particles.n, heavy=False)):
+                return self._step(dt_max, arrays, bed)
+        finally:
+            self._threads = None
 
     def _step(self, dt_max, arrays, bed):
         p = self.particles
@@ -415,7 +450,8 @@ class ParticleSolver:
                      "entrained_soil", "entrained_water"):
             if not math.isfinite(getattr(self, name)):
                 return self.particles.n
-        return int(_first_non_finite(self.particles.data, self.particles.n))
+        with self.kernel_threads(self.particles.n, heavy=False):
+            return int(_first_non_finite(self.particles.data, self.particles.n))
 
     def settle(self, arrays, bed, settle_time, time):
         """Tally the particles that left and let those at rest ``settle_time`` join the bed.
@@ -514,6 +550,16 @@ class ParticleSolver:
         """
         if max_steps <= 0 or batch.n == 0:
             return 0
+        self._threads = numba.get_num_threads()
+        try:
+            with self.kernel_threads(batch.n, heavy=False):
+                return self._relax(batch, node_code, max_steps, surface, manning, icr_max,
+                                   layer, tolerance)
+        finally:
+            self._threads = None
+
+    def _relax(self, batch, node_code, max_steps, surface, manning, icr_max, layer, tolerance):
+        """The FIRE loop of :meth:`relax`."""
         ph = self.physics
         geo = self.geometry
         alpha = FIRE_ALPHA_START
@@ -581,6 +627,11 @@ def _first_non_finite(data, n):
 SMOOTHING_FACTOR = math.sqrt(2.0)
 #: Particles per chunk of the parallel loops' dynamic schedule.
 PARALLEL_CHUNK = 512
+#: Fewest particles for which the pair pass and the move, and the light
+#: loops of a sub-step, run on more than one thread
+#: (:meth:`ParticleSolver.kernel_threads`).
+HEAVY_PARALLEL_MIN = 2_000
+LIGHT_PARALLEL_MIN = 50_000
 #: Sub-steps between two reorderings of the particles by cell (they move less
 #: than 0.2 d0 a step, so the order stays local for many steps; the reordering
 #: is serial).
