@@ -144,11 +144,10 @@ class DebrisFlowParticles(Component):
     rainfall_intensity : float or array_like, optional
         Rain (mm/hr) on the core nodes, scalar or per node, added to the
         optional field ``rainfall__flux``; settable between calls, so that a
-        hyetograph is a loop. Rain on a cell under particles joins them at
-        once; on a dry cell it gathers until ``rain_particle_depth``, checked
-        every 5 s of simulated time (:data:`.rain.RAIN_INTERVAL`), so the
-        flow does not depend on the length of the calls. :meth:`add_rainfall`
-        adds a cumulative depth at once.
+        hyetograph is a loop. The rain of every 5 s of simulated time
+        (:data:`.rain.RAIN_INTERVAL`) is added at its end, so the flow does
+        not depend on the length of the calls. :meth:`add_rainfall` adds a
+        cumulative depth at once.
     runoff_coefficient : float or array_like, optional
         Fraction (0 to 1) of the rain that runs off as surface water, scalar
         or per node; the rest infiltrates and leaves the model.
@@ -590,7 +589,6 @@ class DebrisFlowParticles(Component):
         self._time = 0.0
         self._event_start = 0.0
         self._clock = np.zeros(1)
-        self._wet_time = np.zeros(grid.number_of_nodes)  # rain onto particles (rain.py)
         self._stopped = None  # why the state could not go on, once it could not
 
     @staticmethod
@@ -865,23 +863,20 @@ class DebrisFlowParticles(Component):
         fields = grid.at_node
         arrays = self._grid_arrays()
         self._clock[0] = self._time - self._event_start
-        # Rain falls in event time (rain.py): on the cells under particles it
-        # joins them at every sub-step; on the others it gathers, and the
-        # cells ready at the end of each interval are seeded then, whatever
-        # the length of this call.
+        # Rain falls in event time (rain.py): the rain of each interval is
+        # seeded at its end, whatever the length of this call.
         flux = grid.at_node[_RAIN] if _RAIN in grid.at_node else None
-        arrays.rain_rate = self._rain.rate_at_nodes(flux)
         end = self._time + dt
-        ticks = Rain.ticks(self._time, end) if arrays.rain_rate is not None else []
+        ticks = Rain.ticks(self._time, end) if flux is not None or self._rain.is_raining else []
         start = self._time
         for tick in ticks:
             tick = min(tick, end)
+            self._added_water += self._rain.fall(tick - start, flux)
             self._flow_for(start, tick - start, arrays, last_good)
-            self._rain_fell(tick - start, flux, arrays)
             self._seed_rain()
             start = tick
+        self._added_water += self._rain.fall(end - start, flux)
         self._flow_for(start, end - start, arrays, last_good)
-        self._rain_fell(end - start, flux, arrays)
         active = self._active_nodes()
         for name in ("soil__depth", "topographic__elevation"):
             values = fields[name][active]
@@ -901,13 +896,6 @@ class DebrisFlowParticles(Component):
         np.subtract(fields["debris_flow__deposit_thickness"],
                     fields["debris_flow__erosion_depth"],
                     out=fields["debris_flow__net_bed_change"])
-
-    def _rain_fell(self, duration, flux, arrays):
-        """Count the rain of the last ``duration`` s: what missed the particles is pending."""
-        if arrays.rain_rate is None:
-            return
-        self._added_water += self._rain.fall(duration, flux, arrays.wet_time)
-        arrays.wet_time.fill(0.0)
 
     def _flow_for(self, start, duration, arrays, last_good):
         """Sub-step the flow over ``duration`` seconds from the time ``start`` (s).
@@ -1066,7 +1054,6 @@ class DebrisFlowParticles(Component):
             icr_bed=self._bed_critical_slope,
             arrival_depth=self._arrival_depth,
             clock=self._clock,
-            wet_time=self._wet_time,
         )
 
     def deposit_moving(self):

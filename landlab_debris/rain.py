@@ -12,13 +12,10 @@ that nothing is lost to rounding:
 
     moving + bed + outflow + pending == initial_bed + added + external
 
-Rain that falls on a cell under particles joins them at every sub-step
-(:func:`rain_on_particles`: their volume grows, their momentum is kept), so
-a flow takes its rain continuously; only the rain of dry cells gathers as
-pending. Rain falls in event time, not by the call: the component counts the
-rain of each ``RAIN_INTERVAL`` seconds of simulated time at its end, and
-seeds the cells that are ready then (:meth:`Rain.ticks` gives those times
-within a call). Which particles enter, and when, therefore does not depend on how a
+Rain falls in event time, not by the call: the component adds the rain of
+each ``RAIN_INTERVAL`` seconds of simulated time at its end, and seeds the
+cells that are ready then (:meth:`Rain.ticks` gives those times within a
+call). Which particles enter, and when, therefore does not depend on how a
 user splits a run into calls of ``run_one_step``. (Until 15 Dec 2026 the rain
 of a whole call was on the ground at the call's start: the soil a one-hour
 storm delivered then moved by 4 % between calls of 30 s and of 60 s, and by
@@ -28,10 +25,7 @@ storm delivered then moved by 4 % between calls of 30 s and of 60 s, and by
 import math
 
 import numpy as np
-from numba import njit
 
-from .particles import VOLUME, VX, VY, X, Y
-from .terrain import node_of
 from .validate import node_parameter, require_number
 
 #: mm/hr to m/s.
@@ -119,13 +113,10 @@ class Rain:
         """Rain on the cells (m3) not yet turned into particles."""
         return float(self._pending.sum() * self._area)
 
-    def fall(self, duration, flux=None, wet_time=None):
+    def fall(self, duration, flux=None):
         """Rain for ``duration`` seconds at the intensity (plus ``flux``, mm/hr, per node).
 
-        ``wet_time`` (s per node, optional) is how long within it the rain of
-        each node fell on particles (:func:`rain_on_particles`), which took
-        it: only the rest is pending. Returns the volume (m3) of all the rain
-        that ran off onto the cells, on particles or not.
+        Returns the volume (m3) that ran off onto the cells.
         """
         if flux is None and not self._raining:
             return 0.0  # no rain: no work over the grid
@@ -133,26 +124,10 @@ class Rain:
         rate = self._intensity[core]
         if flux is not None:
             rate = rate + flux[core]
-        rate = rate * (self._runoff[core] * MM_PER_HR)
-        dry = duration
-        if wet_time is not None:
-            dry = np.maximum(duration - wet_time[core], 0.0)
-        self._pending[core] += rate * dry
+        depth = rate * self._runoff[core] * (MM_PER_HR * duration)
+        self._pending[core] += depth
         self._any_pending = True
-        return float(rate.sum() * duration * self._area)
-
-    def rate_at_nodes(self, flux=None, out=None):
-        """Runoff rate (m/s of water depth) at every node, 0 off the core; None if no rain."""
-        if flux is None and not self._raining:
-            return None
-        if out is None:
-            out = np.zeros(self._grid.number_of_nodes)
-        core = self._core
-        rate = self._intensity[core]
-        if flux is not None:
-            rate = rate + flux[core]
-        out[core] = rate * (self._runoff[core] * MM_PER_HR)
-        return out
+        return float(depth.sum() * self._area)
 
     @property
     def is_raining(self):
@@ -220,56 +195,3 @@ class Rain:
         depth = self._pending[nodes].copy()
         self._pending[nodes] = 0.0
         return nodes, depth
-
-
-@njit(cache=True)
-def rain_on_particles(data, n, rate, wet_time, stamp, step, volume_sum, dt, x0, y0, dx,
-                      nrows, ncols):
-    """The rain of ``dt`` seconds on the cells under particles joins those particles.
-
-    The rain of a node (``rate`` m/s, times the cell area and ``dt``) is shared
-    among the particles on its cell in proportion to their volumes; it falls
-    without horizontal momentum, so each keeps its momentum and slows by
-    ``V / (V + gain)``. Each such node's ``wet_time`` grows by ``dt`` (its
-    rain did not gather as pending). ``stamp`` (per node, any integers
-    unequal to ``step`` at first) and ``volume_sum`` are work arrays: only the
-    nodes under particles are touched, so the pass costs O(n), not the grid.
-    Serial: several particles share a node. Returns the water gained (m3).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from landlab_debris.particles import N_QUANTITIES
-    >>> data = np.zeros((N_QUANTITIES, 2))
-    >>> data[VOLUME] = [1.0, 3.0]
-    >>> data[VX] = 2.0
-    >>> wet = np.zeros(1)
-    >>> rain_on_particles(data, 2, np.array([1e-3]), wet, np.full(1, -1), 0, np.zeros(1),
-    ...                   10.0, 0.0, 0.0, 2.0, 1, 1)
-    0.04
-    >>> data[VOLUME].tolist(), data[VX].round(6).tolist(), wet.tolist()
-    ([1.01, 3.03], [1.980198, 1.980198], [10.0])
-    """
-    area = dx * dx
-    for i in range(n):
-        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
-        if node < 0 or rate[node] <= 0.0:
-            continue
-        if stamp[node] != step:
-            stamp[node] = step
-            volume_sum[node] = 0.0
-            wet_time[node] += dt
-        volume_sum[node] += data[VOLUME, i]
-    gained = 0.0
-    for i in range(n):
-        node = node_of(data[X, i], data[Y, i], x0, y0, dx, nrows, ncols)
-        if node < 0 or rate[node] <= 0.0:
-            continue
-        volume = data[VOLUME, i]
-        gain = rate[node] * area * dt * volume / volume_sum[node]
-        scale = volume / (volume + gain)
-        data[VOLUME, i] = volume + gain
-        data[VX, i] *= scale
-        data[VY, i] *= scale
-        gained += gain
-    return gained

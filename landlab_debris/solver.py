@@ -53,7 +53,6 @@ from .physics.integrate import (
 )
 from .physics.mixing import MIXING_STABILITY, mix_particles
 from .physics.neighbours import fill_cell_list
-from .rain import rain_on_particles
 from .physics.sph import (
     MAX_SMOOTHING,
     PAPER,
@@ -104,8 +103,6 @@ class GridArrays:
     icr_bed: np.ndarray
     arrival_depth: float = 0.0
     clock: np.ndarray = None  # [event time (s) at the start of the next sub-step]
-    rain_rate: np.ndarray = None  # runoff (m/s) per node while it rains, else None
-    wet_time: np.ndarray = None  # s per node its rain fell on particles (rain.py)
 
 
 @dataclass(frozen=True)
@@ -188,8 +185,6 @@ class ParticleSolver:
         self.scratch = np.zeros((4, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
         self._threads = None  # the caller's numba thread count, while a step runs
-        self.rain_stamp = np.zeros(0, dtype=np.int64)  # work of rain_on_flow
-        self.rain_volume = np.zeros(0)
         self.pair_work = pair_work(0)
 
     # -- forces -----------------------------------------------------------------
@@ -434,8 +429,6 @@ class ParticleSolver:
                 self.mix(p, cells, dt, rate)
         n = p.n
         self.move(p, dt, arrays.surface, arrays.node_code, arrays.manning, arrays.icr_max)
-        if arrays.rain_rate is not None:
-            self.rain_on_flow(arrays, dt)
         if mixing:
             self.exchange_with_bed(p, dt, arrays, bed)
         if ph.variable_smoothing:
@@ -512,21 +505,6 @@ class ParticleSolver:
                           dt / parts, out)
             soil[:n] = out
         self.mixing_substeps += parts
-
-    def rain_on_flow(self, arrays, dt):
-        """The rain of ``dt`` on the cells under particles joins them.
-
-        :func:`.rain.rain_on_particles`; ``arrays.wet_time`` records for how
-        long each node's rain did so.
-        """
-        p = self.particles
-        size = arrays.rain_rate.size
-        if self.rain_stamp.size != size:
-            self.rain_stamp = np.full(size, -1, dtype=np.int64)
-            self.rain_volume = np.zeros(size)
-        rain_on_particles(
-            p.data, p.n, arrays.rain_rate, arrays.wet_time, self.rain_stamp, self.substeps,
-            self.rain_volume, dt, *self.geometry.args())
 
     def exchange_with_bed(self, particles, dt, arrays, bed):
         """Moving particles take up soil from the bed beneath them (:func:`.bed.erode`)."""
