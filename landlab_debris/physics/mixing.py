@@ -35,18 +35,19 @@ from .neighbours import cell_coordinates
 MIXING_STABILITY = 0.5
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_coefficient(diffusion, volume_i, volume_j, slope_over_r, depth_sum):
     """Exchange coefficient ``k_ij`` (m3/s) of a pair: soil moves at ``k_ij (c_j - c_i)``.
 
     ``slope_over_r`` is ``-dW/dr / r`` at the pair's distance (the second
     value of :func:`.kernel.wendland_pair`) and ``depth_sum`` is
     ``h_i + h_j``; symmetric in i and j, zero for a pair without depth or
-    beyond the support.
+    beyond the support. Computed for every pair and selected, not branched
+    over, so that the pair sums of :mod:`.sph` stay in vector lanes (the
+    quotient of a pair without depth is discarded).
     """
-    if depth_sum <= 0.0:
-        return 0.0
-    return 4.0 * diffusion * volume_i * volume_j * slope_over_r / depth_sum
+    k_ij = 4.0 * diffusion * volume_i * volume_j * slope_over_r / depth_sum
+    return k_ij if depth_sum > 0.0 else 0.0
 
 
 @njit(parallel=True, cache=True)

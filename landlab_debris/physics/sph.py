@@ -84,6 +84,7 @@ from numba.extending import intrinsic
 from ..terrain import node_of
 from .friction import critical_slope_of
 from .kernel import wendland, wendland_pair
+from .mixing import pair_coefficient
 from .neighbours import cell_coordinates
 
 SPH = 0
@@ -318,7 +319,7 @@ def _maximum(typingctx, a, b):
 
 @njit(cache=True, fastmath=PAIR_SUM_FASTMATH, error_model="numpy")
 def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
-               coefficient_i, grav_accel, sph, paper_stiffness, particle_spacing,
+               diffusion, vi, grav_accel, sph, paper_stiffness, particle_spacing,
                particle_volume):
     """The pair sums of one target over the packed points ``candidates[:n]``.
 
@@ -375,12 +376,10 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
             f = 0.0  # itself, or a coincident point: no direction
         ax += f * dx
         ay += f * dy
-        # k_ij of :func:`.mixing.pair_coefficient`, 0 for a wall image (no
-        # mixing volume), and selected out for a pair without depth and for
-        # a point with itself
-        depth_sum = depth_i + pd[k]
-        k_ij = coefficient_i * pmix[k] * slope_r / depth_sum
-        k_ij = k_ij if (depth_sum > 0.0) & (r2 > 0.0) else 0.0
+        # 0 for a wall image (no mixing volume), and selected out for a
+        # point with itself
+        k_ij = pair_coefficient(diffusion, vi, pmix[k], slope_r, depth_i + pd[k])
+        k_ij = k_ij if r2 > 0.0 else 0.0
         gain += k_ij * (pc[k] - ci)
         rate += k_ij
     return depth, ax, ay, gain, rate, depth_rate, closing2
@@ -552,7 +551,6 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
         span = max(int(math.ceil(reach / cell_size)), 1)
         ci = soil[i] / vi
         depth_i = last_depth[i]
-        coefficient_i = 4.0 * diffusion * vi if mixing else 0.0
         # depth, ax, ay, gain, rate, depth rate, largest squared closing speed
         total = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         n = 0
@@ -596,7 +594,7 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
                     if n == PAIR_CHUNK:
                         total = _add_sums(total, _pair_sums(
                             listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
-                            coefficient_i, grav_accel, sph, paper_stiffness, particle_spacing,
+                            diffusion, vi, grav_accel, sph, paper_stiffness, particle_spacing,
                             particle_volume))
                         n = 0
                 c = b
@@ -605,7 +603,7 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
                 listed[n] = n_points  # the null point
                 n += 1
             total = _add_sums(total, _pair_sums(
-                listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i, coefficient_i,
+                listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i, diffusion, vi,
                 grav_accel, sph, paper_stiffness, particle_spacing, particle_volume))
         depth, ax, ay, gain, rate, depth_rate, closing2 = total
         depth_out[i] = depth
