@@ -10,9 +10,8 @@ import os
 # 10,000 particles: threads that spin between loops ran it in 2.4 s against
 # 4.8 s passive on an idle machine (GOMP_SPINCOUNT=300000), but in 9.4 s
 # against 3.7 s beside one other busy process (even at 30000). Passive it
-# stays; the solver
-# instead runs its light loops on one thread below 50,000 particles:
-# ParticleSolver.kernel_threads.)
+# stays; the solver instead runs its light loops on one thread below 50,000
+# particles: ParticleSolver.kernel_threads.)
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
 from .component import DebrisFlowParticles  # noqa: E402

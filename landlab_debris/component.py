@@ -867,7 +867,7 @@ class DebrisFlowParticles(Component):
         # seeded at its end, whatever the length of this call.
         flux = grid.at_node[_RAIN] if _RAIN in grid.at_node else None
         end = self._time + dt
-        ticks = Rain.ticks(self._time, end) if flux is not None or self._rain.is_raining else []
+        ticks = Rain.ticks(self._time, end) if self._rain.falls(flux) else []
         start = self._time
         for tick in ticks:
             tick = min(tick, end)

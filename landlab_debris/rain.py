@@ -118,7 +118,7 @@ class Rain:
 
         Returns the volume (m3) that ran off onto the cells.
         """
-        if flux is None and not self._raining:
+        if not self.falls(flux):
             return 0.0  # no rain: no work over the grid
         core = self._core
         rate = self._intensity[core]
@@ -129,10 +129,9 @@ class Rain:
         self._any_pending = True
         return float(depth.sum() * self._area)
 
-    @property
-    def is_raining(self):
-        """Whether rain falls at the intensity alone (without ``rainfall__flux``)."""
-        return self._raining
+    def falls(self, flux=None):
+        """Whether any rain falls: a positive intensity on a core node, or a ``flux`` field."""
+        return flux is not None or self._raining
 
     @staticmethod
     def ticks(start, end):

@@ -359,14 +359,14 @@ class ParticleSolver:
         this project's 2-core virtual machines (libgomp's threads sleep
         between loops, ``OMP_WAIT_POLICY=passive`` as the package sets it:
         measured 115 us for a loop that takes 15 us on one thread), and a
-        sub-step runs a dozen loops. The pair pass and the
-        move (``heavy``) use every thread of the caller from
-        ``HEAVY_PARALLEL_MIN`` particles, the light loops (smoothing lengths,
-        wall images, cell reach, time step, depth carried over, finite
-        check) only from ``LIGHT_PARALLEL_MIN``; below, one thread. Results
-        do not depend on the number of threads. The caller's own count (that
-        of :meth:`step` or :meth:`relax` while they run) is the most used,
-        and it is restored on exit.
+        sub-step runs a dozen loops. The pair pass and the move (``heavy``)
+        use every thread of the caller from ``HEAVY_PARALLEL_MIN`` particles,
+        the light loops (smoothing lengths, wall images, cell reach, time
+        step, depth carried over, finite check) only from
+        ``LIGHT_PARALLEL_MIN``; below, one thread. Results do not depend on
+        the number of threads. The caller's own count (remembered by
+        :meth:`caller_threads` while a sub-step or relaxation runs) is the
+        most used, and the count on entry is restored on exit.
         """
         before = numba.get_num_threads()
         threads = self._threads or before
@@ -376,6 +376,21 @@ class ParticleSolver:
             yield
         finally:
             numba.set_num_threads(before)
+
+    @contextmanager
+    def caller_threads(self, n):
+        """Within it, the caller's thread count bounds :meth:`kernel_threads`; light loops.
+
+        Used around a whole sub-step or relaxation of ``n`` particles: the
+        count the caller set is remembered (the heavy loops use it) and the
+        loops in between run as light ones.
+        """
+        self._threads = numba.get_num_threads()
+        try:
+            with self.kernel_threads(n, heavy=False):
+                yield
+        finally:
+            self._threads = None
 
     def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True):
         """One application of :func:`advance` (forces must be current)."""
@@ -401,13 +416,8 @@ class ParticleSolver:
         # parts, and the particles are ordered by place, so equal halves of
         # the index range are unequal work. Every particle's result is its
         # own, so the result does not depend on the schedule.
-        self._threads = numba.get_num_threads()
-        try:
-            with (numba.parallel_chunksize(PARALLEL_CHUNK),
-                  self.kernel_threads(self.particles.n, heavy=False)):
-                return self._step(dt_max, arrays, bed)
-        finally:
-            self._threads = None
+        with numba.parallel_chunksize(PARALLEL_CHUNK), self.caller_threads(self.particles.n):
+            return self._step(dt_max, arrays, bed)
 
     def _step(self, dt_max, arrays, bed):
         p = self.particles
@@ -550,13 +560,9 @@ class ParticleSolver:
         """
         if max_steps <= 0 or batch.n == 0:
             return 0
-        self._threads = numba.get_num_threads()
-        try:
-            with self.kernel_threads(batch.n, heavy=False):
-                return self._relax(batch, node_code, max_steps, surface, manning, icr_max,
-                                   layer, tolerance)
-        finally:
-            self._threads = None
+        with self.caller_threads(batch.n):
+            return self._relax(batch, node_code, max_steps, surface, manning, icr_max, layer,
+                               tolerance)
 
     def _relax(self, batch, node_code, max_steps, surface, manning, icr_max, layer, tolerance):
         """The FIRE loop of :meth:`relax`."""
