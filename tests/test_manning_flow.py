@@ -23,8 +23,11 @@ MANNING = 0.05
 DEPTH = 0.02
 
 
-def draining_sheet(courant, dx=1.0, duration=30.0):
-    """A 60 m sheet of 2 cm of water on a plane with an open foot, after ``duration`` s."""
+def draining_sheet(courant, dx=1.0, duration=30.0, particle_spacing=None):
+    """A 60 m sheet of 2 cm of water on a plane with an open foot, after ``duration`` s.
+
+    ``particle_spacing`` is d0 (m), by default ``dx``.
+    """
     grid = RasterModelGrid((8, int(round(80 / dx)) + 1), xy_spacing=dx)
     grid.set_closed_boundaries_at_grid_edges(True, True, False, True)  # foot at x = 0 open
     grid.add_field("topographic__elevation", SLOPE * grid.x_of_node, at="node")
@@ -32,25 +35,31 @@ def draining_sheet(courant, dx=1.0, duration=30.0):
     water = grid.add_zeros("surface_water__depth", at="node")
     core = grid.core_nodes
     water[core[(grid.x_of_node[core] >= 10.0) & (grid.x_of_node[core] <= 70.0)]] = DEPTH
-    flow = DebrisFlowParticles(grid, manning_n=MANNING, courant_number=courant)
+    flow = DebrisFlowParticles(grid, manning_n=MANNING, courant_number=courant,
+                               particle_spacing=particle_spacing)
     flow.run_one_step(duration)
     return flow
 
 
-@pytest.mark.parametrize("courant", [COURANT, HALF_COURANT])
-def test_a_sheet_runs_at_its_manning_speed(courant):
-    flow = draining_sheet(courant)
+@pytest.mark.parametrize("courant, dx, d0", [(COURANT, 1.0, None), (HALF_COURANT, 1.0, None),
+                                             (COURANT, 1.0, 0.5), (COURANT, 2.0, None)])
+def test_a_sheet_runs_at_its_manning_speed(courant, dx, d0):
+    """At the default step and half of it, d0 = dx and dx/2, on 1 m and 2 m cells."""
+    flow = draining_sheet(courant, dx=dx, particle_spacing=d0)
     p = flow.particles
     # the middle of the sheet: behind the front, ahead of the thinning tail
     # (the kinematic wave runs up at 5/3 v, 17 m in 30 s), away from the walls
-    middle = (p["x"] > 25.0) & (p["x"] < 45.0) & (p["y"] > 1.5) & (p["y"] < 5.5)
+    width = (flow.grid.shape[0] - 1) * dx
+    middle = ((p["x"] > 25.0) & (p["x"] < 45.0) & (p["y"] > 1.5 * dx)
+              & (p["y"] < width - 1.5 * dx))
     assert middle.sum() > 100
     speed = np.hypot(p["vx"], p["vy"])[middle]
     manning_speed = p["depth"][middle] ** (2.0 / 3.0) * np.sqrt(SLOPE) / MANNING
     ratio = speed / manning_speed
     # 1 %: the slope projection (the speed along the bed is the formula's;
     # the horizontal one is cos(phi) = 0.9988 of it) and the sheet's own
-    # pressure gradient are below 0.5 % (measured 0.997 at 0.1, 0.2 and 0.4)
+    # pressure gradient are below 0.5 % (measured 0.9973 at C 0.1, 0.2 and 0.4,
+    # at d0 = dx/2 and on 2 m cells)
     assert np.median(ratio) == pytest.approx(1.0, abs=0.01)
     assert np.percentile(ratio, 90) - np.percentile(ratio, 10) < 0.02
     assert flow.budget.relative_error < 1e-12
