@@ -9,6 +9,7 @@ from landlab import Component, NodeStatus
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
+from .fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
 from .particles import X, Y
 from .physics.sph import PAPER
 from .rain import Rain
@@ -36,10 +37,6 @@ from .validate import (
 #: Largest pressure imbalance (in g) left in a relaxed batch of water.
 WATER_RELAXATION = 3e-6
 
-_RELEASE = "debris_flow__release_thickness"
-_WATER = "surface_water__depth"
-_RAIN = "rainfall__flux"
-_LOOSE = "debris_flow__loose_deposit_thickness"
 #: ``particle_height`` left None: this fraction of the thickest released or
 #: added layer (4 particles per d0**2 there, about 2 apart on a side) ...
 PARTICLE_HEIGHT_FRACTION = 0.25
@@ -308,138 +305,7 @@ class DebrisFlowParticles(Component):
       year = {2016}
     }"""
 
-    _info = {
-        "topographic__elevation": {
-            "dtype": float,
-            "intent": "inout",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Land surface topographic elevation",
-        },
-        "soil__depth": {
-            "dtype": float,
-            "intent": "inout",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Depth of soil or weathered bedrock",
-        },
-        _RELEASE: {
-            "dtype": float,
-            "intent": "inout",
-            "optional": True,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Thickness of soil that fails and starts to move at the next step",
-        },
-        _RAIN: {
-            "dtype": float,
-            "intent": "in",
-            "optional": True,
-            "units": "mm/hr",
-            "mapping": "node",
-            "doc": "Depth of water delivered per unit time in each storm",
-        },
-        _LOOSE: {
-            "dtype": float,
-            "intent": "inout",
-            "optional": True,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Thickness of loose deposit, left by debris flows, at the top of soil__depth",
-        },
-        _WATER: {
-            "dtype": float,
-            "intent": "inout",
-            "optional": True,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Depth of water on the surface",
-        },
-        "debris_flow__flow_depth": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Depth of moving debris-flow material",
-        },
-        "debris_flow__speed": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m/s",
-            "mapping": "node",
-            "doc": "Depth-averaged speed of moving debris-flow material",
-        },
-        "debris_flow__max_flow_depth": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Largest debris-flow depth since the event began",
-        },
-        "debris_flow__max_speed": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m/s",
-            "mapping": "node",
-            "doc": "Largest debris-flow speed since the event began",
-        },
-        "debris_flow__max_momentum_flux": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m3/s2",
-            "mapping": "node",
-            "doc": "Largest debris-flow momentum flux h v**2 since the event began",
-        },
-        "debris_flow__arrival_time": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "s",
-            "mapping": "node",
-            "doc": "Time since the event began at which the flow depth first reached "
-                   "arrival_depth (NaN where it never did)",
-        },
-        "debris_flow__net_bed_change": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Deposit minus erosion since the event began (vertical; > 0 where the "
-                   "bed rose)",
-        },
-        "debris_flow__deposit_thickness": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Cumulative thickness deposited on the bed since the event began",
-        },
-        "debris_flow__erosion_depth": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Cumulative thickness of bed released or entrained since the event began",
-        },
-        "debris_flow__soil_concentration": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "-",
-            "mapping": "node",
-            "doc": "Depth-averaged soil volume concentration of moving material",
-        },
-    }
+    _info = FIELDS
 
     def __init__(
         self,
@@ -532,7 +398,7 @@ class DebrisFlowParticles(Component):
         rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
         self._check_boundaries()
         self._check_bed()
-        for name in (_RELEASE, _WATER, _RAIN, _LOOSE):
+        for name in (RELEASE, WATER, RAIN, LOOSE):
             if name in grid.at_node:
                 self._check_source(name)
 
@@ -574,10 +440,10 @@ class DebrisFlowParticles(Component):
             grid.at_node["debris_flow__arrival_time"].fill(np.nan)
         self._node_code = self._build_node_code()
         self._bc_code = grid.bc_set_code
-        if _LOOSE not in grid.at_node:
-            grid.add_zeros(_LOOSE, at="node")
+        if LOOSE not in grid.at_node:
+            grid.add_zeros(LOOSE, at="node")
         self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max, saturation,
-                        loose=grid.at_node[_LOOSE].copy())
+                        loose=grid.at_node[LOOSE].copy())
         self._rain = rain
         self._initial_bed_soil = self._bed.soil_volume()
         self._initial_bed_water = self._bed.water_volume()
@@ -596,7 +462,7 @@ class DebrisFlowParticles(Component):
         """``particle_height`` when left None: a fraction of the thickest layer."""
         core = grid.core_nodes
         thickest = 0.0
-        for name in (_RELEASE, _WATER):
+        for name in (RELEASE, WATER):
             if name in grid.at_node:
                 values = np.asarray(grid.at_node[name])[core]
                 values = values[np.isfinite(values)]
@@ -623,23 +489,23 @@ class DebrisFlowParticles(Component):
     def _check_source(self, name):
         grid = self._grid
         require_field_values(grid, name, grid.core_nodes)
-        if name in (_RELEASE, _WATER):
+        if name in (RELEASE, WATER):
             require_zero_off_core(grid, name)
-        if name == _LOOSE:
+        if name == LOOSE:
             active = np.flatnonzero(self._active_nodes())
-            excess = grid.at_node[_LOOSE][active] - grid.at_node["soil__depth"][active]
+            excess = grid.at_node[LOOSE][active] - grid.at_node["soil__depth"][active]
             if np.any(excess > 1e-9):
                 raise ValueError(
-                    f"{_LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
-                    f"({first_bad(excess > 1e-9, grid.at_node[_LOOSE][active], active)})"
+                    f"{LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
+                    f"({first_bad(excess > 1e-9, grid.at_node[LOOSE][active], active)})"
                 )
-        if name == _RELEASE:
+        if name == RELEASE:
             core = grid.core_nodes
-            excess = grid.at_node[_RELEASE][core] - grid.at_node["soil__depth"][core]
+            excess = grid.at_node[RELEASE][core] - grid.at_node["soil__depth"][core]
             if np.any(excess > 0.0):
                 raise ValueError(
-                    f"{_RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
-                    f"({first_bad(excess > 0.0, grid.at_node[_RELEASE][core], core)})"
+                    f"{RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
+                    f"({first_bad(excess > 0.0, grid.at_node[RELEASE][core], core)})"
                 )
 
     def _build_node_code(self):
@@ -837,10 +703,10 @@ class DebrisFlowParticles(Component):
         if grid.bc_set_code != self._bc_code:
             self._check_boundaries()
         self._check_bed()
-        sources = [name for name in (_RELEASE, _WATER) if name in grid.at_node]
+        sources = [name for name in (RELEASE, WATER) if name in grid.at_node]
         # (the loose-deposit field is read once, at construction: between calls
         # the bed's own record holds, whatever another component did to the soil)
-        for name in sources + ([_RAIN] if _RAIN in grid.at_node else []):
+        for name in sources + ([RAIN] if RAIN in grid.at_node else []):
             self._check_source(name)
         # Every check has passed: from here on the fields change. A copy of
         # them (a few node arrays: far less than one sub-step) is put back if
@@ -865,7 +731,7 @@ class DebrisFlowParticles(Component):
         self._clock[0] = self._time - self._event_start
         # Rain falls in event time (rain.py): the rain of each interval is
         # seeded at its end, whatever the length of this call.
-        flux = grid.at_node[_RAIN] if _RAIN in grid.at_node else None
+        flux = grid.at_node[RAIN] if RAIN in grid.at_node else None
         end = self._time + dt
         ticks = Rain.ticks(self._time, end) if self._rain.falls(flux) else []
         start = self._time
@@ -885,7 +751,7 @@ class DebrisFlowParticles(Component):
                            int(np.flatnonzero(active)[np.flatnonzero(~np.isfinite(values))[0]]))
         self._time += dt
         self._bed.remember(thickness)
-        fields[_LOOSE][:] = self._bed.loose
+        fields[LOOSE][:] = self._bed.loose
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
         # The event maps (maxima, arrival) are raised at every sub-step from
@@ -1068,7 +934,7 @@ class DebrisFlowParticles(Component):
         fields = grid.at_node
         self._solver.deposit_all(self._grid_arrays(), self._bed)
         self._bed.remember(fields["soil__depth"])
-        fields[_LOOSE][:] = self._bed.loose
+        fields[LOOSE][:] = self._bed.loose
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
         np.subtract(fields["debris_flow__deposit_thickness"],
@@ -1187,7 +1053,7 @@ class DebrisFlowParticles(Component):
             return
         layer = values[nodes].copy()
         thickness = grid.at_node["soil__depth"]
-        if name == _RELEASE:
+        if name == RELEASE:
             soil_taken, water_taken = self._bed.take(nodes, layer, thickness,
                                                      grid.at_node["topographic__elevation"])
             grid.at_node["debris_flow__erosion_depth"][nodes] += layer
@@ -1202,7 +1068,7 @@ class DebrisFlowParticles(Component):
             self._added_water += float(layer.sum() * self._bed.cell_area)
         values[nodes] = 0.0
         weakest = 0.0
-        if name == _RELEASE:
+        if name == RELEASE:
             weakest = float(self._critical_slope[nodes].min()) * float(
                 (soil_taken / (layer * self._bed.cell_area)).min()) / self.max_concentration
         # Water has no yield, so any imbalance left would slosh: relax it to
