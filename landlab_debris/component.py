@@ -5,7 +5,7 @@ particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`.
 """
 
 import numpy as np
-from landlab import Component, NodeStatus
+from landlab import Component
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
@@ -25,13 +25,14 @@ from .solver import (
 )
 from .terrain import INTERIOR, WALL, node_codes
 from .validate import (
-    first_bad,
+    active_nodes,
     node_parameter,
+    require_bed,
     require_choice,
-    require_field_values,
     require_number,
     require_raster,
-    require_zero_off_core,
+    require_source,
+    require_supported_boundaries,
 )
 
 #: Largest pressure imbalance (in g) left in a relaxed batch of water.
@@ -396,11 +397,11 @@ class DebrisFlowParticles(Component):
         self._arrival_depth = require_number("arrival_depth", arrival_depth, low=0.0,
                                              low_open=True)
         rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
-        self._check_boundaries()
-        self._check_bed()
+        require_supported_boundaries(grid)
+        require_bed(grid)
         for name in (RELEASE, WATER, RAIN, LOOSE):
             if name in grid.at_node:
-                self._check_source(name)
+                require_source(grid, name)
 
         self._physics = Physics(
             grav_accel=g,
@@ -438,7 +439,7 @@ class DebrisFlowParticles(Component):
         self.initialize_output_fields()
         if new_arrival:
             grid.at_node["debris_flow__arrival_time"].fill(np.nan)
-        self._node_code = self._build_node_code()
+        self._node_code = node_codes(grid.status_at_node)
         self._bc_code = grid.bc_set_code
         if LOOSE not in grid.at_node:
             grid.add_zeros(LOOSE, at="node")
@@ -471,45 +472,6 @@ class DebrisFlowParticles(Component):
         if thickest > 0.0:
             return PARTICLE_HEIGHT_FRACTION * thickest
         return DEFAULT_PARTICLE_HEIGHT
-
-    # -- checks ------------------------------------------------------------------
-    def _active_nodes(self):
-        return self._grid.status_at_node != NodeStatus.CLOSED
-
-    def _check_boundaries(self):
-        if np.any(self._grid.status_at_node == NodeStatus.LOOPED):
-            raise ValueError("status_at_node: looped boundaries are not supported")
-
-    def _check_bed(self):
-        active = self._active_nodes()
-        for name in ("topographic__elevation", "soil__depth"):
-            require_field_values(self._grid, name, active,
-                                 nonnegative=name == "soil__depth")
-
-    def _check_source(self, name):
-        grid = self._grid
-        require_field_values(grid, name, grid.core_nodes)
-        if name in (RELEASE, WATER):
-            require_zero_off_core(grid, name)
-        if name == LOOSE:
-            active = np.flatnonzero(self._active_nodes())
-            excess = grid.at_node[LOOSE][active] - grid.at_node["soil__depth"][active]
-            if np.any(excess > 1e-9):
-                raise ValueError(
-                    f"{LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
-                    f"({first_bad(excess > 1e-9, grid.at_node[LOOSE][active], active)})"
-                )
-        if name == RELEASE:
-            core = grid.core_nodes
-            excess = grid.at_node[RELEASE][core] - grid.at_node["soil__depth"][core]
-            if np.any(excess > 0.0):
-                raise ValueError(
-                    f"{RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
-                    f"({first_bad(excess > 0.0, grid.at_node[RELEASE][core], core)})"
-                )
-
-    def _build_node_code(self):
-        return node_codes(self._grid.status_at_node)
 
     # -- parameters ------------------------------------------------------------
     @property
@@ -701,20 +663,20 @@ class DebrisFlowParticles(Component):
                                      "new one, or load a saved state")
         grid = self._grid
         if grid.bc_set_code != self._bc_code:
-            self._check_boundaries()
-        self._check_bed()
+            require_supported_boundaries(grid)
+        require_bed(grid)
         sources = [name for name in (RELEASE, WATER) if name in grid.at_node]
         # (the loose-deposit field is read once, at construction: between calls
         # the bed's own record holds, whatever another component did to the soil)
         for name in sources + ([RAIN] if RAIN in grid.at_node else []):
-            self._check_source(name)
+            require_source(grid, name)
         # Every check has passed: from here on the fields change. A copy of
         # them (a few node arrays: far less than one sub-step) is put back if
         # the state turns non-finite.
         last_good = {name: grid.at_node[name].copy() for name in self._info
                      if name in grid.at_node}
         if grid.bc_set_code != self._bc_code:
-            self._node_code = self._build_node_code()
+            self._node_code = node_codes(grid.status_at_node)
             self._bc_code = grid.bc_set_code
         thickness = grid.at_node["soil__depth"]
         surface = grid.at_node["topographic__elevation"]
@@ -743,7 +705,7 @@ class DebrisFlowParticles(Component):
             start = tick
         self._added_water += self._rain.fall(end - start, flux)
         self._flow_for(start, end - start, arrays, last_good)
-        active = self._active_nodes()
+        active = active_nodes(grid)
         for name in ("soil__depth", "topographic__elevation"):
             values = fields[name][active]
             if not np.all(np.isfinite(values)):

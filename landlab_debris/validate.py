@@ -9,7 +9,9 @@ import math
 import numbers
 
 import numpy as np
-from landlab import RasterModelGrid
+from landlab import NodeStatus, RasterModelGrid
+
+from .fields import LOOSE, RELEASE, WATER
 
 
 def require_raster(grid):
@@ -129,3 +131,49 @@ def require_zero_off_core(grid, name):
     if np.any(bad):
         raise ValueError(f"{name}: must be zero on boundary nodes, only core nodes take it "
                          f"({first_bad(bad, sub, boundary)})")
+
+
+def active_nodes(grid):
+    """Mask of the nodes that are not closed: those whose fields the flow reads."""
+    return grid.status_at_node != NodeStatus.CLOSED
+
+
+def require_supported_boundaries(grid):
+    """Open and closed boundaries only: the walls and outlets know no looped ones."""
+    if np.any(grid.status_at_node == NodeStatus.LOOPED):
+        raise ValueError("status_at_node: looped boundaries are not supported")
+
+
+def require_bed(grid):
+    """The bed surface must be finite, and ``soil__depth`` finite and >= 0, off the walls."""
+    active = active_nodes(grid)
+    for name in ("topographic__elevation", "soil__depth"):
+        require_field_values(grid, name, active,
+                             nonnegative=name == "soil__depth")
+
+
+def require_source(grid, name):
+    """A source field (release, water, rain, loose deposit) the component can take.
+
+    Finite and >= 0 at the core nodes; release and water zero off them; the
+    loose deposit and the release no thicker than ``soil__depth``.
+    """
+    require_field_values(grid, name, grid.core_nodes)
+    if name in (RELEASE, WATER):
+        require_zero_off_core(grid, name)
+    if name == LOOSE:
+        active = np.flatnonzero(active_nodes(grid))
+        excess = grid.at_node[LOOSE][active] - grid.at_node["soil__depth"][active]
+        if np.any(excess > 1e-9):
+            raise ValueError(
+                f"{LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
+                f"({first_bad(excess > 1e-9, grid.at_node[LOOSE][active], active)})"
+            )
+    if name == RELEASE:
+        core = grid.core_nodes
+        excess = grid.at_node[RELEASE][core] - grid.at_node["soil__depth"][core]
+        if np.any(excess > 0.0):
+            raise ValueError(
+                f"{RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
+                f"({first_bad(excess > 0.0, grid.at_node[RELEASE][core], core)})"
+            )
