@@ -9,40 +9,30 @@ from landlab import Component
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
+from .config import (  # noqa: F401  (the defaults the class docstring names, kept here)
+    DEFAULT_PARTICLE_HEIGHT,
+    PARTICLE_HEIGHT_FRACTION,
+    configure,
+    require_grid,
+)
 from .fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
 from .particles import X, Y
 from .physics.sph import PAPER
 from .rain import Rain
 from .raster import flow_at_nodes
 from .seeding import layer_particles
-from .solver import (
-    GridArrays,
-    ParticleSolver,
-    Physics,
-    RasterGeometry,
-    pressure_code,
-    relation_code,
-)
+from .solver import GridArrays, ParticleSolver, RasterGeometry
 from .terrain import INTERIOR, WALL, node_codes
 from .validate import (
     active_nodes,
-    node_parameter,
     require_bed,
-    require_choice,
     require_number,
-    require_raster,
     require_source,
     require_supported_boundaries,
 )
 
 #: Largest pressure imbalance (in g) left in a relaxed batch of water.
 WATER_RELAXATION = 3e-6
-
-#: ``particle_height`` left None: this fraction of the thickest released or
-#: added layer (4 particles per d0**2 there, about 2 apart on a side) ...
-PARTICLE_HEIGHT_FRACTION = 0.25
-#: ... or this (m) when there is no such layer yet.
-DEFAULT_PARTICLE_HEIGHT = 0.5
 
 
 def _read_only(array):
@@ -341,96 +331,35 @@ class DebrisFlowParticles(Component):
         seed=0,
         arrival_depth=0.1,
     ):
-        require_raster(grid)
-        for name in ("topographic__elevation", "soil__depth"):
-            if name not in grid.at_node:
-                raise ValueError(f"{name}: required node field is missing from the grid")
+        require_grid(grid)
         super().__init__(grid)
-
-        self._manning_n = node_parameter("manning_n", manning_n, grid, 0.0)
-        self._critical_slope = node_parameter("critical_slope", critical_slope, grid, 0.0,
-                                              low_open=True)
-        if bed_critical_slope is None:
-            self._bed_critical_slope = self._critical_slope.copy()
-        else:
-            self._bed_critical_slope = node_parameter("bed_critical_slope", bed_critical_slope,
-                                                      grid, 0.0, low_open=True)
-        saturation = require_number("bed_saturation", bed_saturation, low=0.0, high=1.0)
-        layer_thickness = require_number("bed_layer_thickness", bed_layer_thickness, low=0.0,
-                                         low_open=True)
-        self._diffusion_coefficient = require_number("diffusion_coefficient",
-                                                     diffusion_coefficient, low=0.0)
-        c_max = require_number("max_concentration", max_concentration, low=0.0, high=1.0,
-                               low_open=True, high_open=True)
-        relation = require_choice("critical_slope_relation", critical_slope_relation,
-                                  {"linear", "takahashi"})
-        if particle_spacing is None:
-            particle_spacing = grid.dx
-        d0 = require_number("particle_spacing", particle_spacing, low=0.0, low_open=True)
-        if particle_height is None:
-            particle_height = self._default_particle_height(grid)
-        h0 = require_number("particle_height", particle_height, low=0.0, low_open=True)
-        rho_w = require_number("water_density", water_density, low=0.0, low_open=True)
-        rho_s = require_number("sediment_density", sediment_density, low=rho_w, low_open=True)
-        g = require_number("grav_accel", grav_accel, low=0.0, low_open=True)
-        courant = require_number("courant_number", courant_number, low=0.0, high=0.5,
-                                 low_open=True)
-        pressure = require_choice("pressure_model", pressure_model, {"sph", "paper"})
-        radius = require_choice("hydraulic_radius", hydraulic_radius, {"depth", "spacing"})
-        gravity = require_choice("gravity_model", gravity_model, {"projected", "small_slope"})
-        support = require_number("kernel_support", kernel_support, low=2.0, high=4.0)
-        if smoothing_length is None:
-            smoothing_length = "variable" if pressure == "sph" else "fixed"
-        smoothing = require_choice("smoothing_length", smoothing_length, {"variable", "fixed"})
-        if smoothing == "variable" and pressure == "paper":
-            raise ValueError('smoothing_length: "variable" needs pressure_model="sph"')
-        m = require_number("yield_exponent", yield_exponent, low=0.0, high=1.0)
-        settle = require_number("settle_time", settle_time, low=0.0)
-        if isinstance(relaxation_steps, bool) or not isinstance(relaxation_steps, (int, np.integer)):
-            raise TypeError("relaxation_steps: expected an integer")
-        if relaxation_steps < 0:
-            raise ValueError(f"relaxation_steps: must be >= 0, got {relaxation_steps}")
-        self._jitter = require_number("seed_jitter", seed_jitter, low=0.0, high=0.45)
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-            raise TypeError("seed: expected an integer")
-        self._relaxation_steps = int(relaxation_steps)
-        self._arrival_depth = require_number("arrival_depth", arrival_depth, low=0.0,
-                                             low_open=True)
-        rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
-        require_supported_boundaries(grid)
-        require_bed(grid)
-        for name in (RELEASE, WATER, RAIN, LOOSE):
-            if name in grid.at_node:
-                require_source(grid, name)
-
-        self._physics = Physics(
-            grav_accel=g,
-            particle_spacing=d0,
-            particle_height=h0,
-            max_concentration=c_max,
-            density_ratio=rho_s / rho_w - 1.0,
-            relation=relation_code(relation),
-            yield_exponent=m,
-            pressure_model=pressure_code(pressure),
-            hydraulic_radius_is_depth=radius == "depth",
-            project_on_slope=gravity == "projected",
-            kernel_support=support,
-            courant_number=courant,
-            settle_time=settle,
-            diffusion=self._diffusion_coefficient,
-            bed_layer_thickness=layer_thickness,
-            variable_smoothing=smoothing == "variable",
+        # Every parameter and input field is checked here, before any field changes.
+        config = configure(
+            grid, manning_n=manning_n, critical_slope=critical_slope,
+            bed_critical_slope=bed_critical_slope, bed_saturation=bed_saturation,
+            bed_layer_thickness=bed_layer_thickness, rainfall_intensity=rainfall_intensity,
+            runoff_coefficient=runoff_coefficient, rain_particle_depth=rain_particle_depth,
+            diffusion_coefficient=diffusion_coefficient, max_concentration=max_concentration,
+            critical_slope_relation=critical_slope_relation, particle_spacing=particle_spacing,
+            particle_height=particle_height, water_density=water_density,
+            sediment_density=sediment_density, grav_accel=grav_accel,
+            courant_number=courant_number, pressure_model=pressure_model,
+            hydraulic_radius=hydraulic_radius, gravity_model=gravity_model,
+            kernel_support=kernel_support, smoothing_length=smoothing_length,
+            yield_exponent=yield_exponent, settle_time=settle_time,
+            relaxation_steps=relaxation_steps, seed_jitter=seed_jitter, seed=seed,
+            arrival_depth=arrival_depth,
         )
-        self._options = {
-            "critical_slope_relation": relation,
-            "pressure_model": pressure,
-            "hydraulic_radius": radius,
-            "gravity_model": gravity,
-            "smoothing_length": smoothing,
-            "water_density": rho_w,
-            "sediment_density": rho_s,
-        }
-        self._rng = np.random.default_rng(seed)
+        self._physics = config.physics
+        self._options = config.options
+        self._manning_n = config.manning_n
+        self._critical_slope = config.critical_slope
+        self._bed_critical_slope = config.bed_critical_slope
+        self._diffusion_coefficient = config.diffusion_coefficient
+        self._jitter = config.seed_jitter
+        self._relaxation_steps = config.relaxation_steps
+        self._arrival_depth = config.arrival_depth
+        self._rng = np.random.default_rng(config.seed)
         geometry = RasterGeometry(float(grid.x_of_node[0]), float(grid.y_of_node[0]),
                                   float(grid.dx), grid.shape[0], grid.shape[1])
         self._solver = ParticleSolver(geometry, self._physics, self._critical_slope)
@@ -443,9 +372,10 @@ class DebrisFlowParticles(Component):
         self._bc_code = grid.bc_set_code
         if LOOSE not in grid.at_node:
             grid.add_zeros(LOOSE, at="node")
-        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area, c_max, saturation,
+        self._bed = Bed(grid.at_node["soil__depth"], geometry.cell_area,
+                        self._physics.max_concentration, config.bed_saturation,
                         loose=grid.at_node[LOOSE].copy())
-        self._rain = rain
+        self._rain = config.rain
         self._initial_bed_soil = self._bed.soil_volume()
         self._initial_bed_water = self._bed.water_volume()
         self._added_water = 0.0
@@ -457,21 +387,6 @@ class DebrisFlowParticles(Component):
         self._event_start = 0.0
         self._clock = np.zeros(1)
         self._stopped = None  # why the state could not go on, once it could not
-
-    @staticmethod
-    def _default_particle_height(grid):
-        """``particle_height`` when left None: a fraction of the thickest layer."""
-        core = grid.core_nodes
-        thickest = 0.0
-        for name in (RELEASE, WATER):
-            if name in grid.at_node:
-                values = np.asarray(grid.at_node[name])[core]
-                values = values[np.isfinite(values)]
-                if values.size:
-                    thickest = max(thickest, float(values.max()))
-        if thickest > 0.0:
-            return PARTICLE_HEIGHT_FRACTION * thickest
-        return DEFAULT_PARTICLE_HEIGHT
 
     # -- parameters ------------------------------------------------------------
     @property

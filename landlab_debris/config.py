@@ -1,0 +1,192 @@
+"""The parameters of :class:`.DebrisFlowParticles`: checked, defaulted, normalised.
+
+:func:`configure` takes the grid and the component's keyword arguments and
+returns them in the forms the component keeps (:class:`Configuration`: the
+:class:`.solver.Physics` record, the string options, per-node arrays, the
+:class:`.rain.Rain`). It checks every parameter, and then the grid's input
+fields, before the component writes any field, and raises ``TypeError`` or
+``ValueError`` naming the parameter or field (see :mod:`.validate`). The
+defaults live in the component's signature, where users and ``case.py`` read
+them; only the defaults that depend on the grid or on another parameter are
+made here.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fields import LOOSE, RAIN, RELEASE, WATER
+from .rain import Rain
+from .solver import Physics, pressure_code, relation_code
+from .validate import (
+    node_parameter,
+    require_bed,
+    require_choice,
+    require_number,
+    require_raster,
+    require_source,
+    require_supported_boundaries,
+)
+
+#: ``particle_height`` left None: this fraction of the thickest released or
+#: added layer (4 particles per d0**2 there, about 2 apart on a side) ...
+PARTICLE_HEIGHT_FRACTION = 0.25
+#: ... or this (m) when there is no such layer yet.
+DEFAULT_PARTICLE_HEIGHT = 0.5
+
+
+@dataclass(frozen=True, eq=False)
+class Configuration:
+    """The checked parameters, as the component keeps them."""
+
+    physics: Physics
+    #: The string choices and the densities, as the properties report them.
+    options: dict
+    manning_n: np.ndarray
+    critical_slope: np.ndarray
+    bed_critical_slope: np.ndarray
+    bed_saturation: float
+    diffusion_coefficient: float
+    seed_jitter: float
+    relaxation_steps: int
+    seed: int
+    arrival_depth: float
+    rain: Rain
+
+
+def require_grid(grid):
+    """A raster with square cells and the two required fields.
+
+    Checked before Landlab's ``Component.__init__``, which would otherwise
+    report a missing field in its own words.
+    """
+    require_raster(grid)
+    for name in ("topographic__elevation", "soil__depth"):
+        if name not in grid.at_node:
+            raise ValueError(f"{name}: required node field is missing from the grid")
+
+
+def default_particle_height(grid):
+    """``particle_height`` when left None: a fraction of the thickest layer."""
+    core = grid.core_nodes
+    thickest = 0.0
+    for name in (RELEASE, WATER):
+        if name in grid.at_node:
+            values = np.asarray(grid.at_node[name])[core]
+            values = values[np.isfinite(values)]
+            if values.size:
+                thickest = max(thickest, float(values.max()))
+    if thickest > 0.0:
+        return PARTICLE_HEIGHT_FRACTION * thickest
+    return DEFAULT_PARTICLE_HEIGHT
+
+
+def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_saturation,
+              bed_layer_thickness, rainfall_intensity, runoff_coefficient, rain_particle_depth,
+              diffusion_coefficient, max_concentration, critical_slope_relation,
+              particle_spacing, particle_height, water_density, sediment_density, grav_accel,
+              courant_number, pressure_model, hydraulic_radius, gravity_model, kernel_support,
+              smoothing_length, yield_exponent, settle_time, relaxation_steps, seed_jitter,
+              seed, arrival_depth):
+    """Check the keyword arguments of :class:`.DebrisFlowParticles`, then its input fields.
+
+    The parameters are those of the component (its docstring describes them;
+    None where it allows None). Reads the grid and writes nothing to it.
+
+    Returns
+    -------
+    Configuration
+    """
+    manning = node_parameter("manning_n", manning_n, grid, 0.0)
+    icr = node_parameter("critical_slope", critical_slope, grid, 0.0, low_open=True)
+    if bed_critical_slope is None:
+        icr_bed = icr.copy()
+    else:
+        icr_bed = node_parameter("bed_critical_slope", bed_critical_slope,
+                                 grid, 0.0, low_open=True)
+    saturation = require_number("bed_saturation", bed_saturation, low=0.0, high=1.0)
+    layer_thickness = require_number("bed_layer_thickness", bed_layer_thickness, low=0.0,
+                                     low_open=True)
+    diffusion = require_number("diffusion_coefficient", diffusion_coefficient, low=0.0)
+    c_max = require_number("max_concentration", max_concentration, low=0.0, high=1.0,
+                           low_open=True, high_open=True)
+    relation = require_choice("critical_slope_relation", critical_slope_relation,
+                              {"linear", "takahashi"})
+    if particle_spacing is None:
+        particle_spacing = grid.dx
+    d0 = require_number("particle_spacing", particle_spacing, low=0.0, low_open=True)
+    if particle_height is None:
+        particle_height = default_particle_height(grid)
+    h0 = require_number("particle_height", particle_height, low=0.0, low_open=True)
+    rho_w = require_number("water_density", water_density, low=0.0, low_open=True)
+    rho_s = require_number("sediment_density", sediment_density, low=rho_w, low_open=True)
+    g = require_number("grav_accel", grav_accel, low=0.0, low_open=True)
+    courant = require_number("courant_number", courant_number, low=0.0, high=0.5,
+                             low_open=True)
+    pressure = require_choice("pressure_model", pressure_model, {"sph", "paper"})
+    radius = require_choice("hydraulic_radius", hydraulic_radius, {"depth", "spacing"})
+    gravity = require_choice("gravity_model", gravity_model, {"projected", "small_slope"})
+    support = require_number("kernel_support", kernel_support, low=2.0, high=4.0)
+    if smoothing_length is None:
+        smoothing_length = "variable" if pressure == "sph" else "fixed"
+    smoothing = require_choice("smoothing_length", smoothing_length, {"variable", "fixed"})
+    if smoothing == "variable" and pressure == "paper":
+        raise ValueError('smoothing_length: "variable" needs pressure_model="sph"')
+    m = require_number("yield_exponent", yield_exponent, low=0.0, high=1.0)
+    settle = require_number("settle_time", settle_time, low=0.0)
+    if isinstance(relaxation_steps, bool) or not isinstance(relaxation_steps, (int, np.integer)):
+        raise TypeError("relaxation_steps: expected an integer")
+    if relaxation_steps < 0:
+        raise ValueError(f"relaxation_steps: must be >= 0, got {relaxation_steps}")
+    jitter = require_number("seed_jitter", seed_jitter, low=0.0, high=0.45)
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError("seed: expected an integer")
+    arrival = require_number("arrival_depth", arrival_depth, low=0.0, low_open=True)
+    rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
+    require_supported_boundaries(grid)
+    require_bed(grid)
+    for name in (RELEASE, WATER, RAIN, LOOSE):
+        if name in grid.at_node:
+            require_source(grid, name)
+
+    physics = Physics(
+        grav_accel=g,
+        particle_spacing=d0,
+        particle_height=h0,
+        max_concentration=c_max,
+        density_ratio=rho_s / rho_w - 1.0,
+        relation=relation_code(relation),
+        yield_exponent=m,
+        pressure_model=pressure_code(pressure),
+        hydraulic_radius_is_depth=radius == "depth",
+        project_on_slope=gravity == "projected",
+        kernel_support=support,
+        courant_number=courant,
+        settle_time=settle,
+        diffusion=diffusion,
+        bed_layer_thickness=layer_thickness,
+        variable_smoothing=smoothing == "variable",
+    )
+    options = {
+        "critical_slope_relation": relation,
+        "pressure_model": pressure,
+        "hydraulic_radius": radius,
+        "gravity_model": gravity,
+        "smoothing_length": smoothing,
+        "water_density": rho_w,
+        "sediment_density": rho_s,
+    }
+    return Configuration(
+        physics=physics,
+        options=options,
+        manning_n=manning,
+        critical_slope=icr,
+        bed_critical_slope=icr_bed,
+        bed_saturation=saturation,
+        diffusion_coefficient=diffusion,
+        seed_jitter=jitter,
+        relaxation_steps=int(relaxation_steps),
+        seed=seed,
+        arrival_depth=arrival,
+        rain=rain,
+    )
