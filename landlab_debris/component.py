@@ -9,7 +9,7 @@ from landlab import Component
 
 from .bed import Bed
 from .budget import Budget, VolumeBudget
-from .config import (  # noqa: F401  (the defaults the class docstring names, kept here)
+from .config import (  # noqa: F401  (the two defaults the class docstring names, as before)
     DEFAULT_PARTICLE_HEIGHT,
     PARTICLE_HEIGHT_FRACTION,
     configure,
@@ -17,12 +17,11 @@ from .config import (  # noqa: F401  (the defaults the class docstring names, ke
 )
 from .fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
 from .particles import X, Y
-from .physics.sph import PAPER
 from .rain import Rain
 from .raster import flow_at_nodes
-from .seeding import layer_particles
 from .solver import GridArrays, ParticleSolver, RasterGeometry
-from .terrain import INTERIOR, WALL, node_codes
+from .sources import WATER_RELAXATION, seed_layer, take_source  # noqa: F401  (as before)
+from .terrain import node_codes
 from .validate import (
     active_nodes,
     require_bed,
@@ -30,9 +29,6 @@ from .validate import (
     require_source,
     require_supported_boundaries,
 )
-
-#: Largest pressure imbalance (in g) left in a relaxed batch of water.
-WATER_RELAXATION = 3e-6
 
 
 def _read_only(array):
@@ -922,38 +918,13 @@ class DebrisFlowParticles(Component):
 
     def _seed(self, name):
         """Turn a source field into particles at core nodes, and zero it there."""
-        grid = self._grid
-        values = grid.at_node[name]
-        core = grid.core_nodes
-        nodes = core[values[core] > 0.0]
-        if nodes.size == 0:
+        taken = take_source(self._grid, name, self._bed, self._critical_slope)
+        if taken is None:
             return
-        layer = values[nodes].copy()
-        thickness = grid.at_node["soil__depth"]
-        if name == RELEASE:
-            soil_taken, water_taken = self._bed.take(nodes, layer, thickness,
-                                                     grid.at_node["topographic__elevation"])
-            grid.at_node["debris_flow__erosion_depth"][nodes] += layer
-            # the failed layer moves saturated: the water its pores lacked
-            # enters from outside (it is part of what was released)
-            saturating = float((layer * self._bed.cell_area - soil_taken - water_taken).sum())
-            self._released_soil += float(soil_taken.sum())
-            self._released_water += float(water_taken.sum()) + saturating
-            self._added_water += saturating
-        else:
-            soil_taken = np.zeros(nodes.size)
-            self._added_water += float(layer.sum() * self._bed.cell_area)
-        values[nodes] = 0.0
-        weakest = 0.0
-        if name == RELEASE:
-            weakest = float(self._critical_slope[nodes].min()) * float(
-                (soil_taken / (layer * self._bed.cell_area)).min()) / self.max_concentration
-        # Water has no yield, so any imbalance left would slosh: relax it to
-        # WATER_RELAXATION g (3e-6 keeps a lake below 1e-3 m/s at 2-3
-        # particles per cell; a looser 1e-5 does not). Soil is held by its
-        # yield: an imbalance of 1 % of the weakest yield in the batch is held
-        # where the slope lets it rest.
-        self._seed_layer(nodes, layer, soil_taken, max(WATER_RELAXATION, 0.01 * weakest))
+        self._released_soil += taken.released_soil
+        self._released_water += taken.released_water
+        self._added_water += taken.added_water
+        self._seed_layer(taken.nodes, taken.layer, taken.soil, taken.tolerance)
 
     def _seed_rain(self):
         """Rain that has gathered enough on its cells becomes water particles.
@@ -965,25 +936,8 @@ class DebrisFlowParticles(Component):
             self._seed_layer(nodes, depth, np.zeros(nodes.size), None)
 
     def _seed_layer(self, nodes, layer, soil, tolerance):
-        """Particles for a layer (m) at ``nodes`` carrying ``soil`` (m3), into the flow.
-
-        The batch is relaxed to ``tolerance`` g first, unless it is None.
-        """
-        grid = self._grid
-        ph = self._physics
-        if ph.pressure_model == PAPER:
-            lattice = {"hexagonal": True, "particle_spacing": ph.particle_spacing}
-        else:
-            lattice = {"particle_volume": ph.particle_volume, "jitter": self._jitter,
-                       "rng": self._rng}
-        batch = layer_particles(nodes, layer, soil, grid.x_of_node[nodes],
-                                grid.y_of_node[nodes], grid.dx, **lattice)
-        if tolerance is not None:
-            relax_code = np.full_like(self._node_code, WALL)
-            relax_code[nodes] = INTERIOR
-            seeded = np.zeros(grid.number_of_nodes)
-            seeded[nodes] = layer
-            self._solver.relax(batch, relax_code, self._relaxation_steps,
-                               grid.at_node["topographic__elevation"], self._manning_n,
-                               self._critical_slope, seeded, tolerance=tolerance)
-        self._solver.add_particles(batch)
+        """Particles for a layer at ``nodes`` into the flow (:func:`.sources.seed_layer`)."""
+        seed_layer(self._grid, self._solver, nodes, layer, soil, tolerance,
+                   node_code=self._node_code, relaxation_steps=self._relaxation_steps,
+                   manning_n=self._manning_n, critical_slope=self._critical_slope,
+                   jitter=self._jitter, rng=self._rng)
