@@ -623,7 +623,12 @@ class DebrisFlowParticles(Component):
                 self._stop(last_good, self._time + dt, None, name,
                            int(np.flatnonzero(active)[np.flatnonzero(~np.isfinite(values))[0]]))
         self._time += dt
-        self._bed.remember(thickness)
+        self._write_fields()
+
+    def _write_fields(self):
+        """Bring the bed's record and the node fields up to date with the particles."""
+        fields = self._grid.at_node
+        self._bed.remember(fields["soil__depth"])
         fields[LOOSE][:] = self._bed.loose
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
@@ -803,16 +808,8 @@ class DebrisFlowParticles(Component):
         over the nodes under their kernels; particles in outlet cells are
         tallied as outflow. The fields and the budget are updated.
         """
-        grid = self._grid
-        fields = grid.at_node
         self._solver.deposit_all(self._grid_arrays(), self._bed)
-        self._bed.remember(fields["soil__depth"])
-        fields[LOOSE][:] = self._bed.loose
-        flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
-                      fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
-        np.subtract(fields["debris_flow__deposit_thickness"],
-                    fields["debris_flow__erosion_depth"],
-                    out=fields["debris_flow__net_bed_change"])
+        self._write_fields()
 
     # -- events ------------------------------------------------------------------
     @property
