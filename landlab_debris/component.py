@@ -4,6 +4,8 @@ It orchestrates and holds no physics: the kernels are in :mod:`.physics`, the
 particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`.
 """
 
+from operator import attrgetter
+
 import numpy as np
 from landlab import Component
 
@@ -35,6 +37,23 @@ def _read_only(array):
     view = array.view()
     view.flags.writeable = False
     return view
+
+
+# The read-only properties below are one line each: what they return, and their docstring.
+def _value(path, doc):
+    """A property that returns the attribute at ``path`` (dotted: ``"_physics.grav_accel"``)."""
+    return property(attrgetter(path), doc=doc)
+
+
+def _node_array(path, doc):
+    """A property that returns a read-only view of the node array at ``path``."""
+    get = attrgetter(path)
+    return property(lambda self: _read_only(get(self)), doc=doc)
+
+
+def _option(name, doc):
+    """A property that returns the option ``name`` (a choice or a density) as it was given."""
+    return property(lambda self: self._options[name], doc=doc)
 
 
 class DebrisFlowParticles(Component):
@@ -384,36 +403,44 @@ class DebrisFlowParticles(Component):
         self._clock = np.zeros(1)
         self._stopped = None  # why the state could not go on, once it could not
 
-    # -- parameters ------------------------------------------------------------
-    @property
-    def manning_n(self):
-        """Manning coefficient at each node (s m^-1/3), read-only."""
-        return _read_only(self._manning_n)
+    # -- parameters (read-only, as checked and normalised at construction) -----
+    manning_n = _node_array("_manning_n", "Manning coefficient at each node (s m^-1/3), read-only.")
+    critical_slope = _node_array(
+        "_critical_slope",
+        "Critical deposition gradient at max_concentration, at each node, read-only.")
+    bed_critical_slope = _node_array(
+        "_bed_critical_slope",
+        "Strength of the in-situ bed as a critical slope, at each node, read-only.")
+    bed_saturation = _value("_bed.saturation",
+                            "Fraction of the in-situ pore space that holds free water.")
+    bed_layer_thickness = _value("_physics.bed_layer_thickness",
+                                 "Top layer of the bed (m) that a flow must dilute to erode it.")
+    diffusion_coefficient = _value("_diffusion_coefficient",
+                                   "Soil-water mixing coefficient D (m2/s).")
+    max_concentration = _value("_physics.max_concentration",
+                               "Soil concentration of the loose deposit, c_max.")
+    particle_spacing = _value("_physics.particle_spacing", "Particle spacing d0 (m).")
+    particle_height = _value("_physics.particle_height", "Nominal particle height h0 (m).")
+    grav_accel = _value("_physics.grav_accel", "Gravitational acceleration (m/s2).")
+    courant_number = _value("_physics.courant_number", "Courant number of the time step.")
+    water_density = _option("water_density", "Water density (kg/m3).")
+    sediment_density = _option("sediment_density", "Sediment density (kg/m3).")
+    pressure_model = _option("pressure_model", '"sph" or "paper".')
+    smoothing_length = _option("smoothing_length", '"variable" or "fixed".')
+    hydraulic_radius = _option("hydraulic_radius", '"depth" or "spacing".')
+    gravity_model = _option("gravity_model", '"projected" or "small_slope".')
+    arrival_depth = _value(
+        "_arrival_depth",
+        "Flow depth (m) at which a node counts as reached, for the arrival time.")
+    critical_slope_relation = _option("critical_slope_relation", '"linear" or "takahashi".')
 
-    @property
-    def critical_slope(self):
-        """Critical deposition gradient at max_concentration, at each node, read-only."""
-        return _read_only(self._critical_slope)
-
-    @property
-    def bed_critical_slope(self):
-        """Strength of the in-situ bed as a critical slope, at each node, read-only."""
-        return _read_only(self._bed_critical_slope)
-
-    @property
-    def bed_saturation(self):
-        """Fraction of the in-situ pore space that holds free water."""
-        return self._bed.saturation
-
-    @property
-    def bed_layer_thickness(self):
-        """Top layer of the bed (m) that a flow must dilute to erode it."""
-        return self._physics.bed_layer_thickness
-
-    @property
-    def bed_soil(self):
-        """Soil volume (m3) in each node's bed column, read-only."""
-        return _read_only(self._bed.soil)
+    # -- state -------------------------------------------------------------------
+    time = _value("_time", "Simulated time since the component was created (s).")
+    number_of_particles = _value("_solver.particles.n", "Number of moving particles.")
+    number_of_substeps = _value("_solver.substeps", "Internal time steps taken so far.")
+    particle_steps = _value("_solver.particle_steps",
+                            "Sum over the internal time steps of the number of particles moved.")
+    bed_soil = _node_array("_bed.soil", "Soil volume (m3) in each node's bed column, read-only.")
 
     @property
     def loose_deposit_thickness(self):
@@ -421,100 +448,9 @@ class DebrisFlowParticles(Component):
         return self._bed.loose_thickness()
 
     @property
-    def diffusion_coefficient(self):
-        """Soil-water mixing coefficient D (m2/s)."""
-        return self._diffusion_coefficient
-
-    @property
-    def max_concentration(self):
-        """Soil concentration of the loose deposit, c_max."""
-        return self._physics.max_concentration
-
-    @property
-    def particle_spacing(self):
-        """Particle spacing d0 (m)."""
-        return self._physics.particle_spacing
-
-    @property
-    def particle_height(self):
-        """Nominal particle height h0 (m)."""
-        return self._physics.particle_height
-
-    @property
-    def grav_accel(self):
-        """Gravitational acceleration (m/s2)."""
-        return self._physics.grav_accel
-
-    @property
-    def courant_number(self):
-        """Courant number of the time step."""
-        return self._physics.courant_number
-
-    @property
-    def water_density(self):
-        """Water density (kg/m3)."""
-        return self._options["water_density"]
-
-    @property
-    def sediment_density(self):
-        """Sediment density (kg/m3)."""
-        return self._options["sediment_density"]
-
-    @property
-    def pressure_model(self):
-        """"sph" or "paper"."""
-        return self._options["pressure_model"]
-
-    @property
-    def smoothing_length(self):
-        """"variable" or "fixed"."""
-        return self._options["smoothing_length"]
-
-    @property
-    def hydraulic_radius(self):
-        """"depth" or "spacing"."""
-        return self._options["hydraulic_radius"]
-
-    @property
-    def gravity_model(self):
-        """"projected" or "small_slope"."""
-        return self._options["gravity_model"]
-
-    @property
-    def arrival_depth(self):
-        """Flow depth (m) at which a node counts as reached, for the arrival time."""
-        return self._arrival_depth
-
-    @property
-    def critical_slope_relation(self):
-        """"linear" or "takahashi"."""
-        return self._options["critical_slope_relation"]
-
-    # -- state -------------------------------------------------------------------
-    @property
-    def time(self):
-        """Simulated time since the component was created (s)."""
-        return self._time
-
-    @property
-    def number_of_particles(self):
-        """Number of moving particles."""
-        return self._solver.particles.n
-
-    @property
     def particles(self):
         """Read-only views of the particles: x, y, vx, vy, volume, depth, c, moving."""
         return self._solver.particles.views()
-
-    @property
-    def number_of_substeps(self):
-        """Internal time steps taken so far."""
-        return self._solver.substeps
-
-    @property
-    def particle_steps(self):
-        """Sum over the internal time steps of the number of particles moved."""
-        return self._solver.particle_steps
 
     @property
     def budget(self):
