@@ -1,7 +1,10 @@
 """The Landlab component: fields in, particles stepped, fields out.
 
 It orchestrates and holds no physics: the kernels are in :mod:`.physics`, the
-particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`.
+particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`. The
+class is thin over its parts: the field table (``_info``) is :mod:`.fields`,
+the parameter checks :mod:`.config`, the seeding of the source fields
+:mod:`.sources`; the event methods come from :mod:`.events`.
 """
 
 from operator import attrgetter
@@ -17,6 +20,7 @@ from .config import (  # noqa: F401  (the two defaults the class docstring names
     configure,
     require_grid,
 )
+from .events import EventsMixIn
 from .fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
 from .particles import X, Y
 from .rain import Rain
@@ -56,7 +60,7 @@ def _option(name, doc):
     return property(lambda self: self._options[name], doc=doc)
 
 
-class DebrisFlowParticles(Component):
+class DebrisFlowParticles(EventsMixIn, Component):
     r"""Debris-flow runout, entrainment and deposition with depth-integrated particles.
 
     The flow is a set of particles, each a column of soil-water mixture of
@@ -746,108 +750,6 @@ class DebrisFlowParticles(Component):
         """
         self._solver.deposit_all(self._grid_arrays(), self._bed)
         self._write_fields()
-
-    # -- events ------------------------------------------------------------------
-    @property
-    def is_moving(self):
-        """True while any particle is left: moving, or halted but not yet settled."""
-        return self._solver.particles.n > 0
-
-    @property
-    def moving_volume(self):
-        """Volume of soil and water in the particles (m3); zero once all is at rest."""
-        p = self._solver.particles
-        return float(p.soil_volume + p.water_volume)
-
-    @property
-    def event_time(self):
-        """Simulated time since the event began (s): since creation or :meth:`start_event`."""
-        return self._time - self._event_start
-
-    def start_event(self):
-        """Begin a new event: reset the event maps, keep the bed and the budget.
-
-        The maxima of depth, speed and momentum flux, the deposit, the
-        erosion and the net bed change are set to zero and the arrival time
-        to NaN, and :attr:`event_time` restarts from zero. Particles still
-        moving carry on. Without this call the maps accumulate over every
-        run since the component was created.
-
-        Examples
-        --------
-        >>> from landlab_debris import DebrisFlowParticles
-        >>> from landlab_debris.synthetic import landslide, valley
-        >>> grid = valley((30, 12), 5.0)
-        >>> _ = landslide(grid, (25.0, 110.0), 12.0, 2.0)
-        >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)
-        >>> flow.run_one_step(2.0)
-        >>> float(grid.at_node["debris_flow__max_flow_depth"].max()) > 0.0
-        True
-        >>> flow.start_event()
-        >>> float(grid.at_node["debris_flow__max_flow_depth"].max()), flow.event_time
-        (0.0, 0.0)
-        """
-        fields = self._grid.at_node
-        for name in ("debris_flow__max_flow_depth", "debris_flow__max_speed",
-                     "debris_flow__max_momentum_flux", "debris_flow__deposit_thickness",
-                     "debris_flow__erosion_depth", "debris_flow__net_bed_change"):
-            fields[name].fill(0.0)
-        fields["debris_flow__arrival_time"].fill(np.nan)
-        self._event_start = self._time
-
-    def run_until_rest(self, max_time, speed=None, dt=1.0):
-        """Run in steps of ``dt`` until the flow is at rest, or for ``max_time`` seconds.
-
-        Parameters
-        ----------
-        max_time : float
-            Longest time to run (s), > 0.
-        speed : float, optional
-            Count the flow as at rest once no particle is faster than this
-            (m/s). By default the flow is at rest when every particle has
-            joined the bed or left the grid (:attr:`is_moving` is False).
-        dt : float, optional
-            Duration of each call of :meth:`run_one_step` (s); the run stops
-            after the first call at whose end the flow is at rest, and the
-            last call is shortened so as not to pass ``max_time``.
-
-        Returns
-        -------
-        float
-            The time run (s).
-
-        Examples
-        --------
-        >>> from landlab_debris import DebrisFlowParticles
-        >>> from landlab_debris.synthetic import landslide, valley
-        >>> grid = valley((30, 12), 5.0)
-        >>> _ = landslide(grid, (25.0, 60.0), 10.0, 1.0)
-        >>> flow = DebrisFlowParticles(grid, critical_slope=0.5)
-        >>> elapsed = flow.run_until_rest(200.0, dt=5.0)
-        >>> flow.is_moving, elapsed < 200.0
-        (False, True)
-        """
-        max_time = require_number("max_time", max_time, low=0.0, low_open=True)
-        dt = require_number("dt", dt, low=0.0, low_open=True)
-        if speed is not None:
-            speed = require_number("speed", speed, low=0.0)
-        elapsed = 0.0
-        while elapsed < max_time * (1.0 - 1e-12):
-            step = min(dt, max_time - elapsed)
-            self.run_one_step(step)
-            elapsed += step
-            if self.at_rest(speed):
-                break
-        return elapsed
-
-    def at_rest(self, speed=None):
-        """Whether the flow is at rest: no particle left, or none faster than ``speed`` (m/s)."""
-        if not self.is_moving:
-            return True
-        if speed is None:
-            return False
-        p = self._solver.particles.views()
-        return bool(np.all(np.hypot(p["vx"], p["vy"]) <= speed))
 
     def _seed(self, name):
         """Turn a source field into particles at core nodes, and zero it there."""

@@ -1,0 +1,118 @@
+"""Events of :class:`.DebrisFlowParticles`: when one begins, and running until the flow rests.
+
+An event begins when the component is created and again at each
+:meth:`~EventsMixIn.start_event`; the event maps (the maxima, the arrival time,
+the deposit, the erosion and the net bed change) describe the event so far.
+The component takes these methods from :class:`EventsMixIn`, as Landlab's
+grids take theirs from mix-ins: they read its particles, clock and fields and
+call its ``run_one_step``, and keep no state of their own.
+"""
+
+import numpy as np
+
+from .validate import require_number
+
+
+class EventsMixIn:
+    """The event part of :class:`.DebrisFlowParticles` (see its Notes)."""
+
+    @property
+    def is_moving(self):
+        """True while any particle is left: moving, or halted but not yet settled."""
+        return self._solver.particles.n > 0
+
+    @property
+    def moving_volume(self):
+        """Volume of soil and water in the particles (m3); zero once all is at rest."""
+        p = self._solver.particles
+        return float(p.soil_volume + p.water_volume)
+
+    @property
+    def event_time(self):
+        """Simulated time since the event began (s): since creation or :meth:`start_event`."""
+        return self._time - self._event_start
+
+    def start_event(self):
+        """Begin a new event: reset the event maps, keep the bed and the budget.
+
+        The maxima of depth, speed and momentum flux, the deposit, the
+        erosion and the net bed change are set to zero and the arrival time
+        to NaN, and :attr:`event_time` restarts from zero. Particles still
+        moving carry on. Without this call the maps accumulate over every
+        run since the component was created.
+
+        Examples
+        --------
+        >>> from landlab_debris import DebrisFlowParticles
+        >>> from landlab_debris.synthetic import landslide, valley
+        >>> grid = valley((30, 12), 5.0)
+        >>> _ = landslide(grid, (25.0, 110.0), 12.0, 2.0)
+        >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)
+        >>> flow.run_one_step(2.0)
+        >>> float(grid.at_node["debris_flow__max_flow_depth"].max()) > 0.0
+        True
+        >>> flow.start_event()
+        >>> float(grid.at_node["debris_flow__max_flow_depth"].max()), flow.event_time
+        (0.0, 0.0)
+        """
+        fields = self._grid.at_node
+        for name in ("debris_flow__max_flow_depth", "debris_flow__max_speed",
+                     "debris_flow__max_momentum_flux", "debris_flow__deposit_thickness",
+                     "debris_flow__erosion_depth", "debris_flow__net_bed_change"):
+            fields[name].fill(0.0)
+        fields["debris_flow__arrival_time"].fill(np.nan)
+        self._event_start = self._time
+
+    def run_until_rest(self, max_time, speed=None, dt=1.0):
+        """Run in steps of ``dt`` until the flow is at rest, or for ``max_time`` seconds.
+
+        Parameters
+        ----------
+        max_time : float
+            Longest time to run (s), > 0.
+        speed : float, optional
+            Count the flow as at rest once no particle is faster than this
+            (m/s). By default the flow is at rest when every particle has
+            joined the bed or left the grid (:attr:`is_moving` is False).
+        dt : float, optional
+            Duration of each call of :meth:`run_one_step` (s); the run stops
+            after the first call at whose end the flow is at rest, and the
+            last call is shortened so as not to pass ``max_time``.
+
+        Returns
+        -------
+        float
+            The time run (s).
+
+        Examples
+        --------
+        >>> from landlab_debris import DebrisFlowParticles
+        >>> from landlab_debris.synthetic import landslide, valley
+        >>> grid = valley((30, 12), 5.0)
+        >>> _ = landslide(grid, (25.0, 60.0), 10.0, 1.0)
+        >>> flow = DebrisFlowParticles(grid, critical_slope=0.5)
+        >>> elapsed = flow.run_until_rest(200.0, dt=5.0)
+        >>> flow.is_moving, elapsed < 200.0
+        (False, True)
+        """
+        max_time = require_number("max_time", max_time, low=0.0, low_open=True)
+        dt = require_number("dt", dt, low=0.0, low_open=True)
+        if speed is not None:
+            speed = require_number("speed", speed, low=0.0)
+        elapsed = 0.0
+        while elapsed < max_time * (1.0 - 1e-12):
+            step = min(dt, max_time - elapsed)
+            self.run_one_step(step)
+            elapsed += step
+            if self.at_rest(speed):
+                break
+        return elapsed
+
+    def at_rest(self, speed=None):
+        """Whether the flow is at rest: no particle left, or none faster than ``speed`` (m/s)."""
+        if not self.is_moving:
+            return True
+        if speed is None:
+            return False
+        p = self._solver.particles.views()
+        return bool(np.all(np.hypot(p["vx"], p["vy"]) <= speed))
