@@ -4,7 +4,8 @@ It orchestrates and holds no physics: the kernels are in :mod:`.physics`, the
 particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`. The
 class is thin over its parts: the field table (``_info``) is :mod:`.fields`,
 the parameter checks :mod:`.config`, the seeding of the source fields
-:mod:`.sources`; the event methods come from :mod:`.events`.
+:mod:`.sources`; the event methods come from :mod:`.events`, ``save`` and
+``load`` from :mod:`.state`.
 """
 
 from operator import attrgetter
@@ -27,6 +28,7 @@ from .rain import Rain
 from .raster import flow_at_nodes
 from .solver import GridArrays, ParticleSolver, RasterGeometry
 from .sources import WATER_RELAXATION, seed_layer, take_source  # noqa: F401  (as before)
+from .state import SaveAndLoadMixIn
 from .terrain import node_codes
 from .validate import (
     active_nodes,
@@ -60,7 +62,7 @@ def _option(name, doc):
     return property(lambda self: self._options[name], doc=doc)
 
 
-class DebrisFlowParticles(EventsMixIn, Component):
+class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
     r"""Debris-flow runout, entrainment and deposition with depth-integrated particles.
 
     The flow is a set of particles, each a column of soil-water mixture of
@@ -595,62 +597,6 @@ class DebrisFlowParticles(EventsMixIn, Component):
                 self._stop(last_good, start + duration - remaining, bad)
             if remaining <= 1e-12 * duration:
                 break  # the round-off left by summing the sub-steps
-
-    # -- save and resume ---------------------------------------------------------
-    def save(self, path):
-        """Write the whole state to the NetCDF file ``path``, atomically.
-
-        A temporary file in the same folder is renamed over ``path``, so a
-        failure part-way leaves a previous file intact. :meth:`load` resumes
-        the run exactly (see :mod:`landlab_debris.state`).
-
-        Parameters
-        ----------
-        path : str or os.PathLike
-        """
-        from .state import save
-
-        save(self, path)
-
-    @classmethod
-    def load(cls, grid, path):
-        """Resume a run saved with :meth:`save`, on ``grid`` (same shape, spacing, origin).
-
-        The grid's node status and the component's fields are set from the
-        file; continuing gives bitwise the fields of the uninterrupted run.
-        No code is executed from the file.
-
-        Parameters
-        ----------
-        grid : RasterModelGrid
-        path : str or os.PathLike
-
-        Returns
-        -------
-        DebrisFlowParticles
-
-        Raises
-        ------
-        ValueError
-            For a file of another format version, grid shape, spacing or origin.
-
-        Examples
-        --------
-        >>> import os, tempfile
-        >>> from landlab_debris.synthetic import landslide, valley
-        >>> grid = valley((20, 8), 5.0)
-        >>> _ = landslide(grid, (20.0, 70.0), 8.0, 1.0)
-        >>> flow = DebrisFlowParticles(grid, critical_slope=0.3)
-        >>> flow.run_one_step(1.0)
-        >>> path = os.path.join(tempfile.mkdtemp(), "flow.nc")
-        >>> flow.save(path)
-        >>> again = DebrisFlowParticles.load(valley((20, 8), 5.0), path)
-        >>> again.time, again.number_of_particles == flow.number_of_particles
-        (1.0, True)
-        """
-        from .state import load
-
-        return load(cls, grid, path)
 
     def _stop(self, last_good, time, particle, field=None, node=None):
         """Put the fields back as they were at the start of the call and raise.

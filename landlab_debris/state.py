@@ -78,6 +78,67 @@ _BIT_GENERATORS = {"PCG64": np.random.PCG64, "PCG64DXSM": np.random.PCG64DXSM,
                    "MT19937": np.random.MT19937}
 
 
+class SaveAndLoadMixIn:
+    """:meth:`save` and :meth:`load` of :class:`.DebrisFlowParticles`.
+
+    The component takes them from here, as Landlab's grids take parts of
+    theirs from mix-ins; they call this module's :func:`save` and
+    :func:`load`.
+    """
+
+    def save(self, path):
+        """Write the whole state to the NetCDF file ``path``, atomically.
+
+        A temporary file in the same folder is renamed over ``path``, so a
+        failure part-way leaves a previous file intact. :meth:`load` resumes
+        the run exactly (see :mod:`landlab_debris.state`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+        """
+        save(self, path)
+
+    @classmethod
+    def load(cls, grid, path):
+        """Resume a run saved with :meth:`save`, on ``grid`` (same shape, spacing, origin).
+
+        The grid's node status and the component's fields are set from the
+        file; continuing gives bitwise the fields of the uninterrupted run.
+        No code is executed from the file.
+
+        Parameters
+        ----------
+        grid : RasterModelGrid
+        path : str or os.PathLike
+
+        Returns
+        -------
+        DebrisFlowParticles
+
+        Raises
+        ------
+        ValueError
+            For a file of another format version, grid shape, spacing or origin.
+
+        Examples
+        --------
+        >>> import os, tempfile
+        >>> from landlab_debris import DebrisFlowParticles
+        >>> from landlab_debris.synthetic import landslide, valley
+        >>> grid = valley((20, 8), 5.0)
+        >>> _ = landslide(grid, (20.0, 70.0), 8.0, 1.0)
+        >>> flow = DebrisFlowParticles(grid, critical_slope=0.3)
+        >>> flow.run_one_step(1.0)
+        >>> path = os.path.join(tempfile.mkdtemp(), "flow.nc")
+        >>> flow.save(path)
+        >>> again = DebrisFlowParticles.load(valley((20, 8), 5.0), path)
+        >>> again.time, again.number_of_particles == flow.number_of_particles
+        (1.0, True)
+        """
+        return load(cls, grid, path)
+
+
 def _grid_fields(flow):
     """Names of the component's node fields present on its grid."""
     return [name for name in flow._info if name in flow.grid.at_node]
