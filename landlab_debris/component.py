@@ -636,15 +636,11 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
     def rainfall_intensity(self, value):
         self._rain.intensity = value
 
-    @property
-    def runoff_coefficient(self):
-        """Fraction of the rain that runs off, at each node, read-only."""
-        return self._rain.runoff_coefficient
-
-    @property
-    def rain_particle_depth(self):
-        """Depth of runoff (m) a cell gathers before it becomes water particles."""
-        return self._rain.particle_depth
+    runoff_coefficient = _value("_rain.runoff_coefficient",
+                                "Fraction of the rain that runs off, at each node, read-only.")
+    rain_particle_depth = _value(
+        "_rain.particle_depth",
+        "Depth of runoff (m) a cell gathers before it becomes water particles.")
 
     def add_rainfall(self, depth):
         """A cumulative rainfall of ``depth`` mm (scalar or per node) at once.
