@@ -163,7 +163,10 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
     rain_particle_depth : float, optional
         Depth of runoff (m) a cell gathers before it becomes water particles;
         until then it is pending (``budget.water.pending``) and carried over.
-        Smaller: rain enters sooner, as more and smaller particles.
+        Smaller: rain enters sooner, as more and smaller particles. The soil
+        a storm delivers still depends on it (an open defect, docs/model.md
+        Section 8: 11 % more at 2.5 mm than at 5 mm in the two-step demo):
+        check a result at half the value.
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
         of a follow-up study with this model. It sets the mixing between
@@ -233,6 +236,8 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         m in Eq. (3).
     settle_time : float, optional
         Time (s) a particle must be held at rest before it joins the bed.
+        Under rain it matters more than it should (docs/model.md Section 8):
+        particles that stop between two pulses of rain join the bed first.
     relaxation_steps : int, optional
         Largest number of pressure-only steps (FIRE energy minimisation) that
         relax each new batch of particles inside the cells it was seeded in,
