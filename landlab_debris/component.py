@@ -470,7 +470,6 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         ``flow.budget.relative_error`` is zero to round-off in every run.
         """
         s = self._solver
-        thickness = self._grid.at_node["soil__depth"]
         soil = VolumeBudget(
             moving=s.particles.soil_volume,
             bed=self._bed.soil_volume(),
@@ -537,7 +536,6 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
             self._node_code = node_codes(grid.status_at_node)
             self._bc_code = grid.bc_set_code
         thickness = grid.at_node["soil__depth"]
-        surface = grid.at_node["topographic__elevation"]
         soil_change, water_change = self._bed.absorb_external_change(thickness)
         self._external_soil += soil_change
         self._external_water += water_change
