@@ -244,8 +244,14 @@ def uptake(deficit, excess, rate, dt):
 @njit(cache=True)
 def erode(data, state, n, dt, diffusion, layer_thickness, thickness, elevation, bed_soil,
           bed_water, loose, loose_soil, loose_water, erosion, cell_area, icr_loose_at_node,
-          icr_bed_at_node, c_max, relation, delta, node_code, x0, y0, dx, nrows, ncols):
+          icr_bed_at_node, c_max, relation, delta, node_code, x0, y0, dx, nrows, ncols,
+          grav_accel, rest_froude):
     """Moving particles take up soil from the bed beneath them (module docstring).
+
+    Only a flow takes up its bed: a particle slower than ``rest_froude``
+    times ``sqrt(g h)`` (still water in a hollow, or the water a deposit has
+    just shed) does not, so that the same water cannot take up a deposit,
+    lay it down at rest and take it up again without end.
 
     The slope that sets the carrying limit is the steepest descent from the
     particle's node: a hollow's floor cannot be carried out of it, so erosion
@@ -272,6 +278,8 @@ def erode(data, state, n, dt, diffusion, layer_thickness, thickness, elevation, 
         soil = data[SOIL, i]
         if h * h <= 0.0:
             continue  # no depth, or a film so thin that its rate D / h**2 overflows
+        if data[VX, i] ** 2 + data[VY, i] ** 2 < rest_froude * rest_froude * grav_accel * h:
+            continue  # still
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         on_loose = loose[node] > 0.0
         if on_loose:
@@ -366,6 +374,7 @@ def settle_and_remove(
     dx,
     nrows,
     ncols,
+    c_max,
 ):
     """Raise the node maxima, then remove the particles that left or came to rest.
 
@@ -379,8 +388,13 @@ def settle_and_remove(
     rest for ``settle_time`` seconds joins the bed as loose deposit, spread
     over the interior nodes under its kernel (Wendland weights of smoothing
     length ``spread_length``, normalised to one), so that deposits are smooth
-    and exactly conservative. The remaining particles are compacted to the
-    front, keeping their order.
+    and exactly conservative. The bed takes its soil with the water that the
+    pores hold at ``c_max`` (a deposit is saturated soil, not a puddle): a
+    particle wetter than that leaves the rest of its water as a water
+    particle where it was, moving again, which runs on or ponds (water has no
+    yield, so it never joins the bed this way). ``c_max`` 0 lays every
+    particle whole (the end of a run). The remaining particles are compacted
+    to the front, keeping their order.
 
     Returns
     -------
@@ -415,6 +429,15 @@ def settle_and_remove(
         if st == HALTED and data[REST_TIME, i] >= settle_time:
             volume = data[VOLUME, i]
             soil = data[SOIL, i]
+            # The bed takes the soil with the water its pores hold at c_max; a
+            # particle wetter than that leaves the rest as water, which runs on.
+            excess = volume - soil / c_max if c_max > 0.0 else 0.0
+            sheds = excess > 1e-9 * volume
+            if sheds:
+                volume = soil / c_max
+                data[VOLUME, i] = excess
+                data[SOIL, i] = 0.0
+                data[REST_TIME, i] = 0.0
             row = node // ncols
             col = node % ncols
             total = 0.0
@@ -449,6 +472,12 @@ def settle_and_remove(
                     bed_water[k] += w * (volume - soil)
             dep_soil += soil
             dep_water += volume - soil
+            if sheds:
+                if keep != i:
+                    for q in range(nq):
+                        data[q, keep] = data[q, i]
+                state[keep] = MOVING
+                keep += 1
             continue
         if keep != i:
             for q in range(nq):

@@ -463,20 +463,25 @@ class ParticleSolver:
         with self.kernel_threads(self.particles.n, heavy=False):
             return int(_first_non_finite(self.particles.data, self.particles.n))
 
-    def settle(self, arrays, bed, settle_time, time):
+    def settle(self, arrays, bed, settle_time, time, deposit_concentration=None):
         """Tally the particles that left and let those at rest ``settle_time`` join the bed.
 
         ``time`` is the event time at the end of the sub-step (for arrival times).
+        Deposits are laid at ``deposit_concentration`` (by default c_max: the
+        water beyond the pores stays a particle; 0: particles join whole),
+        see :func:`.bed.settle_and_remove`.
         """
         p = self.particles
         ph = self.physics
         geo = self.geometry
+        if deposit_concentration is None:
+            deposit_concentration = ph.max_concentration
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, settle_time, arrays.thickness, arrays.surface, bed.soil,
             bed.water, bed.loose, bed.loose_soil, bed.loose_water, arrays.deposit,
             arrays.max_depth, arrays.max_speed, arrays.node_code,
             max(ph.smoothing_length, geo.dx), arrays.max_flux, arrays.arrival,
-            arrays.arrival_depth, time, *geo.args(),
+            arrays.arrival_depth, time, *geo.args(), deposit_concentration,
         )
         p.n = kept
         self.outflow_soil += out_s
@@ -485,10 +490,13 @@ class ParticleSolver:
         self.deposited_water += dep_w
 
     def deposit_all(self, arrays, bed):
-        """Let every particle join the bed where it is, now (a run whose time is up)."""
+        """Let every particle join the bed where it is, now (a run whose time is up).
+
+        Whole: the water of a wet particle joins the bed with its soil.
+        """
         p = self.particles
         p.state[: p.n] = HALTED
-        self.settle(arrays, bed, 0.0, arrays.clock[0])
+        self.settle(arrays, bed, 0.0, arrays.clock[0], deposit_concentration=0.0)
 
     def mix(self, particles, cells, dt, rate):
         """Soil-water exchange between particles over ``dt``, in shorter steps.
@@ -525,7 +533,7 @@ class ParticleSolver:
             arrays.surface, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
             arrays.erosion, self.geometry.cell_area, arrays.icr_max, arrays.icr_bed,
             ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
-            *self.geometry.args(),
+            *self.geometry.args(), ph.grav_accel, REST_FROUDE,
         )
         self.entrained_soil += ent_s
         self.entrained_water += ent_w

@@ -57,3 +57,61 @@ def test_release_takes_loose_deposit_before_in_situ_soil():
     assert bed.loose[0] == 0.0
     assert thickness[0] == pytest.approx(0.7) and elevation[0] == pytest.approx(4.5)
     assert bed.soil_volume() == pytest.approx(0.6 * 0.7, rel=1e-12)
+
+
+def _settle_one(volume, soil, c_max):
+    """One wet particle at rest on the middle node of a 3 x 3 raster, through settle_and_remove.
+
+    Returns what the kernel returns and the bed's soil and water columns.
+    """
+    from landlab_debris.bed import settle_and_remove
+    from landlab_debris.particles import REST_TIME, SOIL, VOLUME, X, Y
+    from landlab_debris.physics.integrate import HALTED
+
+    data = np.zeros((11, 1))
+    data[X, 0], data[Y, 0] = 1.0, 1.0
+    data[VOLUME, 0], data[SOIL, 0], data[REST_TIME, 0] = volume, soil, 5.0
+    state = np.array([HALTED], dtype=np.int8)
+    nodes = np.zeros(9)
+    bed_soil, bed_water = np.zeros(9), np.zeros(9)
+    code = np.full(9, 2, dtype=np.int8)
+    code[4] = 0  # the middle node is the only interior one
+    arrival = np.full(9, np.nan)
+    kept, *volumes = settle_and_remove(
+        data, state, 1, 1.0, nodes.copy(), nodes.copy(), bed_soil, bed_water, nodes.copy(),
+        nodes.copy(), nodes.copy(), nodes.copy(), nodes.copy(), nodes.copy(), code, 1.0,
+        nodes.copy(), arrival, 0.1, 0.0, 0.0, 0.0, 1.0, 3, 3, c_max)
+    return kept, volumes, data[:, :kept], state[:kept], bed_soil, bed_water
+
+
+def test_a_wet_particle_at_rest_lays_saturated_soil_and_its_other_water_runs_on():
+    """A deposit is soil at c_max with its pore water, not a puddle (docs/model.md Section 6).
+
+    Until 15 Dec 2026 a particle joined the bed whole, water and all: under
+    rain, water-rich film particles that stopped between two pulses took a
+    third of a storm's rain into the bed, and the soil the storm delivered
+    depended on ``rain_particle_depth`` (11 % between 5 and 2.5 mm).
+    """
+    from landlab_debris.particles import SOIL, VOLUME
+    from landlab_debris.physics.integrate import MOVING
+
+    kept, (out_s, out_w, dep_s, dep_w), left, state, bed_soil, bed_water = _settle_one(
+        1.0, 0.3, 0.6)
+    assert (out_s, out_w) == (0.0, 0.0)
+    assert dep_s == pytest.approx(0.3) and bed_soil.sum() == pytest.approx(0.3)
+    pores = 0.3 * (1.0 - 0.6) / 0.6
+    assert dep_w == pytest.approx(pores) and bed_water.sum() == pytest.approx(pores)
+    # the rest of the water is a water particle, moving again, where it was
+    assert kept == 1 and state[0] == MOVING
+    assert left[VOLUME, 0] == pytest.approx(1.0 - 0.3 / 0.6) and left[SOIL, 0] == 0.0
+    # soil and water are each conserved exactly
+    assert bed_soil.sum() + left[SOIL, 0] == pytest.approx(0.3, rel=1e-15)
+    assert bed_water.sum() + left[VOLUME, 0] == pytest.approx(0.7, rel=1e-15)
+
+
+def test_a_saturated_particle_and_the_end_of_a_run_lay_particles_whole():
+    kept, (_, _, dep_s, dep_w), _, _, bed_soil, bed_water = _settle_one(1.0, 0.6, 0.6)
+    assert kept == 0 and dep_s == pytest.approx(0.6) and dep_w == pytest.approx(0.4)
+    kept, (_, _, dep_s, dep_w), _, _, bed_soil, bed_water = _settle_one(1.0, 0.3, 0.0)
+    assert kept == 0 and (dep_s, dep_w) == (pytest.approx(0.3), pytest.approx(0.7))
+    assert bed_water.sum() == pytest.approx(0.7)

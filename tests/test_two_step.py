@@ -10,6 +10,7 @@ the valley mouth it took up from the loose deposit.
 import numpy as np
 import pytest
 
+from cases import HALF_COURANT
 from landlab_debris.synthetic import BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment
 from landlab_debris.workflow import format_two_step, two_step_event
 
@@ -65,6 +66,36 @@ def test_the_event_does_not_depend_on_the_length_of_the_calls(event):
     assert short["entrained_soil"] == r["entrained_soil"]
     for name in ("debris_flow__net_bed_change", "debris_flow__max_flow_depth", "soil__depth"):
         np.testing.assert_array_equal(grid_short.at_node[name], grid.at_node[name], err_msg=name)
+
+
+def _delivered_over_seeds(**keywords):
+    """Mean soil past the mouth (m3) over two seeds of the seeding jitter."""
+    return np.mean([_run(seed=seed, **keywords)[1]["delivered_soil"] for seed in (0, 1)])
+
+
+@pytest.fixture(scope="module")
+def delivered_at_defaults(event):
+    # seed 0 is the module's event
+    return np.mean([event[1]["delivered_soil"], _run(seed=1)[1]["delivered_soil"]])
+
+
+@pytest.mark.parametrize("keywords", [{"rain_particle_depth": 0.0025},
+                                      {"courant_number": HALF_COURANT}],
+                         ids=["half rain_particle_depth", "half step"])
+def test_the_delivered_soil_is_set_by_the_physics(delivered_at_defaults, keywords):
+    """The same soil past the mouth with half the rain's particle size, and at half the step.
+
+    Means over two seeds. 7 %: the seeds scatter by 1-3 %, and the rain a
+    cell holds until it gathers ``rain_particle_depth`` enters on average
+    half a threshold late (90 s of this 30-minute event at 5 mm: measured
+    5 mm / 2.5 mm 678 / 714 m3, default / half step 678 / 708 m3). Until 15 Dec
+    2026 a particle that came to rest joined the bed with all its water: the
+    film particles that stopped between two pulses of rain took a third of
+    the rain into the bed, and this event delivered 274 m3 (seed 0), 297 at
+    2.5 mm and 368 at half the step.
+    """
+    delivered = _delivered_over_seeds(**keywords)
+    assert delivered == pytest.approx(delivered_at_defaults, rel=0.07)
 
 
 def test_the_deposit_is_on_the_fan_and_the_lower_channel(event):
