@@ -103,8 +103,10 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
     (``bed_critical_slope``). What it takes up counts against that limit
     with the water it brings, so a thin film takes up a skin of soil, not a
     hillside, and the uptake does not depend on the particle size. Particles
-    that come to rest join the bed as loose deposit, spread over the nodes
-    under their kernel; a flow erodes loose deposit before in-situ soil.
+    that come to rest join the bed as loose deposit, saturated soil at
+    ``max_concentration`` spread over the nodes under their kernel (the rest
+    of their water stays in the flow); still water takes up no bed, and a
+    flow erodes loose deposit before in-situ soil.
 
     Thicknesses: every field holds vertical thicknesses (m), as Landlab's
     ``soil__depth`` does; on slopes the model uses the bed-normal depth
@@ -163,10 +165,9 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
     rain_particle_depth : float, optional
         Depth of runoff (m) a cell gathers before it becomes water particles;
         until then it is pending (``budget.water.pending``) and carried over.
-        Smaller: rain enters sooner, as more and smaller particles. The soil
-        a storm delivers still depends on it (an open defect, docs/model.md
-        Section 8: 11 % more at 2.5 mm than at 5 mm in the two-step demo):
-        check a result at half the value.
+        Smaller: rain enters sooner, as more and smaller particles (and the
+        run costs more); the soil a storm delivers moves by a few percent
+        between 5 and 2.5 mm (docs/model.md Section 8).
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
         of a follow-up study with this model. It sets the mixing between
@@ -235,9 +236,9 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
     yield_exponent : float, optional
         m in Eq. (3).
     settle_time : float, optional
-        Time (s) a particle must be held at rest before it joins the bed.
-        Under rain it matters more than it should (docs/model.md Section 8):
-        particles that stop between two pulses of rain join the bed first.
+        Time (s) a particle must be held at rest before its soil joins the
+        bed, at ``max_concentration`` with the water of its pores; the rest of
+        its water stays in the flow as a water particle.
     relaxation_steps : int, optional
         Largest number of pressure-only steps (FIRE energy minimisation) that
         relax each new batch of particles inside the cells it was seeded in,

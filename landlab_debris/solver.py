@@ -13,8 +13,8 @@ One sub-step (docs/model.md Section 9):
 6. entrainment: moving particles take up soil from the bed beneath them,
    towards what they can carry (:mod:`.bed`);
 7. the node maxima of depth and speed are raised, particles that left are
-   tallied, particles held at rest for the settle time join the bed
-   (:mod:`.bed`).
+   tallied, particles held at rest for the settle time join the bed as
+   saturated soil, and their other water runs on (:mod:`.bed`).
 
 The solver works on plain arrays handed to it by the component: the surface
 elevation, the bed thickness and the per-node parameters, all updated in place.
