@@ -279,7 +279,7 @@ def erode(data, state, n, dt, diffusion, layer_thickness, thickness, elevation, 
         if h * h <= 0.0:
             continue  # no depth, or a film so thin that its rate D / h**2 overflows
         if data[VX, i] ** 2 + data[VY, i] ** 2 < rest_froude * rest_froude * grav_accel * h:
-            continue  # still
+            continue  # still water: only a flow takes up its bed
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         on_loose = loose[node] > 0.0
         if on_loose:
