@@ -10,9 +10,11 @@ rain enters as particles in pulses of ``rain_particle_depth`` every
 ``rain_particle_depth / r`` (200 s at 5 mm), so the water on the plane swings
 by a quarter about its mean; the mean over whole pulses and the outflow rate
 are what the physics fixes. Checked at 5 and 2.5 mm, on 5 m and 2.5 m
-cells, at the default step and half of it. (Measured: 0.98-1.00 of the
-equilibrium water at 5, 2.5 and 1.25 mm; pulsed input sits a little below the
-steady one, since the water on a slope grows as the 3/5 power of its inflow.)
+cells, at the default step and half of it. (Measured: 0.976 / 0.999 / 1.008
+of the equilibrium water at 5 / 2.5 / 1.25 mm, 0.982 on 2.5 m cells, 0.982 at
+half the step; the outflow rate within 0.3 % of the rain. Pulsed input sits a
+little below the steady one, since the water on a slope grows as the 3/5
+power of its inflow.)
 """
 
 import math
@@ -70,8 +72,9 @@ def equilibrium_water(grid):
 def test_rain_on_a_plane_reaches_the_kinematic_wave_equilibrium(dx, depth, courant):
     on_plane, outflow, flow = raining_plane(dx, depth, courant)
     grid = flow.grid
-    # 5 %: pulses sit below the steady input by up to 2 % (the 3/5 power),
-    # and the sheet's kernel depth at its thin head reads about 2 % low
+    # 5 %: pulsed input sits up to 2.5 % below the steady equilibrium (the 3/5
+    # power, measured); a sheet running at 0.72 of its Manning speed (as
+    # before 15 Dec 2026) would hold 0.72**-0.6 = 1.22 times the water
     assert on_plane.mean() == pytest.approx(equilibrium_water(grid), rel=0.05)
     # what falls leaves: the outflow rate is the rain on the plane, to 1 %
     rain_in = INTENSITY * 1e-3 / 3600.0 * grid.dx ** 2 * grid.number_of_core_nodes
