@@ -54,7 +54,7 @@ from numba import njit
 
 from .particles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
 from .physics.friction import concentration_of
-from .physics.integrate import HALTED, LEFT, MOVING
+from .physics.integrate import HALTED, LEFT, MOVING, rest_speed_squared
 from .physics.kernel import wendland
 from .terrain import INTERIOR, downhill_slope, node_of
 
@@ -278,7 +278,7 @@ def erode(data, state, n, dt, diffusion, layer_thickness, thickness, elevation, 
         soil = data[SOIL, i]
         if h * h <= 0.0:
             continue  # no depth, or a film so thin that its rate D / h**2 overflows
-        if data[VX, i] ** 2 + data[VY, i] ** 2 < rest_froude * rest_froude * grav_accel * h:
+        if data[VX, i] ** 2 + data[VY, i] ** 2 < rest_speed_squared(h, grav_accel, rest_froude):
             continue  # still water: only a flow takes up its bed
         slope = downhill_slope(node, elevation, node_code, dx, nrows, ncols)
         on_loose = loose[node] > 0.0

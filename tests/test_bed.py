@@ -65,10 +65,10 @@ def _settle_one(volume, soil, c_max):
     Returns what the kernel returns and the bed's soil and water columns.
     """
     from landlab_debris.bed import settle_and_remove
-    from landlab_debris.particles import REST_TIME, SOIL, VOLUME, X, Y
+    from landlab_debris.particles import N_QUANTITIES, REST_TIME, SOIL, VOLUME, X, Y
     from landlab_debris.physics.integrate import HALTED
 
-    data = np.zeros((11, 1))
+    data = np.zeros((N_QUANTITIES, 1))
     data[X, 0], data[Y, 0] = 1.0, 1.0
     data[VOLUME, 0], data[SOIL, 0], data[REST_TIME, 0] = volume, soil, 5.0
     state = np.array([HALTED], dtype=np.int8)

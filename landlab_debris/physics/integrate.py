@@ -45,6 +45,16 @@ HALTED = 1  # held at rest by the yield term, or creeping under it
 LEFT = 2  # crossed an outlet
 
 
+@njit(cache=True)
+def rest_speed_squared(depth, grav_accel, rest_froude):
+    """Square of the rest speed ``rest_froude sqrt(g h)`` (m2/s2) of a particle ``depth`` deep.
+
+    Slower than it, a particle creeps (:func:`advance` may count it at rest)
+    and takes up no bed (:func:`.bed.erode`).
+    """
+    return rest_froude * rest_froude * grav_accel * depth
+
+
 @njit(parallel=True, cache=True)
 def advance(
     x,
@@ -144,7 +154,7 @@ def advance(
         ny = py + dt * uy
         nx, ny, ux, uy, left = confine(nx, ny, ux, uy, px, py, node_code, x0, y0, dx, nrows, ncols)
         speed2 = ux * ux + uy * uy
-        rest_speed2 = rest_froude * rest_froude * grav_accel * h
+        rest_speed2 = rest_speed_squared(h, grav_accel, rest_froude)
         if left:
             state[i] = LEFT
             n_left += 1
