@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from .particles import AX, SOIL, VOLUME, VX, VY, X, Y
+from .particles import SOIL, SOIL_GAIN, VOLUME, VX, VY, X, Y
 from .physics.sph import kernel_sums_at_points
 from .terrain import WALL
 
@@ -60,9 +60,10 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
         data[q, images] = data[q, mirrored]
     x = data[X, :total]
     y = data[Y, :total]
-    # Momentum (volume times speed) goes into the pressure-acceleration row,
-    # which the next force pass rewrites anyway: no copy of the particles.
-    momentum = data[AX, :total]
+    # Momentum (volume times speed) goes into the soil-gain row, which the
+    # next force pass rewrites before it is read (not the pressure
+    # acceleration's: the next pass reads it): no copy of the particles.
+    momentum = data[SOIL_GAIN, :total]
     np.hypot(data[VX, :total], data[VY, :total], out=momentum)
     momentum *= data[VOLUME, :total]
     cols = np.arange(
@@ -79,8 +80,8 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     py = geo.y0 + (nodes // geo.ncols) * geo.dx
     ox, oy, ncx, ncy, start, items = solver.cell_list(p, total, reach)
     sums = np.empty((3, nodes.size))
-    kernel_sums_at_points(px, py, x, y, data, np.array([VOLUME, AX, SOIL]), total, ox, oy, ncx,
-                          ncy, reach, start, items, smoothing, sums)
+    kernel_sums_at_points(px, py, x, y, data, np.array([VOLUME, SOIL_GAIN, SOIL]), total, ox, oy,
+                          ncx, ncy, reach, start, items, smoothing, sums)
     depth[nodes] = sums[0]
     wet = sums[0] > 0.0
     speed[nodes[wet]] = sums[1][wet] / sums[0][wet]

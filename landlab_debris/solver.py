@@ -182,7 +182,7 @@ class ParticleSolver:
         self.entrained_soil = 0.0
         self.entrained_water = 0.0
         self.mixing_substeps = 0
-        self.scratch = np.zeros((4, 0))
+        self.scratch = np.zeros((SCRATCH_ROWS, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
         self._threads = None  # the caller's numba thread count, while a step runs
         self.pair_work = pair_work(0)
@@ -220,8 +220,8 @@ class ParticleSolver:
         data = particles.data
         if self.ghost_source.size < n_ghosts:
             self.ghost_source = np.zeros(max(n_ghosts, 2 * self.ghost_source.size), dtype=np.int64)
-        fill_ghosts(data[X], data[Y], data[VX], data[VY], data[VOLUME], n, counts, offsets,
-                    reach, node_code, *geo.args(), self.ghost_source)
+        fill_ghosts(data[X], data[Y], data[VX], data[VY], data[AX], data[AY], data[VOLUME], n,
+                    counts, offsets, reach, node_code, *geo.args(), self.ghost_source)
         return n_ghosts
 
     def cell_work_rows(self, n):
@@ -315,6 +315,7 @@ class ParticleSolver:
                 ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
                 new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
                 self.scratch_row(n, 3), self.pair_work_for(n + n_ghosts),
+                last_ax=data[AX], last_ay=data[AY], depth_accel_out=self.scratch_row(n, 4),
             )
         data[DEPTH, :n] = new_depth
         return (cells, cell_size), float(rates.max()) if mixing else 0.0
@@ -329,11 +330,12 @@ class ParticleSolver:
         """Work vector number ``which`` of length ``n``, reused between steps.
 
         Rows 0 and 1 are free between two uses; row 2 holds the signal speeds
-        of the last force pass, for :meth:`time_step`, row 3 its depth rates,
-        for the depth carried over the move.
+        of the last force pass, for :meth:`time_step`, rows 3 and 4 its depth
+        rates and the depth's second derivatives, for the depth carried over
+        the move.
         """
         if self.scratch.shape[1] < n:
-            grown = np.zeros((4, max(n, int(1.25 * self.scratch.shape[1]))))
+            grown = np.zeros((SCRATCH_ROWS, max(n, int(1.25 * self.scratch.shape[1]))))
             grown[:, :self.scratch.shape[1]] = self.scratch
             self.scratch = grown
         return self.scratch[which, :n]
@@ -442,7 +444,7 @@ class ParticleSolver:
         if mixing:
             self.exchange_with_bed(p, dt, arrays, bed)
         if ph.variable_smoothing:
-            carry_depth(p.data[DEPTH], self.scratch_row(n, 3), n, dt)
+            carry_depth(p.data[DEPTH], self.scratch_row(n, 3), self.scratch_row(n, 4), n, dt)
         self.settle(arrays, bed, ph.settle_time, arrays.clock[0] + dt)
         arrays.clock[0] += dt
         self.substeps += 1
@@ -641,6 +643,8 @@ def _first_non_finite(data, n):
 SMOOTHING_FACTOR = math.sqrt(2.0)
 #: Particles per chunk of the parallel loops' dynamic schedule.
 PARALLEL_CHUNK = 512
+#: Work vectors of a sub-step (:meth:`ParticleSolver.scratch_row`).
+SCRATCH_ROWS = 5
 #: Fewest particles for which the pair pass and the move, and the light
 #: loops of a sub-step, run on more than one thread
 #: (:meth:`ParticleSolver.kernel_threads`).

@@ -214,8 +214,8 @@ def count_ghosts(x, y, n, reach, node_code, near_wall, x0, y0, dx, nrows, ncols,
 
 
 @njit(parallel=True, cache=True)
-def fill_ghosts(x, y, vx, vy, volume, n, counts, offsets, reach, node_code, x0, y0, dx,
-                nrows, ncols, source):
+def fill_ghosts(x, y, vx, vy, ax, ay, volume, n, counts, offsets, reach, node_code, x0, y0,
+                dx, nrows, ncols, source):
     """Append the wall images after the ``n`` particles.
 
     ``offsets[i]`` is where the images of particle ``i`` start (``n`` plus the
@@ -223,8 +223,10 @@ def fill_ghosts(x, y, vx, vy, volume, n, counts, offsets, reach, node_code, x0, 
     the particle it mirrors. An image moves as the mirror image of its
     particle (the velocity component normal to the face reversed), so that
     a particle running at a wall closes on its image at twice its normal
-    speed. ``x``, ``y``, ``vx``, ``vy`` and ``volume`` must hold room for the
-    images.
+    speed; its acceleration ``ax, ay`` (the last pressure acceleration, which
+    the depth carried over a step reads) is mirrored the same way. ``x``,
+    ``y``, ``vx``, ``vy``, ``ax``, ``ay`` and ``volume`` must hold room for
+    the images.
     """
     for i in prange(n):
         if counts[i] == 0:
@@ -239,6 +241,8 @@ def fill_ghosts(x, y, vx, vy, volume, n, counts, offsets, reach, node_code, x0, 
                 y[g] = py
                 vx[g] = -vx[i]
                 vy[g] = vy[i]
+                ax[g] = -ax[i]
+                ay[g] = ay[i]
                 g += 1
         for b in range(2, 4):
             if not np.isnan(faces[b]):
@@ -246,6 +250,8 @@ def fill_ghosts(x, y, vx, vy, volume, n, counts, offsets, reach, node_code, x0, 
                 y[g] = 2.0 * faces[b] - py
                 vx[g] = vx[i]
                 vy[g] = -vy[i]
+                ax[g] = ax[i]
+                ay[g] = -ay[i]
                 g += 1
         for a in range(2):
             for b in range(2, 4):
@@ -254,6 +260,8 @@ def fill_ghosts(x, y, vx, vy, volume, n, counts, offsets, reach, node_code, x0, 
                     y[g] = 2.0 * faces[b] - py
                     vx[g] = -vx[i]
                     vy[g] = -vy[i]
+                    ax[g] = -ax[i]
+                    ay[g] = -ay[i]
                     g += 1
         for k in range(offsets[i], g):
             volume[k] = volume[i]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import flat_grid
+from cases import COURANT, HALF_COURANT, flat_grid
 from landlab_debris import DebrisFlowParticles
 
 
@@ -52,6 +52,32 @@ def test_lake_at_rest_stays_at_rest(per_cell):
     assert np.all(np.abs(depth - 1.0) < 0.05)
     assert np.all(grid.at_node["surface_water__depth"] == 0.0)
     assert flow.budget.water.moving == pytest.approx(400.0, rel=1e-12)
+    assert flow.budget.relative_error < 1e-9
+
+
+@pytest.mark.parametrize("courant", [COURANT, HALF_COURANT])
+@pytest.mark.parametrize("per_cell", [1, 2])
+def test_a_lake_at_one_or_two_particles_per_cell_stays_at_rest_for_minutes(per_cell, courant):
+    """Three minutes of a lake at rest at the fewest particles per cell.
+
+    There the smoothing length follows the depth most closely (H = 1.4 and
+    1 particle spacings), and a depth carried over the move at the
+    velocities before the step, not those the particles move with, let
+    the lake ripple: at ``courant_number`` 0.4 it reached 2e-2 m/s after
+    100 s and 0.6 m/s after 150 s at one particle per cell, 6e-3 m/s at
+    two; at 0.3 still 5e-3 m/s after 150 s. The one-minute test above did
+    not see it. Now it stays near 1e-4 m/s, as at 0.1.
+    """
+    grid = flat_grid((22, 22))
+    water = grid.add_zeros("surface_water__depth", at="node")
+    water[grid.core_nodes] = 1.0
+    flow = DebrisFlowParticles(grid, particle_height=1.0 / per_cell, courant_number=courant)
+    speeds = []
+    for _ in range(6):
+        flow.run_one_step(30.0)
+        p = flow.particles
+        speeds.append(float(np.max(np.hypot(p["vx"], p["vy"]))))
+    assert max(speeds) < 1e-3, speeds
     assert flow.budget.relative_error < 1e-9
 
 

@@ -216,28 +216,34 @@ def stable_time_step(signal, vx, vy, n, smoothing_length, cell_size, courant_num
 
 
 @njit(parallel=True, cache=True)
-def carry_depth(depth, depth_rate, n, dt):
-    """Carry each depth over a step with its rate: ``h <- h exp(dt dh/dt / h)``.
+def carry_depth(depth, depth_rate, depth_accel, n, dt):
+    """Carry each depth over a step: ``h <- h exp(dt (dh/dt + dt d2h/dt2) / h)``.
 
-    ``depth_rate`` is the SPH continuity rate of the summed depth
-    (:func:`.sph.depth_and_pressure`). The exponential form keeps the depth
-    positive for any step and is exact for a uniform divergence. Used only
-    to set the next smoothing lengths (``H = sqrt(2 V / h)``): taken from the
-    depth before the move, they lag one step behind the flow, which feeds
-    the motion back into the pressure and bounds the stable step.
+    ``depth_rate`` is the SPH continuity rate of the summed depth at the
+    velocities before the step, ``depth_accel`` its change with the
+    velocities over the step (:func:`.sph.depth_and_pressure`): the particles
+    move with the velocities after the step, so ``dh/dt + dt d2h/dt2`` is the
+    rate of the move itself. The exponential form keeps the depth positive
+    for any step and is exact for a uniform divergence. Used only to set the
+    next smoothing lengths (``H = sqrt(2 V / h)``): taken from the depth
+    before the move, they lag one step behind the flow, which feeds the
+    motion back into the pressure and bounds the stable step; carried at
+    the rate before the step, they lag by ``dt`` in the velocities, which
+    let a lake at one particle per cell start to ripple after a minute at
+    ``courant_number`` 0.3 (docs/model.md Section 9).
 
     Examples
     --------
     >>> import numpy as np
     >>> h = np.array([1.0, 0.5, 0.0])
-    >>> carry_depth(h, np.array([0.1, -0.5, 1.0]), 3, 0.2)
+    >>> carry_depth(h, np.array([0.1, -0.5, 1.0]), np.array([0.5, 0.0, 0.0]), 3, 0.2)
     >>> [round(float(v), 6) for v in h]
-    [1.020201, 0.409365, 0.0]
+    [1.040811, 0.409365, 0.0]
     """
     for i in prange(n):
         h = depth[i]
         if h > 0.0:
-            depth[i] = h * math.exp(dt * depth_rate[i] / h)
+            depth[i] = h * math.exp(dt * (depth_rate[i] + dt * depth_accel[i]) / h)
 
 
 @njit(cache=True)

@@ -242,9 +242,11 @@ def _cell_beyond(column, gap_y, xi, hi, origin_x, cell_size, largest):
 #: Rows of the packed copy of the points that the pair loop reads
 #: (:func:`pack_points`): position, velocity, volume, smoothing length, and,
 #: for the mixing, soil concentration, last depth and the volume that mixes
-#: (the particle's own, 0 for a wall image, which is closed to soil and water).
-PACK_X, PACK_Y, PACK_VX, PACK_VY, PACK_V, PACK_H, PACK_C, PACK_D, PACK_MIX = range(9)
-PACK_ROWS = 9
+#: (the particle's own, 0 for a wall image, which is closed to soil and water),
+#: and the last pressure acceleration (for the depth's second derivative).
+(PACK_X, PACK_Y, PACK_VX, PACK_VY, PACK_V, PACK_H, PACK_C, PACK_D, PACK_MIX, PACK_AX,
+ PACK_AY) = range(11)
+PACK_ROWS = 11
 #: Coordinate of the null point: far enough from any target that every pair
 #: term is exactly 0, near enough that its squared distance is finite.
 NULL_DISTANCE = 1e150
@@ -252,7 +254,7 @@ NULL_DISTANCE = 1e150
 
 @njit(parallel=True, cache=True)
 def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing, soil,
-                last_depth, out):
+                last_depth, ax, ay, out):
     """Copy what the pair loop reads of the points into ``out``, in cell order.
 
     ``out[PACK_*, k]`` holds the values of point ``cell_items[k]``, for the
@@ -270,7 +272,7 @@ def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing
     >>> import numpy as np
     >>> out = np.empty((PACK_ROWS, 3))
     >>> v = np.array([1.0, 2.0])
-    >>> pack_points(np.array([1, 0]), 2, 1, v, v, v, v, v, v, v, v, out)
+    >>> pack_points(np.array([1, 0]), 2, 1, v, v, v, v, v, v, v, v, v, v, out)
     >>> out[PACK_X].tolist(), out[PACK_C].tolist(), out[PACK_MIX].tolist()
     ([2.0, 1.0, 1e+150], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0])
     """
@@ -282,6 +284,8 @@ def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing
         out[PACK_VY, k] = vy[j]
         out[PACK_V, k] = volume[j]
         out[PACK_H, k] = smoothing[j]
+        out[PACK_AX, k] = ax[j]
+        out[PACK_AY, k] = ay[j]
         if j < n_targets:
             out[PACK_C, k] = soil[j] / volume[j]
             out[PACK_D, k] = last_depth[j]
@@ -318,7 +322,7 @@ def _maximum(typingctx, a, b):
 
 
 @njit(cache=True, fastmath=PAIR_SUM_FASTMATH, error_model="numpy")
-def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
+def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, axi, ayi, ci, depth_i,
                diffusion, vi, grav_accel, sph, paper_stiffness, particle_spacing,
                particle_volume):
     """The pair sums of one target over the packed points ``candidates[:n]``.
@@ -331,7 +335,8 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
     :func:`_maximum`.
 
     Returns the sums of depth, pressure acceleration (x, y), soil gain,
-    exchange rate and depth rate, and the largest squared closing speed.
+    exchange rate, depth rate and the depth's second derivative, and the
+    largest squared closing speed.
     """
     px = packed[PACK_X]
     py = packed[PACK_Y]
@@ -342,12 +347,15 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
     pc = packed[PACK_C]
     pd = packed[PACK_D]
     pmix = packed[PACK_MIX]
+    pax = packed[PACK_AX]
+    pay = packed[PACK_AY]
     depth = 0.0
     ax = 0.0
     ay = 0.0
     gain = 0.0
     rate = 0.0
     depth_rate = 0.0
+    depth_accel = 0.0
     closing2 = 0.0
     for m in range(n):
         k = candidates[m]
@@ -367,6 +375,7 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
         # 1e300, 1) is 1 there and 0 beyond, without a branch
         closing2 = _maximum(closing2, (dvx * dvx + dvy * dvy) * min(w * 1e300, 1.0))
         depth_rate -= vj * slope_r * (dx * dvx + dy * dvy)
+        depth_accel -= vj * slope_r * (dx * (axi - pax[k]) + dy * (ayi - pay[k]))
         if sph:
             f = grav_accel * vj * slope_r
         elif r > 1e-12 * hi:
@@ -382,14 +391,14 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
         k_ij = k_ij if r2 > 0.0 else 0.0
         gain += k_ij * (pc[k] - ci)
         rate += k_ij
-    return depth, ax, ay, gain, rate, depth_rate, closing2
+    return depth, ax, ay, gain, rate, depth_rate, depth_accel, closing2
 
 
 @njit(cache=True)
 def _add_sums(total, sums):
     """``total`` plus the sums of :func:`_pair_sums`, and the larger maximum."""
     return (total[0] + sums[0], total[1] + sums[1], total[2] + sums[2], total[3] + sums[3],
-            total[4] + sums[4], total[5] + sums[5], max(total[6], sums[6]))
+            total[4] + sums[4], total[5] + sums[5], total[6] + sums[6], max(total[7], sums[7]))
 
 
 def pair_work(n_points):
@@ -435,6 +444,9 @@ def depth_and_pressure(
     signal_out,
     depth_rate_out,
     work=None,
+    last_ax=None,
+    last_ay=None,
+    depth_accel_out=None,
 ):
     """Kernel depth, pressure acceleration and mixing rate of the first ``n_targets`` points.
 
@@ -506,26 +518,41 @@ def depth_and_pressure(
     work : tuple of ndarray, optional
         :func:`pair_work` of at least as many points, reused between calls;
         allocated if not given.
+    last_ax, last_ay : ndarray of float, optional
+        The pressure acceleration of every point (particles and images) at
+        the last pass (m/s2); they may be ``ax_out`` and ``ay_out`` (each
+        is read before it is written). 0 if not given.
+    depth_accel_out : ndarray of float, optional
+        Written: the depth's second derivative that the change of the
+        relative velocities over a step makes, ``-sum_j V_j (-W'/r) (x_i -
+        x_j) . (a_i - a_j)`` with the last accelerations (m/s2): the depth
+        rate after a step of ``dt`` is ``depth_rate + dt depth_accel``, so
+        that the depth carried over the move follows the velocities the
+        particles move with, not those before the step.
     """
     n_points = int(cell_start[ncx * ncy])
     if work is None or work[0].shape[1] <= n_points:
         work = pair_work(n_points)
     packed, candidates = work
+    if last_ax is None or last_ay is None:
+        last_ax = last_ay = np.zeros(n_points)
+    if depth_accel_out is None:
+        depth_accel_out = np.empty(n_targets)
     pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing, soil,
-                last_depth, packed)
-    _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_depth, origin_x,
-               origin_y, ncx, ncy, cell_size, cell_start, smoothing, cell_max, reach_of_cell,
-               grav_accel, pressure_model, paper_stiffness, particle_spacing, particle_volume,
-               diffusion, depth_out, ax_out, ay_out, gain_out, rate_out, signal_out,
-               depth_rate_out, candidates)
+                last_depth, last_ax, last_ay, packed)
+    _pair_pass(packed, n_points, n_targets, x, y, vx, vy, last_ax, last_ay, volume, soil,
+               last_depth, origin_x, origin_y, ncx, ncy, cell_size, cell_start, smoothing,
+               cell_max, reach_of_cell, grav_accel, pressure_model, paper_stiffness,
+               particle_spacing, particle_volume, diffusion, depth_out, ax_out, ay_out,
+               gain_out, rate_out, signal_out, depth_rate_out, depth_accel_out, candidates)
 
 
 @njit(parallel=True, cache=True, fastmath=PAIR_FASTMATH)
-def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_depth, origin_x,
-               origin_y, ncx, ncy, cell_size, cell_start, smoothing, cell_max, reach_of_cell,
-               grav_accel, pressure_model, paper_stiffness, particle_spacing, particle_volume,
-               diffusion, depth_out, ax_out, ay_out, gain_out, rate_out, signal_out,
-               depth_rate_out, candidates):
+def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, last_ax, last_ay, volume, soil,
+               last_depth, origin_x, origin_y, ncx, ncy, cell_size, cell_start, smoothing,
+               cell_max, reach_of_cell, grav_accel, pressure_model, paper_stiffness,
+               particle_spacing, particle_volume, diffusion, depth_out, ax_out, ay_out,
+               gain_out, rate_out, signal_out, depth_rate_out, depth_accel_out, candidates):
     """The loop over the targets of :func:`depth_and_pressure`.
 
     ``candidates`` holds a row per numba thread (:func:`pair_work`): each
@@ -543,6 +570,9 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
         vi = volume[i]
         vxi = vx[i]
         vyi = vy[i]
+        # read before ``ax_out[i]``, which may be the same array, is written
+        axi = last_ax[i]
+        ayi = last_ay[i]
         cx, cy = cell_coordinates(xi, yi, origin_x, origin_y, cell_size, ncx, ncy)
         reach = hi + reach_of_cell[cy * ncx + cx]
         # a larger H within reach than the target's own: test each cell
@@ -552,7 +582,7 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
         ci = soil[i] / vi
         depth_i = last_depth[i]
         # depth, ax, ay, gain, rate, depth rate, largest squared closing speed
-        total = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        total = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         n = 0
         for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
             gap_y = max(origin_y + jy * cell_size - yi, yi - origin_y - (jy + 1) * cell_size, 0.0)
@@ -593,7 +623,7 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
                     k += m
                     if n == PAIR_CHUNK:
                         total = _add_sums(total, _pair_sums(
-                            listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i,
+                            listed, n, packed, xi, yi, hi, vxi, vyi, axi, ayi, ci, depth_i,
                             diffusion, vi, grav_accel, sph, paper_stiffness, particle_spacing,
                             particle_volume))
                         n = 0
@@ -603,14 +633,15 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, volume, soil, last_dep
                 listed[n] = n_points  # the null point
                 n += 1
             total = _add_sums(total, _pair_sums(
-                listed, n, packed, xi, yi, hi, vxi, vyi, ci, depth_i, diffusion, vi,
+                listed, n, packed, xi, yi, hi, vxi, vyi, axi, ayi, ci, depth_i, diffusion, vi,
                 grav_accel, sph, paper_stiffness, particle_spacing, particle_volume))
-        depth, ax, ay, gain, rate, depth_rate, closing2 = total
+        depth, ax, ay, gain, rate, depth_rate, depth_accel, closing2 = total
         depth_out[i] = depth
         ax_out[i] = ax
         ay_out[i] = ay
         signal_out[i] = math.sqrt(grav_accel * depth) + math.sqrt(closing2)
         depth_rate_out[i] = depth_rate
+        depth_accel_out[i] = depth_accel
         if mixing:
             gain_out[i] = gain
             rate_out[i] = rate / vi
