@@ -1,5 +1,7 @@
 """Hard terrain and layers stay finite; a state that cannot go on stops cleanly (issue 9)."""
 
+import re
+
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -108,8 +110,10 @@ def test_a_non_finite_state_stops_naming_time_and_place(monkeypatch):
     with pytest.raises(FloatingPointError) as error:
         flow.run_one_step(1.0)
     message = str(error.value)
-    t = 1.0 + sum(calls)
-    assert f"t = {t!r} s" in message
+    # the clock is a running sum of the steps, so it matches ours to round-off
+    stated = re.search(r"at t = (\S+) s", message)
+    assert stated is not None and float(stated.group(1)) == pytest.approx(1.0 + sum(calls),
+                                                                          rel=1e-12)
     assert "particle 2 at x = " in message and "(node " in message
     assert {name: grid.at_node[name].tobytes() for name in grid.at_node} == before
     monkeypatch.undo()
