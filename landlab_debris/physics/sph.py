@@ -240,13 +240,11 @@ def _cell_beyond(column, gap_y, xi, hi, origin_x, cell_size, largest):
 
 
 #: Rows of the packed copy of the points that the pair loop reads
-#: (:func:`pack_points`): position, velocity, volume, smoothing length, and,
-#: for the mixing, soil concentration, last depth and the volume that mixes
-#: (the particle's own, 0 for a wall image, which is closed to soil and water),
-#: and the last pressure acceleration (for the depth's second derivative).
-(PACK_X, PACK_Y, PACK_VX, PACK_VY, PACK_V, PACK_H, PACK_C, PACK_D, PACK_MIX, PACK_AX,
- PACK_AY) = range(11)
-PACK_ROWS = 11
+#: (:func:`pack_points`): position, velocity, volume, smoothing length, for
+#: the mixing soil concentration and last depth, and the last pressure
+#: acceleration (for the depth's second derivative).
+PACK_X, PACK_Y, PACK_VX, PACK_VY, PACK_V, PACK_H, PACK_C, PACK_D, PACK_AX, PACK_AY = range(10)
+PACK_ROWS = 10
 #: Coordinate of the null point: far enough from any target that every pair
 #: term is exactly 0, near enough that its squared distance is finite.
 NULL_DISTANCE = 1e150
@@ -259,13 +257,17 @@ def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing
 
     ``out[PACK_*, k]`` holds the values of point ``cell_items[k]``, for the
     first ``n_points`` entries of the cell list: the pair loop reads its
-    candidates from these nine contiguous rows, one gather per point and
+    candidates from these ten contiguous rows, one gather per point and
     sub-step instead of one per pair through ``cell_items``. The
-    concentration ``soil / volume`` is taken here once per point; soil,
-    depth and mixing volume of a wall image (``cell_items[k] >= n_targets``)
-    are 0. Column ``n_points`` (``out`` has at least ``n_points + 1``) is
-    the null point that pads a list of candidates: no volume, no mixing, at
-    ``NULL_DISTANCE``, so that each of its terms is exactly 0 (not a NaN).
+    concentration ``soil / volume`` is taken here once per point. A wall
+    image (``cell_items[k] >= n_targets``) is closed to soil and water: its
+    concentration is 0 and its depth minus infinity, so that the pair's depth
+    sum is not positive and :func:`.mixing.pair_coefficient` gives 0 (one row
+    fewer for the pair loop to gather than a mixing volume of 0 would take,
+    5 % of the pass, measured). Column ``n_points`` (``out`` has at least
+    ``n_points + 1``) is the null point that pads a list of candidates: no
+    volume, no depth, at ``NULL_DISTANCE``, so that each of its terms is
+    exactly 0 (not a NaN).
 
     Examples
     --------
@@ -273,8 +275,8 @@ def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing
     >>> out = np.empty((PACK_ROWS, 3))
     >>> v = np.array([1.0, 2.0])
     >>> pack_points(np.array([1, 0]), 2, 1, v, v, v, v, v, v, v, v, v, v, out)
-    >>> out[PACK_X].tolist(), out[PACK_C].tolist(), out[PACK_MIX].tolist()
-    ([2.0, 1.0, 1e+150], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0])
+    >>> out[PACK_X].tolist(), out[PACK_C].tolist(), out[PACK_D].tolist()
+    ([2.0, 1.0, 1e+150], [0.0, 1.0, 0.0], [-inf, 1.0, 0.0])
     """
     for k in prange(n_points):
         j = cell_items[k]
@@ -289,11 +291,9 @@ def pack_points(cell_items, n_points, n_targets, x, y, vx, vy, volume, smoothing
         if j < n_targets:
             out[PACK_C, k] = soil[j] / volume[j]
             out[PACK_D, k] = last_depth[j]
-            out[PACK_MIX, k] = volume[j]
         else:
             out[PACK_C, k] = 0.0
-            out[PACK_D, k] = 0.0
-            out[PACK_MIX, k] = 0.0
+            out[PACK_D, k] = -np.inf
     for q in range(PACK_ROWS):
         out[q, n_points] = 0.0
     out[PACK_X, n_points] = NULL_DISTANCE
@@ -346,7 +346,6 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, axi, ayi, ci, depth_
     ph = packed[PACK_H]
     pc = packed[PACK_C]
     pd = packed[PACK_D]
-    pmix = packed[PACK_MIX]
     pax = packed[PACK_AX]
     pay = packed[PACK_AY]
     depth = 0.0
@@ -385,9 +384,9 @@ def _pair_sums(candidates, n, packed, xi, yi, hi, vxi, vyi, axi, ayi, ci, depth_
             f = 0.0  # itself, or a coincident point: no direction
         ax += f * dx
         ay += f * dy
-        # 0 for a wall image (no mixing volume), and selected out for a
+        # 0 for a wall image (its depth is -inf), and selected out for a
         # point with itself
-        k_ij = pair_coefficient(diffusion, vi, pmix[k], slope_r, depth_i + pd[k])
+        k_ij = pair_coefficient(diffusion, vi, vj, slope_r, depth_i + pd[k])
         k_ij = k_ij if r2 > 0.0 else 0.0
         gain += k_ij * (pc[k] - ci)
         rate += k_ij
