@@ -208,8 +208,9 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         speed of the flow as a whole does not shorten it, only its waves
         and its shear; a particle also crosses at most half a grid cell per
         step. The default 0.4: every physics check passes at 0.4 and at
-        0.2 (the dam break and Mangeney's incline up to 0.5), and the soil
-        a one-hour two-step event delivers is the same at 0.2 and 0.4
+        0.2 (the dam break and Mangeney's incline up to 0.7, a lake at rest
+        at one or two particles per cell for minutes up to 0.5), and the
+        soil a one-hour two-step event delivers is the same at 0.2 and 0.4
         within the spread of its seeds (docs/model.md Section 9).
     pressure_model : {"sph", "paper"}, optional
         Shallow-water SPH (default) or the paper's pair force (stable only on
