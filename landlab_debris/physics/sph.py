@@ -133,20 +133,20 @@ def variable_smoothing_lengths(volume, soil, x, y, last_depth, n, factor, h_min,
     [1.0, 1.055, 1.055]
     """
     for i in prange(n):
-        largest = h_max
+        h = last_depth[i]
+        wanted = h_max
+        if h > 0.0:
+            wanted = min(max(factor * math.sqrt(volume[i] / h), h_min), h_max)
         if soil[i] > 0.0:
             node = node_of(x[i], y[i], x0, y0, dx, nrows, ncols)
             if node >= 0:
                 icr = critical_slope_of(soil[i] / volume[i], icr_max_at_node[node], c_max,
                                         relation, delta)
-                if icr > 0.0:
-                    largest = max(min(largest, (PILE_SLOPE * volume[i] / icr) ** (1.0 / 3.0)),
-                                  h_min)
-        h = last_depth[i]
-        if h > 0.0:
-            out[i] = min(max(factor * math.sqrt(volume[i] / h), h_min), largest)
-        else:
-            out[i] = largest
+                # the cube root only where the pile's bound is below the
+                # smoothing length the spacing asks for (most particles: not)
+                if icr > 0.0 and icr * wanted * wanted * wanted > PILE_SLOPE * volume[i]:
+                    wanted = max((PILE_SLOPE * volume[i] / icr) ** (1.0 / 3.0), h_min)
+        out[i] = wanted
 
 
 #: Steepest slope of the kernel depth of one particle, ``max(-dW/dr) H**3``
