@@ -16,7 +16,7 @@ WENDLAND_NORM = 7.0 / (4.0 * math.pi)
 WENDLAND_SLOPE_NORM = 35.0 / (4.0 * math.pi)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wendland(r, smoothing_length):
     """2-D Wendland C2 kernel ``W(r; H)`` with support ``2H`` (1/m2).
 
@@ -44,7 +44,7 @@ def wendland_slope(r, smoothing_length):
     return 35.0 / (4.0 * math.pi * smoothing_length**3) * q * a**3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wendland_pair(r, inverse_length):
     """``W(r; H)`` and ``-dW/dr / r`` (1/m2, 1/m4) for ``inverse_length = 1/H``.
 

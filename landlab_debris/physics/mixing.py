@@ -35,7 +35,7 @@ from .neighbours import cell_coordinates
 MIXING_STABILITY = 0.5
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def pair_coefficient(diffusion, volume_i, volume_j, slope_over_r, depth_sum):
     """Exchange coefficient ``k_ij`` (m3/s) of a pair: soil moves at ``k_ij (c_j - c_i)``.
 

@@ -94,7 +94,7 @@ def fill_cell_list(x, y, n, cell_size, cell_of, cell_items):
     return xmin, ymin, ncx, ncy, cell_start
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cell_coordinates(px, py, origin_x, origin_y, cell_size, ncx, ncy):
     """Cell column and row holding the point ``(px, py)``, clamped to the grid."""
     cx = int(np.floor((px - origin_x) / cell_size))

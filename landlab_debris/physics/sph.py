@@ -191,7 +191,7 @@ def cell_reach(smoothing, ncx, ncy, cell_start, cell_items, cell_size, cell_max,
     return h_max
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def paper_pair_force(r):
     """The paper's pair function F(r) of Eq. (2), attractive branch corrected.
 
@@ -231,7 +231,7 @@ PAIR_LANES = 8
 RUN_COPY = 8
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cell_beyond(column, gap_y, xi, hi, origin_x, cell_size, largest):
     """Whether the cell of ``column`` (in a row ``gap_y`` away) lies beyond ``hi + largest``."""
     gap_x = max(origin_x + column * cell_size - xi, xi - origin_x - (column + 1) * cell_size, 0.0)
