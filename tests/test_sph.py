@@ -15,6 +15,7 @@ from landlab_debris.physics.sph import (
     PAPER,
     PAPER_STIFFNESS,
     SPH,
+    cell_reach,
     depth_and_pressure,
     paper_pair_force,
     wendland,
@@ -171,3 +172,27 @@ def test_paper_force_is_unstable_on_a_square_lattice():
     with pytest.raises((AssertionError, FloatingPointError)):
         c = wave_speed(x, y, (lx, ly), 1.0, (1, 0), PAPER, d0=1.0, h0=1.0)
         assert 0.9 < c < 1.1
+
+
+@pytest.mark.parametrize("window", [0, 1, 3, 8])
+def test_the_reach_of_each_cell_is_the_largest_smoothing_length_within_its_window(window):
+    """cell_reach's running maximum equals the direct maximum over the clipped window."""
+    rng = np.random.default_rng(window)
+    ncx, ncy, cell_size = 23, 17, 1.0
+    n = 300
+    x = rng.uniform(0.0, ncx * cell_size, n)
+    y = rng.uniform(0.0, ncy * cell_size, n)
+    h_max = 0.5 * window * cell_size
+    smoothing = rng.uniform(0.0, h_max, n)
+    smoothing[0] = h_max  # the largest sets the window: ceil(2 h_max / cell_size)
+    ox, oy, cx_count, cy_count, start, items = build_cell_list(x, y, n, cell_size)
+    cell_max = np.empty(cx_count * cy_count)
+    out = np.empty(cx_count * cy_count)
+    assert cell_reach(smoothing, cx_count, cy_count, start, items, cell_size, cell_max, out) == h_max
+    grid = cell_max.reshape(cy_count, cx_count)
+    expected = np.empty_like(grid)
+    for cy in range(cy_count):
+        for cx in range(cx_count):
+            expected[cy, cx] = grid[max(cy - window, 0):cy + window + 1,
+                                    max(cx - window, 0):cx + window + 1].max()
+    assert np.array_equal(out.reshape(cy_count, cx_count), expected)
