@@ -7,11 +7,12 @@ import os
 # "passive"), which would dominate every time step. libgomp reads the policy
 # when numba first loads it, so it must be set before any kernel runs; a
 # user's own setting wins. (Re-measured 15 Dec 2026 on AvaFrame's hockey stick,
-# 10,000 particles: threads that spin between loops ran it in 2.4 s against
-# 4.8 s passive on an idle machine (GOMP_SPINCOUNT=300000), but in 9.4 s
-# against 3.7 s beside one other busy process (even at 30000). Passive it
-# stays; the solver instead runs its light loops on one thread below 50,000
-# particles: ParticleSolver.kernel_threads.)
+# 10,000 particles, before the light loops below ran on one thread: threads
+# that spin between loops ran it in 2.4 s against 4.8 s passive on an idle
+# machine (GOMP_SPINCOUNT=300000), but in 9.4 s against 3.7 s beside one other
+# busy process (even at 30000). Passive it stays; the solver instead runs its
+# light loops on one thread below 50,000 particles, which took the passive
+# run to 3.6-3.7 s: ParticleSolver.kernel_threads.)
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
 from .component import DebrisFlowParticles  # noqa: E402
