@@ -60,8 +60,8 @@ def test_lake_at_rest_stays_at_rest(per_cell):
 def test_a_lake_at_one_or_two_particles_per_cell_stays_at_rest_for_minutes(per_cell, courant):
     """Three minutes of a lake at rest at the fewest particles per cell.
 
-    There the smoothing length follows the depth most closely (H = 1.4 and
-    1 particle spacings), and a depth carried over the move at the
+    There the smoothing length follows the depth (H = sqrt(2 V / h) = 1.4 m
+    and 1 m, the fixed one 1 m), and a depth carried over the move at the
     velocities before the step, not those the particles move with, let
     the lake ripple: at ``courant_number`` 0.4 it reached 2e-2 m/s after
     100 s and 0.6 m/s after 150 s at one particle per cell, 6e-3 m/s at
