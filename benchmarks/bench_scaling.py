@@ -103,11 +103,19 @@ def build_case(n_particles, slope_deg=20.0, soil_elsewhere=0.0, grid_particles=N
     return grid, block
 
 
-def make_flow(grid, diffusion=0.0, relaxation_steps=50, seed=0, smoothing_length=None):
-    from landlab_debris import DebrisFlowParticles
+def make_flow(grid, diffusion=0.0, relaxation_steps=50, seed=0, smoothing_length=None,
+              component=None):
+    """The component of the case on ``grid``; ``component`` is the class (default: ours).
+
+    ``smoothing_length`` None leaves the component's default (and lets an
+    earlier version without that parameter run the case:
+    ``compare_versions.py``).
+    """
+    if component is None:
+        from landlab_debris import DebrisFlowParticles as component
 
     extra = {} if smoothing_length is None else {"smoothing_length": smoothing_length}
-    return DebrisFlowParticles(
+    return component(
         grid,
         particle_spacing=SPACING,
         particle_height=RELEASE,

@@ -64,15 +64,11 @@ def export_revision(revision, folder):
 def build_flow(package, args):
     """The valley of ``bench_scaling`` and a flow of ``package`` on it, warmed up."""
     grid, _ = bench_scaling.build_case(int(args.particles), args.slope_deg, args.soil)
-    keywords = dict(particle_spacing=bench_scaling.SPACING,
-                    particle_height=bench_scaling.RELEASE, manning_n=0.1, critical_slope=0.3,
-                    diffusion_coefficient=args.diffusion,
-                    relaxation_steps=args.relaxation_steps, seed=0)
-    if args.smoothing_length is not None:
-        keywords["smoothing_length"] = args.smoothing_length
     accepted = inspect.signature(package.DebrisFlowParticles).parameters
-    flow = package.DebrisFlowParticles(
-        grid, **{key: value for key, value in keywords.items() if key in accepted})
+    smoothing = args.smoothing_length if "smoothing_length" in accepted else None
+    flow = bench_scaling.make_flow(grid, args.diffusion, args.relaxation_steps,
+                                   smoothing_length=smoothing,
+                                   component=package.DebrisFlowParticles)
     flow.run_one_step(args.warmup_dt)
     flow.run_one_step(1.0)
     return flow
