@@ -31,6 +31,14 @@ def release_block(grid, x_lo, x_hi, thickness):
     return block
 
 
+def lake_at_rest(per_cell, **keywords):
+    """A 1 m lake on a closed 22 x 22 flat grid, seeded at ``per_cell`` particles per cell."""
+    grid = flat_grid((22, 22))
+    water = grid.add_zeros("surface_water__depth", at="node")
+    water[grid.core_nodes] = 1.0
+    return grid, DebrisFlowParticles(grid, particle_height=1.0 / per_cell, **keywords)
+
+
 @pytest.mark.parametrize("per_cell", [1, 1.6, 2, 3, 4])
 def test_lake_at_rest_stays_at_rest(per_cell):
     """A 1 m lake at rest stays so, whatever the number of particles per cell.
@@ -38,10 +46,7 @@ def test_lake_at_rest_stays_at_rest(per_cell):
     (1.6 per cell rounds to 2 particles of 0.5 m3 each: particle volumes are
     set so that each cell's volume is exact.)
     """
-    grid = flat_grid((22, 22))
-    water = grid.add_zeros("surface_water__depth", at="node")
-    water[grid.core_nodes] = 1.0
-    flow = DebrisFlowParticles(grid, particle_height=1.0 / per_cell)
+    grid, flow = lake_at_rest(per_cell)
     for _ in range(6):
         flow.run_one_step(10.0)
     p = flow.particles
@@ -68,10 +73,7 @@ def test_a_lake_at_one_or_two_particles_per_cell_stays_at_rest_for_minutes(per_c
     two; at 0.3 still 5e-3 m/s after 150 s. The one-minute test above did
     not see it. Now it stays near 1e-4 m/s, as at 0.1.
     """
-    grid = flat_grid((22, 22))
-    water = grid.add_zeros("surface_water__depth", at="node")
-    water[grid.core_nodes] = 1.0
-    flow = DebrisFlowParticles(grid, particle_height=1.0 / per_cell, courant_number=courant)
+    _, flow = lake_at_rest(per_cell, courant_number=courant)
     speeds = []
     for _ in range(6):
         flow.run_one_step(30.0)
