@@ -38,7 +38,7 @@ def node_codes(status_at_node):
     return code
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def node_of(px, py, x0, y0, dx, nrows, ncols):
     """Index of the node whose cell holds ``(px, py)``; -1 outside the raster."""
     col = int(math.floor((px - x0) / dx + 0.5))

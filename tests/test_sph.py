@@ -14,12 +14,15 @@ from landlab_debris.physics.neighbours import build_cell_list
 from landlab_debris.physics.sph import (
     PAPER,
     PAPER_STIFFNESS,
+    PILE_SLOPE,
     SPH,
     cell_reach,
     depth_and_pressure,
     paper_pair_force,
+    variable_smoothing_lengths,
     wendland,
 )
+from landlab_debris.physics.friction import LINEAR, TAKAHASHI
 
 G = 9.81
 
@@ -196,3 +199,49 @@ def test_the_reach_of_each_cell_is_the_largest_smoothing_length_within_its_windo
             expected[cy, cx] = grid[max(cy - window, 0):cy + window + 1,
                                     max(cx - window, 0):cx + window + 1].max()
     assert np.array_equal(out.reshape(cy_count, cx_count), expected)
+
+
+@pytest.mark.parametrize("relation", [LINEAR, TAKAHASHI])
+def test_variable_smoothing_lengths_follow_the_spacing_and_the_pile_bound(relation):
+    """The branch-free kernel against its formula, particle by particle.
+
+    ``H = clip(f sqrt(V/h), H_min, H_max)`` (``H_max`` without a depth), cut
+    to ``max((0.5874 V / i_cr)**(1/3), H_min)`` where a particle with soil on
+    the raster has an ``i_cr`` that the spacing's H would flatten it below;
+    water, and particles off the raster, keep the spacing's H. Every case
+    is drawn: no depth, thin and thick, water, dilute and loose soil, inside
+    and outside a 6 x 5 raster of 2 m cells.
+    """
+    rng = np.random.default_rng(relation)
+    n = 4000
+    nrows, ncols, dx, x0, y0 = 5, 6, 2.0, 1.0, -3.0
+    volume = rng.uniform(0.2, 3.0, n)
+    soil = volume * rng.choice([0.0, 0.05, 0.3, 0.6], n)
+    x = rng.uniform(x0 - 3 * dx, x0 + (ncols + 2) * dx, n)
+    y = rng.uniform(y0 - 3 * dx, y0 + (nrows + 2) * dx, n)
+    depth = rng.choice([0.0, 0.01, 0.3, 1.0, 4.0], n) * rng.uniform(0.5, 1.5, n)
+    icr_max_at_node = rng.uniform(0.05, 1.0, nrows * ncols)
+    factor, h_min, h_max, c_max, delta = math.sqrt(2.0), 1.0, 4.0, 0.6, 1.65
+    out = np.empty(n)
+    variable_smoothing_lengths(volume, soil, x, y, depth, n, factor, h_min, h_max,
+                               icr_max_at_node, c_max, relation, delta, x0, y0, dx, nrows,
+                               ncols, out)
+
+    with np.errstate(divide="ignore"):
+        spacing = np.clip(factor * np.sqrt(volume / depth), h_min, h_max)
+    wanted = np.where(depth > 0.0, spacing, h_max)
+    col = np.floor((x - x0) / dx + 0.5).astype(int)
+    row = np.floor((y - y0) / dx + 0.5).astype(int)
+    on_raster = (col >= 0) & (col < ncols) & (row >= 0) & (row < nrows)
+    icr_max = icr_max_at_node[np.where(on_raster, row * ncols + col, 0)]
+    c = soil / volume
+    if relation == LINEAR:
+        icr = icr_max * c / c_max
+    else:
+        icr = icr_max * (delta * c / (1 + delta * c)) / (delta * c_max / (1 + delta * c_max))
+    binds = on_raster & (c > 0) & (icr * wanted**3 > PILE_SLOPE * volume)
+    with np.errstate(divide="ignore"):
+        pile = np.maximum(np.cbrt(PILE_SLOPE * volume / icr), h_min)
+    expected = np.where(binds, pile, wanted)
+    assert 0.1 < binds.mean() < 0.5  # both branches are exercised
+    np.testing.assert_allclose(out, expected, rtol=4e-16, atol=0.0)

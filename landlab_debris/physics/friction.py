@@ -27,7 +27,7 @@ LINEAR = 0
 TAKAHASHI = 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def critical_slope_of(c, icr_max, c_max, relation, delta):
     """Critical deposition slope i_cr(c) (a gradient, dimensionless).
 
