@@ -11,9 +11,10 @@ seconds and the share of the wall time of each stage:
 
 - ``sort``: the periodic reordering of the particles by cell (serial);
 - ``smoothing``: the variable smoothing lengths (parallel);
-- ``ghosts``: the wall images (count and fill, serial) and their H;
+- ``ghosts``: the wall images (count and fill, parallel; their offsets, serial) and
+  their H;
 - ``cells``: the cell list of particles and images (serial counting sort);
-- ``reach``: the largest H per cell and within reach (serial; variable H only);
+- ``reach``: the largest H per cell and within reach (parallel; variable H only);
 - ``forces``: the pair pass, depth, pressure and mixing, with the copy of the
   points in cell order that it reads (parallel);
 - ``time step``: the CFL bound (parallel reduction);
@@ -80,6 +81,7 @@ def instrument():
         "settle_and_remove": "settle",
         "count_ghosts": "ghosts",
         "fill_ghosts": "ghosts",
+        "image_offsets": "ghosts",
         "_first_non_finite": "checks",
     }
     for attribute, name in solver_globals.items():

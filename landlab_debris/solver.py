@@ -64,7 +64,7 @@ from .physics.sph import (
     pair_work,
     variable_smoothing_lengths,
 )
-from .terrain import count_ghosts, fill_ghosts, near_wall_mask
+from .terrain import count_ghosts, fill_ghosts, image_offsets, near_wall_mask
 
 
 @dataclass(frozen=True)
@@ -212,10 +212,7 @@ class ParticleSolver:
         offsets = self.ghost_counts[1, :n]
         data = particles.data
         count_ghosts(data[X], data[Y], n, reach, node_code, self._near_wall, *geo.args(), counts)
-        np.cumsum(counts, out=offsets)
-        n_ghosts = int(offsets[-1]) if n else 0
-        offsets += n
-        offsets -= counts
+        n_ghosts = int(image_offsets(counts, n, offsets))
         particles.reserve(n + n_ghosts)
         data = particles.data
         if self.ghost_source.size < n_ghosts:
