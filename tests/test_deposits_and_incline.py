@@ -36,13 +36,14 @@ def release(grid, where, thickness):
     field[where] = thickness
 
 
-def slide_and_settle(dx, d0, courant=COURANT, critical_slope=0.3, particle_height=0.1):
+def slide_and_settle(dx, d0, courant=COURANT, critical_slope=0.3, particle_height=0.1, seed=0):
     grid = plane_onto_flat(dx)
     x, y = grid.x_of_node, grid.y_of_node
     block = (grid.status_at_node == 0) & (x >= 55) & (x <= 65) & (np.abs(y - 10) <= 4)
     release(grid, block, 1.0)
     flow = DebrisFlowParticles(grid, critical_slope=critical_slope, particle_spacing=d0,
-                               particle_height=particle_height, courant_number=courant)
+                               particle_height=particle_height, courant_number=courant,
+                               seed=seed)
     for _ in range(200):
         flow.run_one_step(1.0)
         if flow.number_of_particles == 0:
@@ -82,18 +83,48 @@ def test_a_block_settles_into_a_smooth_deposit(dx, d0, courant):
     assert slope[on_flat].max() <= 1.2 * 0.3
 
 
+def deposit_front(grid, threshold=0.01):
+    """Smallest x (m) at which the deposit reaches ``threshold`` m, to a fraction of a cell.
+
+    Along each row, the crossing of ``threshold`` between the furthest node
+    that reaches it and the node beyond, linearly interpolated; the smallest
+    over the rows. (The furthest node itself moves in steps of a whole cell,
+    5 % of this runout on 1 m cells.)
+    """
+    deposit = grid.at_node["debris_flow__deposit_thickness"].reshape(grid.shape)
+    x = grid.x_of_node.reshape(grid.shape)
+    fronts = []
+    for row_deposit, row_x in zip(deposit, x):
+        reached = np.nonzero(row_deposit > threshold)[0]
+        if reached.size == 0:
+            continue
+        k = reached.min()
+        inside, beyond = row_deposit[k], row_deposit[k - 1]
+        fronts.append(row_x[k] - grid.dx * (inside - threshold) / (inside - beyond))
+    return min(fronts)
+
+
 def test_runout_and_deposit_area_converge():
-    """The same release, d0 = dx and d0 = dx/2: runout and deposit area within 5 %."""
+    """The same release, d0 = dx and d0 = dx/2: runout and deposit area within 5 %.
+
+    Each resolution is the mean of two seedings (the runout of one seeding
+    at d0 = dx moves by up to 0.35 m, 1.7 %, with the round-off of a kernel:
+    measured 19.99 to 20.34 m), and the runout is measured to a fraction of a
+    cell (:func:`deposit_front`): the furthest node reached flipped between
+    19 and 20 m, a whole 5 %, with the same round-off.
+    """
     results = []
     for d0 in (1.0, 0.5):
-        grid, _, _ = slide_and_settle(1.0, d0)
-        deposit = grid.at_node["debris_flow__deposit_thickness"]
-        reached = deposit > 0.01
-        results.append((grid.x_of_node[reached].min(), reached.sum()))
-    (x1, a1), (x2, a2) = results
-    # runout measured from the block's lower edge (x = 55 m)
-    assert 55.0 - x2 == pytest.approx(55.0 - x1, rel=0.05)
-    assert a2 == pytest.approx(a1, rel=0.05)
+        runs = []
+        for seed in (0, 1):
+            grid, _, _ = slide_and_settle(1.0, d0, seed=seed)
+            reached = grid.at_node["debris_flow__deposit_thickness"] > 0.01
+            # runout measured from the block's lower edge (x = 55 m)
+            runs.append((55.0 - deposit_front(grid), reached.sum()))
+        results.append(np.mean(runs, axis=0))
+    (runout_1, area_1), (runout_2, area_2) = results
+    assert runout_2 == pytest.approx(runout_1, rel=0.05)
+    assert area_2 == pytest.approx(area_1, rel=0.05)
 
 
 def mangeney_contour(dx, d0, phi_deg, times, courant=COURANT, delta_deg=15.0, h0n=1.0):
