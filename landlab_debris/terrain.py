@@ -48,7 +48,7 @@ def node_of(px, py, x0, y0, dx, nrows, ncols):
     return row * ncols + col
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _open_value(node, across_row, across_col, fallback, surface, node_code):
     """Surface at a corner of the interpolation cell, or a stand-in for a wall.
 
@@ -65,7 +65,7 @@ def _open_value(node, across_row, across_col, fallback, surface, node_code):
     return fallback
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols):
     """Gradient of the bilinear interpolant of the bed surface at a point.
 
@@ -103,7 +103,7 @@ def surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols):
     return gx, gy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def downhill_slope(node, surface, node_code, dx, nrows, ncols):
     """Steepest descent gradient from a node to its eight neighbours (>= 0).
 
@@ -291,7 +291,7 @@ def fill_ghosts(x, y, vx, vy, ax, ay, volume, n, counts, offsets, reach, node_co
             source[k - n] = i
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def confine(px, py, vx, vy, old_x, old_y, node_code, x0, y0, dx, nrows, ncols):
     """Keep a moved particle out of wall cells; tell whether it left the raster.
 

@@ -23,6 +23,8 @@ import math
 
 from numba import njit
 
+from .lanes import cube_root
+
 LINEAR = 0
 TAKAHASHI = 1
 
@@ -77,7 +79,7 @@ def concentration_of(slope, icr_max, c_max, relation, delta):
     return f / (delta * (1.0 - f))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def basal_update(vx, vy, dt, yield_accel, manning_n, grav_accel, depth, hydraulic_radius, m):
     """Apply the yield clamp and the implicit Manning term to a trial velocity.
 
@@ -129,7 +131,7 @@ def basal_update(vx, vy, dt, yield_accel, manning_n, grav_accel, depth, hydrauli
         vy *= scale
         speed *= scale
     if manning_n > 0.0 and speed > 0.0:
-        resistance = hydraulic_radius ** (1.0 / 3.0) * depth
+        resistance = cube_root(hydraulic_radius) * depth
         if resistance <= 0.0:
             # a film so thin that R_h**(1/3) h underflows: Manning holds it
             return 0.0, 0.0, False
