@@ -18,6 +18,16 @@ minutes, while the load average stays near 1, so that two benchmark runs
 a few minutes apart differ by more than most code changes do. Alternating
 short calls within one process gives both versions the same machine.
 
+Why calls of 2 s: each ``run_one_step`` ends with work that does not
+depend on its length (the node fields and the checks of the call, about
+28 ms at 1e5 particles, of which the node fields take 15),
+and a version with a longer sub-step takes fewer sub-steps per call, so
+short calls charge it more of that work per particle-step. With calls of
+0.5 s this checkout (7 sub-steps a call) measured 0.92-0.93 of 61b35ff (29
+a call); with calls of 1 s, 0.95; of 2 s, 1.00-1.01, over the same 8 s of
+flow (15 Dec 2026). The default is 2 s, four calls each: the 8 s of flow
+that the earlier default of 16 calls of 0.5 s covered.
+
 Keyword arguments that the earlier revision's component does not take
 (``smoothing_length`` before 15 Dec 2026) are left out for it.
 
@@ -79,10 +89,10 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--revision", required=True, help="git revision to compare with")
     parser.add_argument("--particles", type=float, default=1e5)
-    parser.add_argument("--reps", type=int, default=16,
-                        help="timed calls of each version (default 16)")
-    parser.add_argument("--call", type=float, default=0.5,
-                        help="simulated seconds of each timed call (default 0.5)")
+    parser.add_argument("--reps", type=int, default=4,
+                        help="timed calls of each version (default 4)")
+    parser.add_argument("--call", type=float, default=2.0,
+                        help="simulated seconds of each timed call (default 2)")
     bench_scaling.add_case_arguments(parser)
     args = parser.parse_args(argv)
 
