@@ -9,14 +9,15 @@
 
 The small functions that the pair loop calls for every candidate (the
 kernel, the paper's force, the exchange coefficient, the cell tests), and
-those that the smoothing lengths' loop calls for every particle (its node,
-its critical slope, the cube root), are ``inline="always"``: numba then
-inlines them into its own IR of the loop. Left to LLVM, they are inlined
-only when compiled in the same process as the loop; one that an earlier
-process compiled alone and cached (a doctest that calls it, say) is linked
-as object code, an opaque call in the loop, which then no longer runs in
-vector lanes: the whole sub-step was 25 % slower
-(``benchmarks/compare_versions.py`` against the same revision compiled
-afresh, 15 Dec 2026), and which cache one had decided it.
-
+those that the smoothing lengths and the move call for every particle (its
+node, its critical slope, the bed gradient, the walls, the friction, the
+cube root), are ``inline="always"``: numba then inlines them into its own
+IR of the loop. Left to LLVM, they are inlined only when compiled in the
+same process as the loop; one that an earlier process compiled alone and
+cached (a doctest that calls it, say) is linked as object code, an opaque
+call in the loop, which then no longer runs in vector lanes: the whole
+sub-step was 25 % slower (``benchmarks/compare_versions.py`` against the
+same revision compiled afresh, 15 Dec 2026), and which cache one had
+decided it. The move, which does not run in vector lanes, was still 12 %
+faster with its callees inlined.
 """

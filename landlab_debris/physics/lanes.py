@@ -14,7 +14,8 @@ hot loops:
   scalar (the move's Manning term) it is still faster than ``pow``: 6.6
   against 10.7 ns a call, measured.
 
-Both are ``inline="always"`` (see :mod:`landlab_debris.physics`).
+An intrinsic is inlined by nature; :func:`cube_root` is ``inline="always"`` (see
+:mod:`landlab_debris.physics`).
 """
 
 from llvmlite import ir
@@ -24,7 +25,8 @@ from numba.extending import intrinsic
 
 #: The exponent bits of a float divided by three, re-biased: ``bits(x) / 3 +
 #: CUBE_ROOT_BIAS`` read as a float is the cube root of ``x`` within 3.2 %
-#: (W. Kahan's initial value for the cube root, shifted to 64 bits).
+#: (the constant of W. Kahan's initial value in the fdlibm C library, whose
+#: cube root divides the upper 32 bits; here the whole 64).
 CUBE_ROOT_BIAS = 715094163 << 32
 #: Halley steps after that initial value: the error goes 3e-2, 3e-5, 3e-14,
 #: round-off.
