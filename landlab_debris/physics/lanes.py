@@ -84,20 +84,24 @@ def cube_root(a):
     which has a vector form on this hardware where 64-bit integer division
     has none); each Halley step ``y - y (y**3 - a) / (2 y**3 + a)`` then
     triples the correct digits, in a form whose rounding is that of the
-    small correction. Not for 0, a negative number, an infinity or a NaN:
-    their result is not defined (callers select it out).
+    small correction. For normal floats up to 5e307 (``2 y**3 + a`` must
+    not overflow); not for 0, a subnormal or negative number, an infinity
+    or a NaN: their result is not defined (callers select it out, or, as
+    the Manning term's ``R_h`` of a film of no depth, multiply it by 0).
 
     Examples
     --------
     >>> cube_root(27.0), cube_root(0.125)
     (3.0, 0.5)
     >>> import numpy as np
-    >>> x = np.geomspace(1e-12, 1e12, 1001)
+    >>> x = np.geomspace(1e-300, 1e300, 10001)
     >>> bool(max(abs(cube_root(v) / np.cbrt(v) - 1) for v in x) <= 2.3e-16)
     True
     """
     y = _bits_float(int(_float_bits(a) * (1.0 / 3.0)) + CUBE_ROOT_BIAS)
     for _ in range(CUBE_ROOT_STEPS):
         y3 = y * y * y
-        y = y - y * (y3 - a) / (2.0 * y3 + a)
+        # the relative correction first: ``y (y**3 - a)`` itself would
+        # underflow below a = 1e-290 and overflow above 1e290
+        y = y - y * ((y3 - a) / (2.0 * y3 + a))
     return y
