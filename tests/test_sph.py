@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from landlab_debris.physics.friction import LINEAR, TAKAHASHI
 from landlab_debris.physics.neighbours import build_cell_list
 from landlab_debris.physics.sph import (
     PAPER,
@@ -22,7 +23,6 @@ from landlab_debris.physics.sph import (
     variable_smoothing_lengths,
     wendland,
 )
-from landlab_debris.physics.friction import LINEAR, TAKAHASHI
 
 G = 9.81
 
@@ -191,7 +191,8 @@ def test_the_reach_of_each_cell_is_the_largest_smoothing_length_within_its_windo
     ox, oy, cx_count, cy_count, start, items = build_cell_list(x, y, n, cell_size)
     cell_max = np.empty(cx_count * cy_count)
     out = np.empty(cx_count * cy_count)
-    assert cell_reach(smoothing, cx_count, cy_count, start, items, cell_size, cell_max, out) == h_max
+    largest = cell_reach(smoothing, cx_count, cy_count, start, items, cell_size, cell_max, out)
+    assert largest == h_max
     grid = cell_max.reshape(cy_count, cx_count)
     expected = np.empty_like(grid)
     for cy in range(cy_count):

@@ -118,7 +118,6 @@ def variable_smoothing_lengths(volume, soil, x, y, last_depth, n, factor, h_min,
     --------
     >>> import numpy as np
     >>> out = np.empty(3)
-    >>> code = np.zeros(4, dtype=np.int8)
     >>> variable_smoothing_lengths(np.full(3, 1.0), np.zeros(3), np.zeros(3), np.zeros(3),
     ...                            np.array([4.0, 0.25, 0.0]), 3, 1.0, 1.0, 4.0,
     ...                            np.full(4, 0.5), 0.6, 0, 1.65, 0.0, 0.0, 1.0, 2, 2, out)
@@ -564,7 +563,8 @@ def _pair_pass(packed, n_points, n_targets, x, y, vx, vy, last_ax, last_ay, volu
         span = max(int(math.ceil(reach / cell_size)), 1)
         ci = soil[i] / vi
         depth_i = last_depth[i]
-        # depth, ax, ay, gain, rate, depth rate, largest squared closing speed
+        # depth, ax, ay, gain, rate, depth rate, depth accel, largest squared
+        # closing speed
         total = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         n = 0
         for jy in range(max(cy - span, 0), min(cy + span + 1, ncy)):
