@@ -104,25 +104,42 @@ def deposit_front(grid, threshold=0.01):
     return min(fronts)
 
 
+def runout_and_area(d0, courant=COURANT):
+    """Runout (m, from the block's lower edge at x = 55 m) and deposit area (nodes > 0.01 m).
+
+    The mean of two seedings (the runout of one seeding at d0 = dx moves by
+    up to 0.35 m, 1.7 %, with the round-off of a kernel: measured 19.99 to
+    20.34 m); the runout is measured to a fraction of a cell
+    (:func:`deposit_front`): the furthest node reached flipped between 19 and
+    20 m, a whole 5 %, with the same round-off.
+    """
+    runs = []
+    for seed in (0, 1):
+        grid, _, _ = slide_and_settle(1.0, d0, courant=courant, seed=seed)
+        reached = grid.at_node["debris_flow__deposit_thickness"] > 0.01
+        runs.append((55.0 - deposit_front(grid), reached.sum()))
+    return np.mean(runs, axis=0)
+
+
 def test_runout_and_deposit_area_converge():
     """The same release, d0 = dx and d0 = dx/2: runout and deposit area within 5 %.
 
-    Each resolution is the mean of two seedings (the runout of one seeding
-    at d0 = dx moves by up to 0.35 m, 1.7 %, with the round-off of a kernel:
-    measured 19.99 to 20.34 m), and the runout is measured to a fraction of a
-    cell (:func:`deposit_front`): the furthest node reached flipped between
-    19 and 20 m, a whole 5 %, with the same round-off.
+    Measured: 20.07 against 20.87 m, 186.5 against 183.5 nodes.
     """
-    results = []
-    for d0 in (1.0, 0.5):
-        runs = []
-        for seed in (0, 1):
-            grid, _, _ = slide_and_settle(1.0, d0, seed=seed)
-            reached = grid.at_node["debris_flow__deposit_thickness"] > 0.01
-            # runout measured from the block's lower edge (x = 55 m)
-            runs.append((55.0 - deposit_front(grid), reached.sum()))
-        results.append(np.mean(runs, axis=0))
-    (runout_1, area_1), (runout_2, area_2) = results
+    runout_1, area_1 = runout_and_area(1.0)
+    runout_2, area_2 = runout_and_area(0.5)
+    assert runout_2 == pytest.approx(runout_1, rel=0.05)
+    assert area_2 == pytest.approx(area_1, rel=0.05)
+
+
+def test_runout_and_deposit_area_do_not_depend_on_the_step():
+    """The same release at d0 = dx, at the default step and half of it: within 5 %.
+
+    Measured: 20.07 against 20.31 m, 186.5 against 184 nodes (at d0 = dx/2,
+    not run here: 20.87 against 20.88 m).
+    """
+    runout_1, area_1 = runout_and_area(1.0)
+    runout_2, area_2 = runout_and_area(1.0, HALF_COURANT)
     assert runout_2 == pytest.approx(runout_1, rel=0.05)
     assert area_2 == pytest.approx(area_1, rel=0.05)
 
