@@ -163,11 +163,13 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         Fraction (0 to 1) of the rain that runs off as surface water, scalar
         or per node; the rest infiltrates and leaves the model.
     rain_particle_depth : float, optional
-        Depth of runoff (m) a cell gathers before it becomes water particles;
-        until then it is pending (``budget.water.pending``) and carried over.
-        Smaller: rain enters sooner, as more and smaller particles (and the
-        run costs more); the soil a storm delivers moves by a few percent
-        between 5 and 2.5 mm (docs/model.md Section 8).
+        Hold-back depth (m): the runoff a dry cell gathers before it starts a
+        film of water particles. On a wet cell (one the flow covers) runoff
+        joins the particles there as it falls, and when the rain stops every
+        cell's remainder enters the flow, so this bounds what is pending
+        (``budget.water.pending``) at any time. Smaller: dry cells start
+        their films sooner, as more and smaller particles (the run costs
+        more).
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
         of a follow-up study with this model. It sets the mixing between
@@ -543,15 +545,17 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         self._external_water += water_change
         for name in sources:
             self._seed(name)
-        if self._rain.take_poured():
-            self._seed_rain()  # a cumulative rainfall (add_rainfall) fell before this call
+        flux = grid.at_node[RAIN] if RAIN in grid.at_node else None
+        if self._rain.take_poured() or (self._rain.holds_back and not self._rain.falls(flux)):
+            # a cumulative rainfall (add_rainfall) fell before this call, or
+            # the rain has stopped: what the cells hold back enters now
+            self._seed_rain(release=not self._rain.falls(flux))
 
         fields = grid.at_node
         arrays = self._grid_arrays()
         self._clock[0] = self._time - self._event_start
-        # Rain falls in event time (rain.py): the rain of each interval is
-        # seeded at its end, whatever the length of this call.
-        flux = grid.at_node[RAIN] if RAIN in grid.at_node else None
+        # Rain falls in event time (rain.py): the rain of each interval
+        # joins the flow at its end, whatever the length of this call.
         end = self._time + dt
         ticks = Rain.ticks(self._time, end) if self._rain.falls(flux) else []
         start = self._time
@@ -708,12 +712,17 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         self._added_water += taken.added_water
         self._seed_layer(taken.nodes, taken.layer, taken.soil, taken.tolerance)
 
-    def _seed_rain(self):
-        """Rain that has gathered enough on its cells becomes water particles.
+    def _seed_rain(self, release=False):
+        """The rain on the cells joins the flow (:meth:`.rain.Rain.join`).
 
-        Not relaxed: rain drops onto the flow as it comes.
+        On wet cells it joins the particles there; a dry cell that has
+        gathered the hold-back depth (every dry cell that holds any, with
+        ``release``) starts a film of water particles, not relaxed: rain
+        drops onto the flow as it comes.
         """
-        nodes, depth = self._rain.ready()
+        self._rain.join(self._solver.particles, self._solver.geometry, self._node_code,
+                        self._solver.physics.particle_volume)
+        nodes, depth = self._rain.release() if release else self._rain.ready()
         if nodes.size:
             self._seed_layer(nodes, depth, np.zeros(nodes.size), None)
 

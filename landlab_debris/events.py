@@ -8,9 +8,28 @@ grids take theirs from mix-ins: they read its particles, clock and fields and
 call its ``run_one_step``, and keep no state of their own.
 """
 
+import warnings
+from typing import NamedTuple
+
 import numpy as np
 
+from .particles import SOIL, VX, VY
+from .physics.integrate import still_or_moving
 from .validate import require_number
+
+#: Speed (m/s) below which water counts as still: a pond in a pit, the slack
+#: water behind a deposit. Water has no yield, so it never joins the bed by
+#: stopping; a seiche of a lake at rest over a slope stays below 1e-3 m/s
+#: (tests/test_rest_and_motion.py), runoff still draining runs at 0.05 m/s and
+#: more (the speed by which the runoff tests count water as moving).
+STILL_WATER_SPEED = 0.01
+
+
+class RestRun(NamedTuple):
+    """What :meth:`EventsMixIn.run_until_rest` ran: its time, and whether it ended at rest."""
+
+    elapsed: float
+    at_rest: bool
 
 
 class EventsMixIn:
@@ -18,8 +37,16 @@ class EventsMixIn:
 
     @property
     def is_moving(self):
-        """True while any particle is left: moving, or halted but not yet settled."""
-        return self._solver.particles.n > 0
+        """True while any soil is in the flow (moving, or halted but not yet settled) or
+        any water is faster than :data:`STILL_WATER_SPEED`.
+
+        Water slower than that counts as still: it has no yield to stop it,
+        and a pond in a pit stays as particles.
+        """
+        p = self._solver.particles
+        if p.n == 0:
+            return False
+        return bool(still_or_moving(p.row(SOIL), p.row(VX), p.row(VY), p.n, STILL_WATER_SPEED))
 
     @property
     def moving_volume(self):
@@ -81,8 +108,10 @@ class EventsMixIn:
 
         Returns
         -------
-        float
-            The time run (s).
+        RestRun
+            ``(elapsed, at_rest)``: the time run (s), and whether the flow was
+            at rest at its end. If it was not (the run stopped at
+            ``max_time``), a ``RuntimeWarning`` says how much still moves.
 
         Examples
         --------
@@ -91,28 +120,36 @@ class EventsMixIn:
         >>> grid = valley((30, 12), 5.0)
         >>> _ = landslide(grid, (25.0, 60.0), 10.0, 1.0)
         >>> flow = DebrisFlowParticles(grid, critical_slope=0.5)
-        >>> elapsed = flow.run_until_rest(200.0, dt=5.0)
-        >>> flow.is_moving, elapsed < 200.0
-        (False, True)
+        >>> elapsed, at_rest = flow.run_until_rest(200.0, dt=5.0)
+        >>> flow.is_moving, at_rest, elapsed < 200.0
+        (False, True, True)
         """
         max_time = require_number("max_time", max_time, low=0.0, low_open=True)
         dt = require_number("dt", dt, low=0.0, low_open=True)
         if speed is not None:
             speed = require_number("speed", speed, low=0.0)
         elapsed = 0.0
-        while elapsed < max_time * (1.0 - 1e-12):
+        rested = False
+        # at least one call: sources on the grid join the flow in a call
+        while not rested and elapsed < max_time * (1.0 - 1e-12):
             step = min(dt, max_time - elapsed)
             self.run_one_step(step)
             elapsed += step
-            if self.at_rest(speed):
-                break
-        return elapsed
+            rested = self.at_rest(speed)
+        if not rested:
+            p = self._solver.particles
+            warnings.warn(f"run_until_rest: the flow is still moving after max_time = "
+                          f"{max_time:g} s ({p.n} particles, {self.moving_volume:.6g} m3); "
+                          "run longer, or give a rest speed", RuntimeWarning, stacklevel=2)
+        return RestRun(elapsed, rested)
 
     def at_rest(self, speed=None):
-        """Whether the flow is at rest: no particle left, or none faster than ``speed`` (m/s)."""
+        """Whether the flow is at rest: nothing moving (:attr:`is_moving`), or no particle
+        faster than ``speed`` (m/s)."""
         if not self.is_moving:
             return True
         if speed is None:
             return False
         p = self._solver.particles.views()
         return bool(np.all(np.hypot(p["vx"], p["vy"]) <= speed))
+

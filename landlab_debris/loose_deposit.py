@@ -99,8 +99,7 @@ def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, 
         grid.add_zeros(_RELEASE, at="node")
     grid.at_node[_RELEASE][:] = depth
     released = float(depth.sum() * grid.dx * grid.dy)
-    elapsed = flow.run_until_rest(max_time, dt=dt) if released > 0.0 else 0.0
-    at_rest = not flow.is_moving
+    elapsed, at_rest = flow.run_until_rest(max_time, dt=dt) if released > 0.0 else (0.0, True)
     if not at_rest:
         flow.deposit_moving()
     budget = flow.budget

@@ -109,6 +109,29 @@ class ParticleSet:
         fill_cell_list(self._data[X], self._data[Y], self.n, cell_size, cell_work[0], order)
         _permute(self._data, self._state, self.n, order, scratch)
 
+    def split(self, parents, offset_x, offset_y):
+        """Split each of ``parents`` into two halves, ``offset`` (m) either side of it.
+
+        Each half keeps the parent's velocity, concentration, depth and
+        state, so volume, soil and momentum are kept exactly; the second half
+        of each is appended at the end.
+        """
+        k = len(parents)
+        if k == 0:
+            return
+        self.reserve(self.n + k)
+        new = slice(self.n, self.n + k)
+        self._data[:, new] = self._data[:, parents]
+        self._state[new] = self._state[parents]
+        for rows in (parents, new):
+            self._data[VOLUME, rows] *= 0.5
+            self._data[SOIL, rows] *= 0.5
+        self._data[X, parents] -= offset_x
+        self._data[Y, parents] -= offset_y
+        self._data[X, new] += offset_x
+        self._data[Y, new] += offset_y
+        self.n += k
+
     @property
     def soil_volume(self):
         """Total soil volume of the particles (m3)."""

@@ -4,13 +4,24 @@ Rain falls on core nodes at ``rainfall_intensity`` (mm/hr, scalar or one value
 per node, settable between calls so that a hyetograph is a loop) plus the
 node field ``rainfall__flux`` (mm/hr, as Landlab's
 ``SpatialPrecipitationDistribution`` writes it), times the runoff coefficient
-(the fraction that runs off; the rest infiltrates and leaves the model). It
-gathers on each cell until at least ``rain_particle_depth`` (m) has fallen
-there, then becomes water particles (one or more, of any volume; docs/model.md
-Section 8); until then it is *pending* and is carried to the next call, so
-that nothing is lost to rounding:
+(the fraction that runs off; the rest infiltrates and leaves the model).
+
+The runoff joins the flow as it falls (:meth:`Rain.join`): on a *wet* cell,
+one the flow already covers, it joins the particles there
+(:mod:`.physics.rainfall`). A dry cell holds it back until
+``rain_particle_depth`` (m) has gathered there, then it becomes water
+particles (one or more, of any volume; docs/model.md Section 8) that start a
+film. When no rain falls, what any cell still holds back is released
+(:meth:`Rain.release`): nothing of a storm waits for ever. Until then it is
+*pending*, and carried to the next call, so that nothing is lost to rounding:
 
     moving + bed + outflow + pending == initial_bed + added + external
+
+The hold-back depth bounds what is pending: at most ``rain_particle_depth``
+over the dry cells. (Until 19 Dec 2026 every cell held its rain back until
+``rain_particle_depth`` had gathered, wet or not: a 50 mm/hr storm did not
+move for six minutes, then entered in pulses, and 39 % of a 10-minute storm
+was still pending at its end, for ever.)
 
 Rain falls in event time, not by the call: the component adds the rain of
 each ``RAIN_INTERVAL`` seconds of simulated time at its end, and seeds the
@@ -26,6 +37,9 @@ import math
 
 import numpy as np
 
+from .particles import DEPTH, VOLUME, VX, VY, X, Y
+from .physics.rainfall import join_runoff, wet_depth_at_nodes
+from .terrain import WALL
 from .validate import node_parameter, require_number
 
 #: mm/hr to m/s.
@@ -39,6 +53,10 @@ RAIN_INTERVAL = 5.0
 #: Relative tolerance on event times: a tick within it of a call's end
 #: belongs to that call (the times are sums of the calls' lengths).
 TIME_TOLERANCE = 1e-9
+#: Share of a cell's water, at its depth, that one rain-grown particle may
+#: hold before it is split (:meth:`Rain.split_grown`): twice this is the
+#: largest, so that a sheet keeps about two particles per cell.
+SHEET_SHARE = 0.25
 
 
 class Rain:
@@ -81,6 +99,7 @@ class Rain:
         self._particle_depth = require_number("rain_particle_depth", particle_depth, low=0.0,
                                               low_open=True)
         self._pending = np.zeros(grid.number_of_nodes)
+        self._wet_depth = np.zeros(grid.number_of_nodes)  # work array of join()
         self._any_pending = False  # nothing to scan for until rain has fallen
         self._poured = False  # a cumulative rainfall waits to be seeded
 
@@ -187,10 +206,104 @@ class Rain:
 
         Their pending depth is reset to zero: it is now the caller's to seed.
         """
+        return self._take(self._particle_depth)
+
+    def release(self):
+        """Every node still holding rain back, and that depth (m): the rain has stopped.
+
+        Their pending depth is reset to zero: it is now the caller's to seed.
+        """
+        nodes, depth = self._take(0.0)
+        self._any_pending = False
+        return nodes, depth
+
+    def _take(self, threshold):
         core = self._core
         if not self._any_pending:
             return core[:0], np.zeros(0)
-        nodes = core[self._pending[core] >= self._particle_depth]
+        pending = self._pending[core]
+        nodes = core[(pending >= threshold) & (pending > 0.0)]
         depth = self._pending[nodes].copy()
         self._pending[nodes] = 0.0
         return nodes, depth
+
+    @property
+    def holds_back(self):
+        """Whether any cell holds rain back (pending)."""
+        return self._any_pending
+
+    def join(self, particles, geometry, node_code, nominal_volume):
+        """The pending rain of the wet cells joins the ``particles`` that wet them.
+
+        ``geometry`` is the raster's :class:`.solver.RasterGeometry`. A cell
+        is wet where the flow has depth on the grid's kernel
+        (:mod:`.physics.rainfall`). A particle that the rain made larger
+        than it can resolve is split in two (:meth:`split_grown`). Returns
+        the volume (m3) that joined.
+        """
+        n = particles.n
+        if not self._any_pending or n == 0:
+            return 0.0
+        data = particles.data
+        wet = self._wet_depth
+        wet_depth_at_nodes(data[X], data[Y], data[VOLUME], n, *geometry.args(), wet)
+        joined = np.where(wet > 0.0, self._pending, 0.0)
+        volume = float(joined.sum() * self._area)
+        if volume == 0.0:
+            return 0.0
+        before = data[VOLUME, :n].copy()
+        join_runoff(data[X], data[Y], data[VX], data[VY], data[VOLUME], n, wet, joined,
+                    self._area, *geometry.args())
+        self._pending[wet > 0.0] = 0.0
+        self.split_grown(particles, np.flatnonzero(data[VOLUME, :n] > before), geometry,
+                         node_code, nominal_volume)
+        return volume
+
+    def split_grown(self, particles, grown, geometry, node_code, nominal_volume):
+        """Split the particles of ``grown`` that the rain made too large, in two.
+
+        Rain that joins the flow would otherwise gather a storm into ever
+        fewer, larger particles (on a raining plane, 400 particles became 13
+        in 20 minutes, and the sheet ran as rivulets, 16 % short of its
+        kinematic-wave equilibrium). A grown particle is split if it holds
+        more than twice the larger of the hold-back volume of a cell and the
+        smaller of ``nominal_volume`` (the flow's own particle size) and
+        :data:`SHEET_SHARE` of one cell's water at its depth, ``h A``: a sheet
+        keeps about two particles per cell, a deep flow particles of its
+        nominal size. The halves lie across its motion, half the sheet's
+        particle spacing ``sqrt(V/h)`` (at most half a node spacing) either
+        side; a particle whose halves would lie in a wall cell or off the
+        raster waits.
+        """
+        data = particles.data
+        depth = np.maximum(data[DEPTH, grown], 1e-300)
+        limit = 2.0 * np.maximum(self._particle_depth * self._area,
+                                 np.minimum(nominal_volume, SHEET_SHARE * depth * self._area))
+        big = data[VOLUME, grown] > limit
+        grown = grown[big]
+        if grown.size == 0:
+            return
+        vx, vy = data[VX, grown], data[VY, grown]
+        speed = np.hypot(vx, vy)
+        moving = speed > 0.0
+        # across the motion (along x for a particle at rest)
+        across_x = np.where(moving, -vy / np.where(moving, speed, 1.0), 1.0)
+        across_y = np.where(moving, vx / np.where(moving, speed, 1.0), 0.0)
+        # half the spacing of the sheet it belongs to, sqrt(V/h), at most
+        # half a node spacing: halves closer than the sheet's spacing read
+        # its depth high, and the sheet ran fast (at an eighth of a node
+        # spacing, 0.88 of the equilibrium water on the plane of
+        # tests/test_rain_runoff.py; at a quarter of the spacing 0.93, at
+        # half of it 0.96)
+        spacing = np.sqrt(data[VOLUME, grown] / depth[big])
+        offset = 0.5 * np.minimum(spacing, geometry.dx)
+        offset_x = offset * across_x
+        offset_y = offset * across_y
+        fits = np.ones(grown.size, dtype=bool)
+        for sign in (-1.0, 1.0):
+            col = np.floor((data[X, grown] + sign * offset_x - geometry.x0) / geometry.dx + 0.5)
+            row = np.floor((data[Y, grown] + sign * offset_y - geometry.y0) / geometry.dx + 0.5)
+            inside = (col >= 0) & (col < geometry.ncols) & (row >= 0) & (row < geometry.nrows)
+            node = np.where(inside, row * geometry.ncols + col, 0).astype(np.int64)
+            fits &= inside & (node_code[node] != WALL)
+        particles.split(grown[fits], offset_x[fits], offset_y[fits])

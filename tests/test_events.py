@@ -171,8 +171,8 @@ def test_run_until_rest_stops_within_one_call_of_rest():
 
     grid2 = small_valley()
     flow2 = make_flow(grid2)
-    elapsed = flow2.run_until_rest(500.0, dt=dt)
-    assert elapsed == pytest.approx(reference)
+    elapsed, at_rest = flow2.run_until_rest(500.0, dt=dt)
+    assert elapsed == pytest.approx(reference) and at_rest
     assert not flow2.is_moving and flow2.moving_volume == 0.0
     np.testing.assert_array_equal(grid2.at_node["soil__depth"], grid.at_node["soil__depth"])
 
@@ -180,11 +180,13 @@ def test_run_until_rest_stops_within_one_call_of_rest():
 def test_run_until_rest_honours_max_time_and_speed():
     grid = small_valley()
     flow = make_flow(grid)
-    assert flow.run_until_rest(2.5, dt=1.0) == pytest.approx(2.5)
+    with pytest.warns(RuntimeWarning, match=r"still moving after max_time = 2.5 s"):
+        elapsed, at_rest = flow.run_until_rest(2.5, dt=1.0)
+    assert elapsed == pytest.approx(2.5) and not at_rest
     assert flow.time == pytest.approx(2.5)
     assert flow.is_moving and flow.moving_volume > 0.0
     # with a speed threshold above every particle's speed, one call is enough
-    assert flow.run_until_rest(10.0, speed=1e6, dt=1.0) == pytest.approx(1.0)
+    assert flow.run_until_rest(10.0, speed=1e6, dt=1.0) == (pytest.approx(1.0), True)
     assert flow.at_rest(speed=1e6) and not flow.at_rest()
 
 

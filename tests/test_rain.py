@@ -69,12 +69,14 @@ def test_a_cumulative_rainfall_is_one_call():
 @pytest.mark.parametrize("calls", [(60.0,), (20.0, 20.0, 20.0), (7.5,) * 8,
                                    (13.0, 0.5, 31.0, 15.5)])
 def test_rain_enters_in_event_time_whatever_the_calls(calls):
-    """The rain seeded by t = 60 s does not depend on how the minute is split.
+    """The rain in the flow by t = 60 s does not depend on how the minute is split.
 
-    97 mm/hr gathers the 1 mm threshold in 37 s: the cells become ready at the
-    tick of 40 s, so by 60 s exactly the rain of 40 s is particles and the
-    rest is pending, to round-off. (Before rain fell in event time, one call
-    of 60 s seeded 1.6 mm at once at t = 0.)
+    97 mm/hr gathers the 1 mm hold-back depth on the dry cells in 37 s: they
+    start their films at the tick of 40 s, and from then on every cell is wet
+    and its rain joins the flow at each tick (every 5 s), so by 60 s all the
+    rain is particles, to round-off. (Before rain fell in event time, one
+    call of 60 s seeded 1.6 mm at once at t = 0; before rain joined wet
+    cells, the rain of 40 to 60 s was still pending.)
     """
     grid = flat_grid((8, 8), dx=2.0)
     flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, rain_particle_depth=0.001,
@@ -84,8 +86,8 @@ def test_rain_enters_in_event_time_whatever_the_calls(calls):
     cells = grid.core_nodes.size * grid.dx * grid.dy
     per_second = 97.0e-3 / 3600.0 * cells
     assert flow.time == pytest.approx(60.0, rel=1e-12)
-    assert flow.budget.water.moving == pytest.approx(40.0 * per_second, rel=1e-12)
-    assert flow.budget.water.pending == pytest.approx(20.0 * per_second, rel=1e-9)
+    assert flow.budget.water.moving == pytest.approx(60.0 * per_second, rel=1e-12)
+    assert flow.budget.water.pending == 0.0
     assert flow.budget.relative_error < 1e-12
 
 

@@ -5,16 +5,15 @@ equilibrium in which every cross-section carries the rain that fell above it,
 ``q(x) = r x``; with the Manning speed ``v = h**(2/3) S**(1/2) / n`` the depth
 is ``h(x) = (r x n / S**(1/2))**(3/5)`` and the water on the plane (per unit
 width) ``(r n / S**(1/2))**(3/5) L**(8/5) / (8/5)``: 99 m3 on the 200 x 50 m
-plane here, reached after the time of concentration (about 9 minutes). The
-rain enters as particles in pulses of ``rain_particle_depth`` every
-``rain_particle_depth / r`` (200 s at 5 mm), so the water on the plane swings
-by a quarter about its mean; the mean over whole pulses and the outflow rate
-are what the physics fixes. Checked at 5 and 2.5 mm, on 5 m and 2.5 m
-cells, at the default step and half of it. (Measured: 0.976 / 0.999 / 1.008
-of the equilibrium water at 5 / 2.5 / 1.25 mm, 0.982 on 2.5 m cells, 0.982 at
-half the step; the outflow rate within 0.3 % of the rain. Pulsed input sits a
-little below the steady one, since the water on a slope grows as the 3/5
-power of its inflow.)
+plane here, reached after the time of concentration (about 9 minutes). Rain
+joins the sheet as it falls (cells the sheet covers take it at once; dry
+cells hold back up to ``rain_particle_depth``), so the water on the plane no
+longer swings in pulses; it wanders by about 3 % as the ridge's cells dry
+and start new films, on a period of some 15 minutes, so the mean and the
+outflow rate are taken over 30 minutes. Checked at 5 and 2.5 mm, on 5 m and
+2.5 m cells, at the default step and half of it. (Measured on 19 Dec 2026:
+0.96 of the equilibrium water at 5 mm on 5 m cells; the outflow rate over
+30 minutes within 1 % of the rain.)
 """
 
 import math
@@ -33,9 +32,9 @@ MANNING = 0.05
 #: round-off in the sums of the rain.
 INTENSITY = 91.0
 LENGTH, WIDTH = 200.0, 50.0
-#: The mean is taken over whole pulses of 200 s, from well after the time of
-#: concentration (about 550 s after the first pulse at 200 s).
-WINDOW = (1000.0, 1600.0)
+#: The mean is taken from well after the time of concentration (about 550 s
+#: after the first films start at 200 s), over 30 minutes.
+WINDOW = (1000.0, 2800.0)
 
 
 def raining_plane(dx, depth, courant):
@@ -72,9 +71,8 @@ def equilibrium_water(grid):
 def test_rain_on_a_plane_reaches_the_kinematic_wave_equilibrium(dx, depth, courant):
     on_plane, outflow, flow = raining_plane(dx, depth, courant)
     grid = flow.grid
-    # 5 %: pulsed input sits up to 2.5 % below the steady equilibrium (the 3/5
-    # power, measured); a sheet running at 0.72 of its Manning speed (as
-    # before 15 Dec 2026) would hold 0.72**-0.6 = 1.22 times the water
+    # 5 %: a sheet running at 0.72 of its Manning speed (as before 15 Dec
+    # 2026) would hold 0.72**-0.6 = 1.22 times the water
     assert on_plane.mean() == pytest.approx(equilibrium_water(grid), rel=0.05)
     # what falls leaves: the outflow rate is the rain on the plane, to 1 %
     rain_in = INTENSITY * 1e-3 / 3600.0 * grid.dx ** 2 * grid.number_of_core_nodes

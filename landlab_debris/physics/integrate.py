@@ -292,3 +292,14 @@ def subtract_layer_pressure(x, y, ax, ay, n, layer, node_code, x0, y0, dx, nrows
         gx, gy = surface_gradient(x[i], y[i], layer, node_code, x0, y0, dx, nrows, ncols)
         ax[i] += grav_accel * gx
         ay[i] += grav_accel * gy
+
+
+@njit(cache=True)
+def still_or_moving(soil, vx, vy, n, still_speed):
+    """Whether any of the first ``n`` particles carries soil or is water faster than
+    ``still_speed`` (m/s)."""
+    limit = still_speed * still_speed
+    for i in range(n):
+        if soil[i] > 0.0 or vx[i] * vx[i] + vy[i] * vy[i] > limit:
+            return True
+    return False

@@ -1,0 +1,110 @@
+r"""Rain onto the flow: the runoff of a wet cell joins the particles that wet it.
+
+A node is *wet* where the flow has depth on the grid's own kernel, the 2-D
+Wendland kernel of smoothing length one node spacing (support :math:`2\Delta x`,
+:mod:`.kernel`):
+
+.. math::
+
+    h_k = \sum_j V_j \, W(|\mathbf{x}_k - \mathbf{x}_j|; \Delta x) .
+
+The runoff waiting on a wet node, :math:`P_k` (m), joins the particles in
+proportion to their share of that depth: particle ``j`` gains
+
+.. math::
+
+    \delta V_j = \sum_k P_k A \, \frac{V_j W_{jk}}{h_k},
+
+so that the whole of each wet node's runoff joins (the shares add up to one)
+and none goes to a node's neighbours' particles in excess. Rain falls with no
+horizontal momentum: a particle's momentum is kept, so its velocity falls by
+:math:`V_j / (V_j + \delta V_j)`, as the depth-averaged velocity of a sheet
+of water does when rain adds to its depth at a fixed discharge (the source
+term of the shallow-water equations that Landlab's ``OverlandFlow`` also
+applies). Its soil is kept, so it is diluted.
+"""
+
+import math
+
+from numba import njit, prange
+
+from ..terrain import node_of
+from .kernel import wendland
+
+#: The grid kernel's support, in node spacings: a particle wets the nodes
+#: within two spacings of it.
+REACH = 2.0
+
+
+@njit(cache=True)
+def wet_depth_at_nodes(x, y, volume, n, x0, y0, dx, nrows, ncols, out):
+    """Depth of the flow at the nodes on the grid's kernel (m), into ``out``.
+
+    ``out`` (one value per node) is overwritten; nodes no particle reaches
+    read 0. Serial: each particle adds to the nodes around it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> out = np.zeros(9)
+    >>> wet_depth_at_nodes(np.array([1.0]), np.array([1.0]), np.array([1.0]), 1,
+    ...                    0.0, 0.0, 1.0, 3, 3, out)
+    >>> bool(out[4] > out[1] > out[0] > 0.0)
+    True
+    """
+    out[:] = 0.0
+    span = int(math.ceil(REACH))
+    for j in range(n):
+        home = node_of(x[j], y[j], x0, y0, dx, nrows, ncols)
+        if home < 0:
+            continue
+        row0 = home // ncols
+        col0 = home - row0 * ncols
+        for row in range(max(row0 - span, 0), min(row0 + span + 1, nrows)):
+            for col in range(max(col0 - span, 0), min(col0 + span + 1, ncols)):
+                r = math.hypot(x0 + col * dx - x[j], y0 + row * dx - y[j])
+                out[row * ncols + col] += volume[j] * wendland(r, dx)
+
+
+@njit(parallel=True, cache=True)
+def join_runoff(x, y, vx, vy, volume, n, wet_depth, runoff, cell_area, x0, y0, dx, nrows,
+                ncols):
+    """The runoff ``runoff`` (m per node) of the wet nodes into the particles.
+
+    ``wet_depth`` is :func:`wet_depth_at_nodes` of the same particles. Each
+    particle gains its share of the runoff of the nodes it wets (module
+    docstring); its momentum is kept. Returns nothing: the caller zeroes the
+    runoff of the wet nodes, which has all joined.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = np.array([1.0, 1.5]), np.array([1.0, 1.0])
+    >>> vx, vy, v = np.array([1.0, 0.0]), np.zeros(2), np.array([1.0, 3.0])
+    >>> depth, runoff = np.zeros(9), np.full(9, 0.01)
+    >>> wet_depth_at_nodes(x, y, v, 2, 0.0, 0.0, 1.0, 3, 3, depth)
+    >>> join_runoff(x, y, vx, vy, v, 2, depth, runoff, 1.0, 0.0, 0.0, 1.0, 3, 3)
+    >>> round(float(v.sum()), 12)           # the nine wet nodes' 0.01 m each joined
+    4.09
+    >>> bool(vx[0] * v[0] == 1.0)           # momentum kept
+    True
+    """
+    span = int(math.ceil(REACH))
+    for j in prange(n):
+        home = node_of(x[j], y[j], x0, y0, dx, nrows, ncols)
+        if home < 0:
+            continue
+        row0 = home // ncols
+        col0 = home - row0 * ncols
+        gained = 0.0
+        for row in range(max(row0 - span, 0), min(row0 + span + 1, nrows)):
+            for col in range(max(col0 - span, 0), min(col0 + span + 1, ncols)):
+                k = row * ncols + col
+                if runoff[k] > 0.0 and wet_depth[k] > 0.0:
+                    r = math.hypot(x0 + col * dx - x[j], y0 + row * dx - y[j])
+                    gained += runoff[k] * cell_area * volume[j] * wendland(r, dx) / wet_depth[k]
+        if gained > 0.0:
+            keep = volume[j] / (volume[j] + gained)
+            vx[j] *= keep
+            vy[j] *= keep
+            volume[j] += gained
