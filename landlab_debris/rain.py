@@ -53,10 +53,6 @@ RAIN_INTERVAL = 5.0
 #: Relative tolerance on event times: a tick within it of a call's end
 #: belongs to that call (the times are sums of the calls' lengths).
 TIME_TOLERANCE = 1e-9
-#: Share of a cell's water, at its depth, that one rain-grown particle may
-#: hold before it is split (:meth:`Rain.split_grown`): twice this is the
-#: largest, so that a sheet keeps about two particles per cell.
-SHEET_SHARE = 0.25
 
 
 class Rain:
@@ -267,10 +263,12 @@ class Rain:
         in 20 minutes, and the sheet ran as rivulets, 16 % short of its
         kinematic-wave equilibrium). A grown particle is split if it holds
         more than twice the larger of the hold-back volume of a cell and the
-        smaller of ``nominal_volume`` (the flow's own particle size) and
-        :data:`SHEET_SHARE` of one cell's water at its depth, ``h A``: a sheet
-        keeps about two particles per cell, a deep flow particles of its
-        nominal size. The halves lie across its motion, half the sheet's
+        smaller of ``nominal_volume`` (the flow's own particle size) and one
+        cell's water at its depth, ``h A``: a sheet keeps at least a particle
+        per two cells, a deep flow particles of its nominal size. (Splitting
+        at half that, to two particles a cell, gave the same water on the
+        raining plane, 0.96 of the equilibrium, with 1.7 times the
+        particles.) The halves lie across its motion, half the sheet's
         particle spacing ``sqrt(V/h)`` (at most half a node spacing) either
         side; a particle whose halves would lie in a wall cell or off the
         raster waits.
@@ -278,7 +276,7 @@ class Rain:
         data = particles.data
         depth = np.maximum(data[DEPTH, grown], 1e-300)
         limit = 2.0 * np.maximum(self._particle_depth * self._area,
-                                 np.minimum(nominal_volume, SHEET_SHARE * depth * self._area))
+                                 np.minimum(nominal_volume, depth * self._area))
         big = data[VOLUME, grown] > limit
         grown = grown[big]
         if grown.size == 0:
