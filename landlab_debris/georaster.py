@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["GeoRaster", "read_raster", "grid_from_dem", "raster_of_grid", "values_at_nodes",
-           "write_raster", "DRIVERS", "NODATA"]
+           "write_raster", "metric_crs", "DRIVERS", "NODATA"]
 
 #: Driver (GDAL name) of each file suffix written; other suffixes are read if GDAL can.
 DRIVERS = {".asc": "AAIGrid", ".tif": "GTiff", ".tiff": "GTiff"}
@@ -49,6 +49,10 @@ class GeoRaster:
         GDAL driver of the file: ``"AAIGrid"`` or ``"GTiff"`` (or another).
     path : pathlib.Path
         The file read.
+    nodata : ndarray of bool or None
+        The pixels the file declares NODATA (rows bottom-up), as read by
+        :func:`read_raster`; None (a raster built in code) means that every
+        NaN is NODATA. A NaN outside this mask is a bad value, not a hole.
     """
 
     values: np.ndarray
@@ -56,6 +60,14 @@ class GeoRaster:
     crs: object
     driver: str
     path: Path
+    nodata: object = None
+
+    @property
+    def missing(self):
+        """The NODATA pixels (declared, or every NaN when none are declared)."""
+        if self.nodata is None:
+            return ~np.isfinite(self.values)
+        return np.asarray(self.nodata, dtype=bool)
 
     @property
     def shape(self):
@@ -127,6 +139,9 @@ def read_raster(path):
             driver = src.driver
     except RasterioIOError as error:
         raise ValueError(f"not a raster GDAL can read: {path} ({error})") from None
+    # a NaN that the file does not declare NODATA stays NaN but not missing:
+    # the component refuses it, where the DEM makes it a wall otherwise
+    declared = np.ma.getmaskarray(band)[::-1].copy()
     if transform.b != 0.0 or transform.d != 0.0:
         raise ValueError(f"{path}: rotated rasters are not supported")
     if not math.isclose(abs(transform.a), abs(transform.e), rel_tol=1e-9):
@@ -134,8 +149,74 @@ def read_raster(path):
                          f"{abs(transform.e)})")
     if transform.e > 0.0:
         raise ValueError(f"{path}: rows must run from north to south")
+    sidecar = path.with_suffix(".prj")
+    if crs is None and sidecar.is_file():  # GDAL reads a .prj beside an ASCII grid, not a TIFF
+        from rasterio.crs import CRS
+        from rasterio.errors import CRSError
+
+        try:
+            crs = CRS.from_wkt(sidecar.read_text())
+        except CRSError as error:
+            raise ValueError(f"{sidecar}: not a CRS GDAL understands ({error})") from None
     values = np.ma.filled(band, np.nan)[::-1].copy()
-    return GeoRaster(values=values, transform=transform, crs=crs, driver=driver, path=path)
+    return GeoRaster(values=values, transform=transform, crs=crs, driver=driver, path=path,
+                     nodata=declared)
+
+
+def metric_crs(crs, name):
+    """A CRS whose x and y are in metres, as a rasterio CRS (None stays None).
+
+    The grid's spacing, the speeds and volumes are in metres, so a CRS in
+    feet or degrees would mislabel every output: it is refused rather than
+    silently written beside coordinates that are not its own.
+
+    Parameters
+    ----------
+    crs : optional
+        Anything rasterio's ``CRS.from_user_input`` takes (``"EPSG:32610"``,
+        a WKT, a rasterio or pyproj CRS), or None.
+    name : str
+        Where it came from (a raster's path, a case key), for the message.
+
+    Returns
+    -------
+    rasterio.crs.CRS or None
+
+    Raises
+    ------
+    ValueError
+        If it is not a CRS, or its horizontal unit is not the metre.
+
+    Examples
+    --------
+    >>> metric_crs("EPSG:32610", "dem.tif").to_epsg()
+    32610
+    >>> metric_crs("EPSG:2927", "dem.tif")
+    Traceback (most recent call last):
+    ValueError: dem.tif: the CRS NAD83(HARN) / Washington South (ftUS) has x and y in US survey foot, not metres: reproject the rasters to a CRS in metres (e.g. with gdalwarp -t_srs)
+    """
+    from pyproj import CRS as ProjCRS
+    from pyproj.exceptions import CRSError as ProjCRSError
+    from rasterio.crs import CRS
+
+    if crs is None:
+        return None
+    try:
+        wkt = crs.to_wkt() if hasattr(crs, "to_wkt") else crs
+        proj = ProjCRS.from_user_input(wkt)
+    except (ProjCRSError, TypeError) as error:
+        raise ValueError(f"{name}: not a CRS ({error})") from None
+    horizontal = proj.sub_crs_list[0] if proj.is_compound else proj
+    units = {axis.unit_name for axis in horizontal.axis_info
+             if axis.direction in ("east", "north", "west", "south")}
+    factors = {axis.unit_conversion_factor for axis in horizontal.axis_info
+               if axis.direction in ("east", "north", "west", "south")}
+    if not horizontal.is_projected or factors != {1.0}:
+        unit = ", ".join(sorted(units)) or "unknown units"
+        raise ValueError(f"{name}: the CRS {proj.name} has x and y in {unit}, not metres: "
+                         f"reproject the rasters to a CRS in metres (e.g. with gdalwarp "
+                         f"-t_srs)")
+    return crs if isinstance(crs, CRS) else CRS.from_wkt(proj.to_wkt())
 
 
 def grid_from_dem(dem, *, edges="open"):
@@ -152,8 +233,10 @@ def grid_from_dem(dem, *, edges="open"):
     Returns
     -------
     RasterModelGrid
-        Its nodes at the pixel centres; NODATA nodes are closed and keep the
-        value :data:`NODATA` as elevation (the component never reads it).
+        Its nodes at the pixel centres; NODATA nodes (:attr:`GeoRaster.missing`)
+        are closed and keep the value :data:`NODATA` as elevation (the
+        component never reads it). A NaN the file does not declare NODATA is
+        kept as NaN at an open node, for the component to refuse.
 
     Examples
     --------
@@ -178,7 +261,7 @@ def grid_from_dem(dem, *, edges="open"):
     grid = RasterModelGrid((nrows, ncols), xy_spacing=dem.spacing,
                            xy_of_lower_left=dem.xy_of_lower_left)
     z = dem.values.ravel().copy()
-    missing = ~np.isfinite(z)
+    missing = dem.missing.ravel()
     if np.all(missing):
         raise ValueError("the DEM has no valid pixel")
     z[missing] = NODATA

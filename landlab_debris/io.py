@@ -12,14 +12,18 @@ The dataset follows the CF conventions 1.8 (``Conventions = "CF-1.8"``):
 units in UDUNITS spelling (``"1"`` for dimensionless values), a
 ``standard_name`` where CF has one (``surface_altitude`` for
 ``topographic__elevation``; ``projection_x_coordinate`` and
-``projection_y_coordinate`` when the CRS is projected), closed nodes as
+``projection_y_coordinate`` for x and y, in metres), closed nodes as
 missing values (NaN, the ``_FillValue``) rather than the DEM's NODATA
-elevations, ``status_at_node`` as a flag variable and, when the grid's CRS is
+elevations, no ``_FillValue`` on the coordinates, no 64-bit integers,
+``status_at_node`` as a flag variable and, when the grid's CRS is
 given, a grid-mapping variable ``spatial_ref`` (CF attributes and the WKT that
-GDAL reads) named by every map's ``grid_mapping``. Time is in seconds since
-the component was created, or ``seconds since`` a ``reference_time`` given to
-the :class:`Recorder`; ``debris_flow__arrival_time`` is in seconds since the
-event began.
+GDAL reads) named by every map's ``grid_mapping``. Time is in ``seconds since``
+a ``reference_time`` given to the :class:`Recorder` or, without one, since the
+nominal date :data:`NOMINAL_REFERENCE_TIME` (the component's creation; open
+the file with ``decode_times=False`` to read plain seconds);
+``debris_flow__arrival_time`` is in seconds since the event began. The files
+pass the IOOS compliance checker (``compliance-checker --test cf:1.8``) with
+no high- or medium-priority failure; the tests check it.
 
 Budget variables are named ``<material>_<term>``, e.g. ``soil_moving``,
 ``soil_bed``, ``soil_outflow``, ``water_relative_error``; the terms are those
@@ -45,6 +49,10 @@ __all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID
 
 #: Name of the CF grid-mapping variable written when a CRS is known.
 GRID_MAPPING = "spatial_ref"
+
+#: The date of time zero written when a run has no ``reference_time`` (CF
+#: time units need one): read the times as seconds since the start.
+NOMINAL_REFERENCE_TIME = "1970-01-01 00:00:00"
 
 #: CF standard names of the node fields that have one.
 STANDARD_NAMES = {"topographic__elevation": "surface_altitude"}
@@ -312,8 +320,12 @@ class Recorder:
         grid = flow.grid
         shape = grid.shape
         if self._reference_time is None:
-            time_attrs = {"units": "s", "long_name": "time since the component was created",
-                          "axis": "T"}
+            # CF wants a date: a nominal one, said so, rather than plain "s"
+            time_attrs = {"units": f"seconds since {NOMINAL_REFERENCE_TIME}",
+                          "standard_name": "time", "calendar": "standard",
+                          "long_name": "time since the component was created", "axis": "T",
+                          "comment": f"no reference_time was given: the component's time "
+                                     f"zero is the nominal date {NOMINAL_REFERENCE_TIME}"}
         else:
             time_attrs = {"units": f"seconds since {self._reference_time}",
                           "standard_name": "time", "calendar": "standard",
@@ -369,8 +381,9 @@ def map_coordinates(grid, crs=None):
     ----------
     grid : RasterModelGrid
     crs : tuple, optional
-        From :func:`cf_crs`; a projected CRS gives the coordinates their CF
-        standard names.
+        From :func:`cf_crs` (unused: the coordinates are projection
+        coordinates in metres either way; kept for symmetry with
+        :func:`map_variables`).
 
     Returns
     -------
@@ -378,11 +391,14 @@ def map_coordinates(grid, crs=None):
         ``{"y": (dims, values, attrs), "x": ...}`` for :class:`xarray.Dataset`.
     """
     shape = grid.shape
-    x_attrs = {"units": "m", "long_name": "x of node", "axis": "X"}
-    y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y"}
-    if crs is not None and crs[0].is_projected:
-        x_attrs["standard_name"] = "projection_x_coordinate"
-        y_attrs["standard_name"] = "projection_y_coordinate"
+    # projected coordinates in metres whether or not a CRS is known (a
+    # geographic or non-metric CRS is refused where it is read:
+    # georaster.metric_crs); without the standard names, CF checkers take
+    # the Y axis for latitude
+    x_attrs = {"units": "m", "long_name": "x of node", "axis": "X",
+               "standard_name": "projection_x_coordinate"}
+    y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y",
+               "standard_name": "projection_y_coordinate"}
     return {"y": ("y", grid.y_of_node.reshape(shape)[:, 0].copy(), y_attrs),
             "x": ("x", grid.x_of_node.reshape(shape)[0, :].copy(), x_attrs)}
 
@@ -547,9 +563,21 @@ def write_netcdf(dataset, path, engine=None):
             engine = "netcdf4"
         except ImportError:
             engine = "scipy"
-    encoding = None
+    encoding = {}
     if engine in ("netcdf4", "h5netcdf"):
         encoding = {name: {"zlib": True, "complevel": 4}
                     for name, var in dataset.data_vars.items() if var.ndim >= 2}
+    # CF 2.5.1: a coordinate variable has no missing values, hence no _FillValue
+    for name in dataset.coords:
+        if name in dataset.dims:
+            encoding.setdefault(name, {})["_FillValue"] = None
+    # CF 1.8 (2.2) knows no 64-bit integers: counts and member numbers as int32
+    limit = np.iinfo(np.int32)
+    for name, var in dataset.variables.items():
+        if var.dtype.kind in "iu" and var.dtype.itemsize > 4:
+            if var.size and (int(var.min()) < limit.min or int(var.max()) > limit.max):
+                raise ValueError(f"{name}: integers beyond 32 bits cannot be written in "
+                                 f"CF-1.8 NetCDF")
+            encoding.setdefault(name, {})["dtype"] = "int32"
     dataset.to_netcdf(path, engine=engine, encoding=encoding)
     return path

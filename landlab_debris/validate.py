@@ -66,13 +66,47 @@ def node_parameter(name, value, grid, low, low_open=False):
             f"({grid.number_of_nodes}), got shape {array.shape}"
         )
     if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name}: contains NaN or infinite values "
-                         f"({first_bad(~np.isfinite(array), array)})")
+        raise BadNodes(f"{name}: contains NaN or infinite values "
+                       f"({first_bad(~np.isfinite(array), array)})", name,
+                       _bad_nodes(~np.isfinite(array)))
     bad = array <= low if low_open else array < low
     if np.any(bad):
         bound = ">" if low_open else ">="
-        raise ValueError(f"{name}: every value must be {bound} {low} ({first_bad(bad, array)})")
+        raise BadNodes(f"{name}: every value must be {bound} {low} ({first_bad(bad, array)})",
+                       name, _bad_nodes(bad))
     return array.copy()
+
+
+class BadNodes(ValueError):
+    """A ValueError about some nodes of a field, which it keeps for callers' messages.
+
+    ``str(error)`` is the message (it names the first node); ``error.field``
+    is the field or parameter and ``error.nodes`` the ids of every offending
+    node, so that the case file can say how many there are without checking
+    again.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> error = BadNodes("soil__depth: must not be negative (node 7: -0.5)", "soil__depth",
+    ...                  np.array([7, 9]))
+    >>> isinstance(error, ValueError), error.field, error.nodes.tolist()
+    (True, 'soil__depth', [7, 9])
+    """
+
+    def __init__(self, message, field, nodes):
+        super().__init__(message)
+        self.field = field
+        self.nodes = np.asarray(nodes, dtype=np.int64)
+
+    def __reduce__(self):  # picklable, for Dask workers
+        return (type(self), (str(self), self.field, self.nodes))
+
+
+def _bad_nodes(bad, nodes=None):
+    """Node ids of the True entries of ``bad`` (aligned with ``nodes``, or with the nodes)."""
+    k = np.flatnonzero(bad)
+    return k if nodes is None else np.asarray(nodes)[k]
 
 
 def first_bad(bad, values, nodes=None):
@@ -112,10 +146,11 @@ def require_field_values(grid, name, active, *, nonnegative=True):
     sub = values[nodes]
     finite = np.isfinite(sub)
     if not np.all(finite):
-        raise ValueError(f"{name}: contains NaN or infinite values at open nodes "
-                         f"({first_bad(~finite, sub, nodes)})")
+        raise BadNodes(f"{name}: contains NaN or infinite values at open nodes "
+                       f"({first_bad(~finite, sub, nodes)})", name, _bad_nodes(~finite, nodes))
     if nonnegative and np.any(sub < 0.0):
-        raise ValueError(f"{name}: must not be negative ({first_bad(sub < 0.0, sub, nodes)})")
+        raise BadNodes(f"{name}: must not be negative ({first_bad(sub < 0.0, sub, nodes)})",
+                       name, _bad_nodes(sub < 0.0, nodes))
 
 
 def require_zero_off_core(grid, name):
@@ -129,8 +164,8 @@ def require_zero_off_core(grid, name):
     sub = values[boundary]
     bad = sub > 0.0
     if np.any(bad):
-        raise ValueError(f"{name}: must be zero on boundary nodes, only core nodes take it "
-                         f"({first_bad(bad, sub, boundary)})")
+        raise BadNodes(f"{name}: must be zero on boundary nodes, only core nodes take it "
+                       f"({first_bad(bad, sub, boundary)})", name, _bad_nodes(bad, boundary))
 
 
 def active_nodes(grid):
@@ -165,15 +200,15 @@ def require_source(grid, name):
         active = np.flatnonzero(active_nodes(grid))
         excess = grid.at_node[LOOSE][active] - grid.at_node["soil__depth"][active]
         if np.any(excess > 1e-9):
-            raise ValueError(
+            raise BadNodes(
                 f"{LOOSE}: exceeds soil__depth at {int(np.sum(excess > 1e-9))} node(s) "
-                f"({first_bad(excess > 1e-9, grid.at_node[LOOSE][active], active)})"
-            )
+                f"({first_bad(excess > 1e-9, grid.at_node[LOOSE][active], active)})",
+                LOOSE, _bad_nodes(excess > 1e-9, active))
     if name == RELEASE:
         core = grid.core_nodes
         excess = grid.at_node[RELEASE][core] - grid.at_node["soil__depth"][core]
         if np.any(excess > 0.0):
-            raise ValueError(
+            raise BadNodes(
                 f"{RELEASE}: exceeds soil__depth at {int(np.sum(excess > 0))} node(s) "
-                f"({first_bad(excess > 0.0, grid.at_node[RELEASE][core], core)})"
-            )
+                f"({first_bad(excess > 0.0, grid.at_node[RELEASE][core], core)})",
+                RELEASE, _bad_nodes(excess > 0.0, core))

@@ -23,6 +23,8 @@ from landlab_debris.georaster import (
 )
 from landlab_debris.synthetic import landslide, valley
 
+from cf_check import cf_failures
+
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "valley" / "case.toml"
 SHARED_DATA = ROOT.parent / "shared" / "data"
@@ -230,6 +232,9 @@ def test_example_case_checks_and_runs(tmp_path):
     summary = run_case(case)
     assert summary["max_flow_depth"] > 0.0
     assert (folder / "output" / "summary.json").exists()
+    # the IOOS checker, cf:1.8: no high- or medium-priority failure (there
+    # were four before issue 24: _FillValue and units of time, standard names)
+    assert cf_failures(folder / "output" / "run.nc") == []
 
 
 def test_version():

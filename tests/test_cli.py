@@ -12,6 +12,8 @@ import xarray as xr
 
 from landlab_debris.cli import main
 
+from cf_check import cf_failures
+
 # A short, coarse variant of the landslide demo: about 1000 particles for 4 s.
 FAST = ["--landslide", "--duration", "4", "--interval", "2", "--particle-height", "1.0"]
 
@@ -33,12 +35,13 @@ def test_demo_writes_png_and_netcdf(demo_run):
     assert png.stat().st_size > 10_000
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert nc.stat().st_size > 0
-    with xr.open_dataset(nc) as ds:
+    with xr.open_dataset(nc, decode_times=False) as ds:
         np.testing.assert_allclose(ds["time"], [0.0, 2.0, 4.0])
         assert ds["debris_flow__max_flow_depth"].dims == ("time", "y", "x")
         assert float(ds["debris_flow__max_flow_depth"][-1].max()) > 0.0
         assert int(ds["number_of_particles"][-1]) > 0
         assert float(ds["soil_relative_error"].max()) < 1e-9
+    assert cf_failures(nc) == []  # the IOOS checker, cf:1.8: no high or medium failure
 
 
 def test_demo_prints_where_and_summary(demo_run):

@@ -21,6 +21,8 @@ from landlab_debris.ensemble import (
 from landlab_debris.io import write_netcdf
 from landlab_debris.synthetic import landslide, valley
 
+from cf_check import cf_failures
+
 DEPTHS = (0.05, 0.2, 0.5, 1.0, 2.0)
 SPEEDS = (0.5, 1.0, 2.0, 4.0)
 DISTRIBUTIONS = {"critical_slope": Uniform(0.15, 0.45), "manning_n": LogUniform(0.05, 0.2),
@@ -117,6 +119,7 @@ def test_netcdf_and_plot(base, on_cluster, tmp_path):
     back = xr.load_dataset(tmp_path / "ensemble.nc")
     assert back.attrs["Conventions"] == "CF-1.8"
     assert back["probability_reached"].attrs["units"] == "1"
+    assert cf_failures(tmp_path / "ensemble.nc") == []  # the IOOS checker, cf:1.8
     np.testing.assert_array_equal(back["probability_of_depth_exceedance"],
                                   ds["probability_of_depth_exceedance"])
     fig = plot_probability(back, tmp_path / "p.png", thresholds=[0.5, 1.0])
@@ -319,6 +322,7 @@ def test_command_line_ensemble_resumes(tmp_path, client):
     ds = xr.load_dataset(folder / "ensemble.nc")
     assert ds.sizes["member"] == 4 and ds["depth_threshold"].values.tolist() == [0.2, 1.0]
     assert "spatial_ref" in ds and ds["probability_reached"].attrs["grid_mapping"] == "spatial_ref"
+    assert cf_failures(folder / "ensemble.nc") == []  # with its grid mapping
     with rasterio.open(folder / "probability_depth_above_0.2m.tif") as src:
         assert src.crs.to_epsg() == 32610
         p = src.read(1, masked=True)

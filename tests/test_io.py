@@ -50,8 +50,11 @@ def test_dims_and_coords(recorded):
     z = ds["topographic__elevation"].isel(time=0).sel(x=grid.x_of_node[node],
                                                        y=grid.y_of_node[node])
     assert float(z) == fresh.at_node["topographic__elevation"][node]
-    assert ds["time"].attrs["units"] == "s"
+    # CF time units need a date: a nominal one, said so in the comment
+    assert ds["time"].attrs["units"] == "seconds since 1970-01-01 00:00:00"
+    assert ds["time"].attrs["standard_name"] == "time"
     assert "since the component was created" in ds["time"].attrs["long_name"]
+    assert "nominal" in ds["time"].attrs["comment"]
     assert ds["x"].attrs["units"] == ds["y"].attrs["units"] == "m"
     assert ds["status_at_node"].dims == ("y", "x")
     np.testing.assert_array_equal(ds["status_at_node"].values.ravel(), grid.status_at_node)
@@ -113,7 +116,7 @@ def test_netcdf_round_trip(recorded, tmp_path):
     _, _, ds = recorded
     path = write_netcdf(ds, tmp_path / "run.nc")
     assert path.stat().st_size > 0
-    with xr.open_dataset(path) as back:
+    with xr.open_dataset(path, decode_times=False) as back:  # times as seconds
         xr.testing.assert_identical(back.load(), ds)
 
 
@@ -121,7 +124,7 @@ def test_netcdf_round_trip_scipy(recorded, tmp_path):
     pytest.importorskip("scipy")
     _, _, ds = recorded
     path = write_netcdf(ds, tmp_path / "run3.nc", engine="scipy")
-    with xr.open_dataset(path, engine="scipy") as back:
+    with xr.open_dataset(path, engine="scipy", decode_times=False) as back:
         for name in ds.data_vars:
             np.testing.assert_array_equal(back[name].values, ds[name].values)
             assert back[name].attrs.keys() == ds[name].attrs.keys()
