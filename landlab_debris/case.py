@@ -75,7 +75,8 @@ class CaseError(ValueError):
 _REQUIRED = object()
 
 SCHEMA = {
-    "dem": {"path": ("path", _REQUIRED), "edges": ("choice:open|closed", "open")},
+    "dem": {"path": ("path", _REQUIRED), "edges": ("choice:open|closed", "open"),
+            "nodata": ("choice:wall|error", "wall"), "crs": ("text", None)},
     "soil": {"depth": ("raster", _REQUIRED)},
     "release": {"thickness": ("raster", 0.0)},
     "water": {"depth": ("raster", 0.0)},
@@ -83,6 +84,9 @@ SCHEMA = {
         "intensity": ("raster", 0.0),
         "runoff_coefficient": ("raster", 1.0),
         "cumulative": ("raster", 0.0),
+        "duration": ("positive", None),
+        "hyetograph": ("hyetograph", None),
+        "time_unit": ("choice:s|min", "s"),
     },
     "flow": None,  # the component's keywords, read from its signature
     "run": {
@@ -146,7 +150,25 @@ _FIELD_KEYS = {
     "soil__depth": "soil.depth",
     "debris_flow__release_thickness": "release.thickness",
     "surface_water__depth": "water.depth",
+    "rainfall_intensity": "rain.intensity",
+    "runoff_coefficient": "rain.runoff_coefficient",
 }
+
+#: What a raster's NODATA pixels mean where the DEM has data, unless its
+#: table says (``{ path = "...", nodata = "zero" | "error" | "wall" }``): no
+#: release and no water there; a missing soil depth or parameter is an error
+#: (0 m of soil would silently be bedrock). Other keys: "error".
+NODATA_DEFAULTS = {"release.thickness": "zero", "water.depth": "zero"}
+
+#: Raster kinds: ``"value"`` (the raster holds the value itself) and
+#: ``"negative_change"`` (a DEM of difference whose lowering is the value:
+#: ``max(0, -change)``, e.g. a landslide's failure depth).
+RASTER_KINDS = ("value", "negative_change")
+
+#: Keys whose raster holds a source the component takes only on core nodes:
+#: a number fills the core nodes, a raster is taken as it is (and refused by
+#: the component where it puts material on the DEM's edge or NODATA).
+_CORE_SOURCES = ("release.thickness", "water.depth")
 
 
 def _flow_keywords():
@@ -203,7 +225,28 @@ def _check_value(key, kind, value):
     if kind == "raster":
         if isinstance(value, str) and value:
             return value
+        if isinstance(value, dict):
+            unknown = set(value) - {"path", "nodata", "kind"}
+            if unknown:
+                raise CaseError(f"{key}.{sorted(unknown)[0]}",
+                                "unknown key (expected path, nodata or kind)")
+            if "path" not in value:
+                raise CaseError(f"{key}.path", "required in a raster's table")
+            return {"path": _check_value(f"{key}.path", "path", value["path"]),
+                    "nodata": _check_value(f"{key}.nodata", "choice:zero|error|wall",
+                                           value.get("nodata", NODATA_DEFAULTS.get(key,
+                                                                                   "error"))),
+                    "kind": _check_value(f"{key}.kind", "choice:" + "|".join(RASTER_KINDS),
+                                         value.get("kind", "value"))}
         return _check_value(key, "number", value)
+    if kind == "hyetograph":
+        if isinstance(value, str) and value:
+            return value  # a CSV file, read by load_case
+        if not isinstance(value, list) or not value or not all(
+                isinstance(row, list) and len(row) == 2 for row in value):
+            raise CaseError(key, "expected an array of [time, mm/hr] rows, or a CSV file")
+        return [[_check_value(f"{key}[{k}]", "nonnegative", v) for v in row]
+                for k, row in enumerate(value)]
     if kind in ("count", "count0"):
         if isinstance(value, bool) or not isinstance(value, int):
             raise CaseError(key, f"expected an integer, got {_type_name(value)}")
@@ -277,6 +320,14 @@ def _check_tables(document):
         for key in ("max_time", "rest_speed"):
             if run[key] is not None:
                 raise CaseError(f"run.{key}", "only with until_rest = true")
+    rain = document.get("rain", {})
+    if "hyetograph" in rain:
+        for other in ("intensity", "duration"):
+            if other in rain:
+                raise CaseError(f"rain.{other}", "give either rain.hyetograph or "
+                                                 "rain.intensity (and rain.duration)")
+    elif "time_unit" in rain:
+        raise CaseError("rain.time_unit", "only with rain.hyetograph")
     from .ensemble.casefile import check_tables
 
     check_tables(tables, document)
@@ -310,6 +361,12 @@ class Case:
         The keywords the component was built with (rain included).
     cumulative_rain : ndarray or None
         ``rain.cumulative`` per node (mm), where any is given.
+    rain_schedule : list or None
+        ``[(time s, intensity), ...]``: the rain's changes from
+        ``rain.duration`` or ``rain.hyetograph``, set between the calls of
+        ``run_one_step``; None for a steady rain.
+    crs_warning : str or None
+        Why the outputs carry no CRS, when none is known.
     """
 
     path: Path
@@ -323,6 +380,8 @@ class Case:
     keywords: dict = field(default_factory=dict)
     cumulative_rain: object = None
     written: list = field(default_factory=list)
+    rain_schedule: object = None
+    crs_warning: object = None
 
 
 def _resolve(base, value):
@@ -330,25 +389,148 @@ def _resolve(base, value):
     return path if path.is_absolute() else base / path
 
 
+def _raster_spec(key, value):
+    """A raster key's value as ``{"path", "nodata", "kind"}``, or a number as it is."""
+    if isinstance(value, str):
+        return {"path": value, "nodata": NODATA_DEFAULTS.get(key, "error"), "kind": "value"}
+    return value
+
+
 def _node_values(key, value, dem, base, grid):
-    """A number or a raster path as one value per node (0 at closed nodes)."""
+    """A number or a raster as one value per node, and the nodes its NODATA makes walls.
+
+    A number fills every node (the core nodes only for a release or water).
+    A raster's NODATA pixels where the DEM has data follow its ``nodata``
+    rule: ``"zero"``, ``"wall"`` (closed nodes) or ``"error"``. A NaN the
+    raster does not declare NODATA stays NaN, for the component to refuse.
+    Values at the DEM's own NODATA nodes are 0 except for a release or water,
+    kept so that the component refuses material put there.
+    """
     from landlab import NodeStatus
 
     from .georaster import read_raster, values_at_nodes
 
-    if isinstance(value, str):
+    closed = grid.status_at_node == NodeStatus.CLOSED
+    walls = np.zeros(grid.number_of_nodes, dtype=bool)
+    spec = _raster_spec(key, value)
+    if not isinstance(spec, dict):
+        values = np.zeros(grid.number_of_nodes)
+        values[grid.core_nodes if key in _CORE_SOURCES else ~closed] = float(spec)
+        return values, walls
+    path = _resolve(base, spec["path"])
+    try:
+        raster = read_raster(path)
+        values = values_at_nodes(raster, dem)
+    except (FileNotFoundError, ValueError) as error:
+        raise CaseError(key, str(error)) from None
+    missing = raster.missing.ravel()
+    if spec["kind"] == "negative_change":
+        values = np.where(values < 0.0, -values, np.where(np.isfinite(values), 0.0, values))
+    inside = missing & ~closed
+    if np.any(inside):
+        if spec["nodata"] == "error":
+            first = int(np.flatnonzero(inside)[0])
+            raise CaseError(key, f"{path.name}: NODATA at {int(inside.sum())} node(s) where "
+                                 f"the DEM has data (first node {first}); say what it means "
+                                 f"with {key} = {{ path = ..., nodata = \"zero\" or "
+                                 f"\"wall\" }}")
+        walls = inside if spec["nodata"] == "wall" else walls
+    values[missing] = 0.0
+    if key not in _CORE_SOURCES:
+        values[closed] = 0.0  # never read there
+    return values, walls
+
+
+def _raster_name(tables, key):
+    """The file name of a key's raster, or None for a number."""
+    table, _, name = key.partition(".")
+    value = tables.get(table, {}).get(name)
+    if key == "dem.path":
+        return Path(value).name
+    spec = _raster_spec(key, value)
+    return Path(spec["path"]).name if isinstance(spec, dict) else None
+
+
+def _component_error(error, tables, defaults):
+    """What the component refused, as a CaseError on the key (and raster) that set it."""
+    from .validate import BadNodes
+
+    message = str(error).splitlines()[0] if str(error) else type(error).__name__
+    name, _, rest = message.partition(": ")
+    key = _FIELD_KEYS.get(name, f"flow.{name}" if name in defaults else "flow")
+    if not rest or key == "flow":
+        return CaseError(key, message)
+    raster = _raster_name(tables, key)
+    if raster is not None:
+        rest = f"{raster}: {rest}"
+    if isinstance(error, BadNodes) and "node(s)" not in rest:
+        rest = f"{rest}; {error.nodes.size} node(s) in all"
+    if name == "topographic__elevation":
+        rest += "; declare them NODATA to make them walls"
+    return CaseError(key, rest)
+
+
+def _case_crs(tables, dem):
+    """The CRS of the case (the DEM's, or dem.crs), checked to be in metres; or None."""
+    from pyproj import CRS as ProjCRS
+
+    from .georaster import metric_crs
+
+    try:
+        own = metric_crs(dem.crs, dem.path.name)
+    except ValueError as error:
+        raise CaseError("dem.path", str(error)) from None
+    given = tables["dem"]["crs"]
+    if given is None:
+        return own
+    try:
+        crs = metric_crs(given, f"dem.crs = {given!r}")
+    except ValueError as error:
+        raise CaseError("dem.crs", str(error).partition(": ")[2]) from None
+    if own is not None and not ProjCRS.from_wkt(own.to_wkt()).equals(
+            ProjCRS.from_wkt(crs.to_wkt()), ignore_axis_order=True):
+        raise CaseError("dem.crs", f"{given} differs from the CRS of {dem.path.name} "
+                                   f"({ProjCRS.from_wkt(own.to_wkt()).name})")
+    return crs
+
+
+def _rain_schedule(tables, base, intensity):
+    """The rain's changes as ``[(time s, intensity), ...]``, or None for a steady rain.
+
+    ``rain.duration``: the intensity (a number or a raster) until then, then
+    none. ``rain.hyetograph``: each row's intensity (mm/hr, the same on every
+    node) from its time to the next row's; none before the first row; the last
+    row's holds to the end of the run (end with a 0 to stop it).
+    """
+    rain = tables["rain"]
+    if rain["duration"] is not None:
+        return [(0.0, intensity), (rain["duration"], 0.0)]
+    rows = rain["hyetograph"]
+    if rows is None:
+        return None
+    if isinstance(rows, str):
+        path = _resolve(base, rows)
         try:
-            values = values_at_nodes(read_raster(_resolve(base, value)), dem)
-        except (FileNotFoundError, ValueError) as error:
-            raise CaseError(key, str(error)) from None
-    else:
-        values = np.full(grid.number_of_nodes, float(value))
-    active = grid.status_at_node != NodeStatus.CLOSED
-    missing = active & ~np.isfinite(values)
-    if np.any(missing):
-        raise CaseError(key, f"NODATA at {int(missing.sum())} node(s) where the DEM has data")
-    values[~active] = 0.0
-    return values
+            with open(path) as stream:
+                lines = [line.strip() for line in stream if line.strip()]
+            if lines and not lines[0].replace(",", " ").split()[0].lstrip("+-").replace(
+                    ".", "", 1).replace("e", "", 1).isdigit():
+                lines = lines[1:]  # a header
+            rows = [[float(v) for v in line.replace(",", " ").split()] for line in lines]
+        except FileNotFoundError:
+            raise CaseError("rain.hyetograph", f"no such file: {path}") from None
+        except ValueError as error:
+            raise CaseError("rain.hyetograph", f"{path.name}: not rows of two numbers "
+                                               f"({error})") from None
+        if not rows or any(len(row) != 2 or not all(map(math.isfinite, row)) or min(row) < 0
+                           for row in rows):
+            raise CaseError("rain.hyetograph", f"{path.name}: expected rows of time, mm/hr "
+                                               f"(two finite numbers >= 0)")
+    scale = 60.0 if rain["time_unit"] == "min" else 1.0
+    times = [row[0] * scale for row in rows]
+    if any(b <= a for a, b in zip(times, times[1:])):
+        raise CaseError("rain.hyetograph", "the times must increase from row to row")
+    return [(0.0, 0.0)] * (times[0] > 0.0) + [(t, row[1]) for t, row in zip(times, rows)]
 
 
 def load_case(path, output=None):
@@ -370,9 +552,23 @@ def load_case(path, output=None):
     CaseError
         On the first problem found: a TOML syntax error, an unknown table or
         key, a missing key, a missing or unreadable raster, a raster whose
-        shape or pixels differ from the DEM's, a bad value (including those
-        the component refuses). Nothing has been written.
+        shape or pixels differ from the DEM's, NODATA a raster's ``nodata``
+        rule refuses, a CRS not in metres, a bad value, and whatever the
+        component (:class:`~landlab_debris.DebrisFlowParticles`) refuses: a
+        release or water on the DEM's edge or in its NODATA, a NaN in the DEM
+        that is not declared NODATA, a release thicker than the soil. Nothing
+        has been written.
+
+    Warns
+    -----
+    UserWarning
+        When no CRS is known (no GeoTIFF tags, no ``.prj``, no ``dem.crs``).
     """
+    import dataclasses
+    import warnings
+
+    from landlab import NodeStatus
+
     from .component import DebrisFlowParticles
     from .georaster import grid_from_dem, read_raster
 
@@ -392,51 +588,60 @@ def load_case(path, output=None):
         grid = grid_from_dem(dem, edges=tables["dem"]["edges"])
     except (FileNotFoundError, ValueError) as error:
         raise CaseError("dem.path", str(error)) from None
-    grid.add_field("soil__depth",
-                   _node_values("soil.depth", tables["soil"]["depth"], dem, base, grid),
-                   at="node")
-    release = _node_values("release.thickness", tables["release"]["thickness"], dem, base, grid)
-    water = _node_values("water.depth", tables["water"]["depth"], dem, base, grid)
-    for key, values in (("soil.depth", grid.at_node["soil__depth"]),
-                        ("release.thickness", release), ("water.depth", water)):
-        if np.any(values < 0.0):
-            raise CaseError(key, f"must be >= 0 (min {values.min():g})")
-    excess = release > grid.at_node["soil__depth"]
-    if np.any(excess):
-        raise CaseError("release.thickness", f"exceeds soil.depth at {int(excess.sum())} "
-                                             f"node(s)")
-    release[grid.boundary_nodes] = 0.0  # only core nodes release
-    water[grid.boundary_nodes] = 0.0
-    grid.add_field("debris_flow__release_thickness", release, at="node")
-    grid.add_field("surface_water__depth", water, at="node")
+    holes = dem.missing.ravel()
+    if tables["dem"]["nodata"] == "error" and np.any(holes):
+        raise CaseError("dem.path", f"{dem.path.name}: NODATA at {int(holes.sum())} node(s) "
+                                    f"(first node {int(np.flatnonzero(holes)[0])}) and "
+                                    f"dem.nodata = \"error\"")
+    crs = _case_crs(tables, dem)
+    dem = dataclasses.replace(dem, crs=crs)
+    crs_warning = None
+    if crs is None:
+        crs_warning = (f"{dem.path.name} has no CRS (no GeoTIFF tags, no .prj beside it, no "
+                       f"dem.crs in the case): the outputs carry none")
+        warnings.warn(crs_warning, UserWarning, stacklevel=2)
 
-    rain = {key: _node_values(f"rain.{key}", tables["rain"][key], dem, base, grid)
-            for key in ("intensity", "runoff_coefficient", "cumulative")}
-    for key, values in rain.items():
-        if np.any(values < 0.0):
-            raise CaseError(f"rain.{key}", f"must be >= 0 (min {values.min():g})")
-    if np.any(rain["runoff_coefficient"] > 1.0):
-        raise CaseError("rain.runoff_coefficient", "must be <= 1")
-    keywords = {"rainfall_intensity": rain["intensity"],
-                "runoff_coefficient": rain["runoff_coefficient"]}
+    keys = {"soil.depth": tables["soil"]["depth"],
+            "release.thickness": tables["release"]["thickness"],
+            "water.depth": tables["water"]["depth"],
+            **{f"rain.{key}": tables["rain"][key]
+               for key in ("intensity", "runoff_coefficient", "cumulative")}}
     defaults = _flow_keywords()
-    for key in keywords:
+    for key in ("rainfall_intensity", "runoff_coefficient"):
         if key in tables["flow"]:
             raise CaseError(f"flow.{key}", f"set it in [rain], not in [flow]")
     for key, value in tables["flow"].items():
         if isinstance(value, str) and not isinstance(defaults[key], str):
-            value = _node_values(f"flow.{key}", value, dem, base, grid)
-        keywords[key] = value
-    try:
+            keys[f"flow.{key}"] = value
+    values, walls = {}, np.zeros(grid.number_of_nodes, dtype=bool)
+    for key, value in keys.items():
+        values[key], wall = _node_values(key, value, dem, base, grid)
+        walls |= wall
+    if np.any(walls):  # a raster's NODATA read as walls: closed, and nothing on them
+        grid.status_at_node[walls] = NodeStatus.CLOSED
+        for key in values:
+            values[key][walls] = 0.0
+
+    grid.add_field("soil__depth", values["soil.depth"], at="node")
+    grid.add_field("debris_flow__release_thickness", values["release.thickness"], at="node")
+    grid.add_field("surface_water__depth", values["water.depth"], at="node")
+    schedule = _rain_schedule(tables, base, values["rain.intensity"])
+    keywords = {"rainfall_intensity": (values["rain.intensity"] if schedule is None
+                                       else schedule[0][1]),
+                "runoff_coefficient": values["rain.runoff_coefficient"]}
+    for key, value in tables["flow"].items():
+        keywords[key] = values.get(f"flow.{key}", value)
+    try:  # the component's own checks: the case refuses what the API refuses
         flow = DebrisFlowParticles(grid, **keywords)
     except (TypeError, ValueError) as error:
-        message = str(error).splitlines()[0] if str(error) else type(error).__name__
-        name, _, rest = message.partition(": ")
-        key = _FIELD_KEYS.get(name, f"flow.{name}" if name in defaults else "flow")
-        raise CaseError(key, rest if rest and key != "flow" else message) from None
-    cumulative = rain["cumulative"] if np.any(rain["cumulative"] > 0.0) else None
+        raise _component_error(error, tables, defaults) from None
+    cumulative = values["rain.cumulative"]
+    cumulative = cumulative if np.any(cumulative > 0.0) else None
     if cumulative is not None:
-        flow.add_rainfall(cumulative)
+        try:
+            flow.add_rainfall(cumulative)
+        except ValueError as error:
+            raise CaseError("rain.cumulative", str(error).partition(": ")[2]) from None
 
     if output is None:
         folder = tables["output"]["folder"]
@@ -444,11 +649,12 @@ def load_case(path, output=None):
     output = Path(output)
     if output.exists() and not output.is_dir():
         raise CaseError("output.folder", f"exists and is not a folder: {output}")
+    release = grid.at_node["debris_flow__release_thickness"]
     source = release > 0.0
     released = float(release.sum() * grid.dx * grid.dy)
     return Case(path=path, tables=tables, dem=dem, grid=grid, flow=flow, source=source,
                 released=released, output=output, keywords=keywords,
-                cumulative_rain=cumulative)
+                cumulative_rain=cumulative, rain_schedule=schedule, crs_warning=crs_warning)
 
 
 def run_case(case, progress=None, stream=None):
@@ -492,9 +698,12 @@ def run_case(case, progress=None, stream=None):
     interval = min(run["interval"] or DEFAULT_INTERVAL, duration)
     say(f"{case.path.name}: {grid.shape[0]} x {grid.shape[1]} nodes at {grid.dx:g} m; "
         f"{case.released:,.0f} m3 released on {int(case.source.sum())} nodes.")
+    if case.crs_warning is not None:
+        say(f"Warning: {case.crs_warning}")
     dataset = run_and_record(flow, duration, interval, progress=progress,
                              until_rest=run["until_rest"], speed=run["rest_speed"],
-                             crs=case.dem.crs, reference_time=run["reference_time"])
+                             crs=case.dem.crs, reference_time=run["reference_time"],
+                             rain=case.rain_schedule)
     summary = event_summary(flow, case.source, case.released, out["runout_depth"])
     summary["wall_time"] = time.perf_counter() - start
 

@@ -272,7 +272,7 @@ def _ensemble_command(args):
         print("landlab-debris: error: --workers: only without --scheduler", file=sys.stderr)
         return 2
     try:
-        case = load_case(args.case, output=args.output)
+        case = _load_quietly(load_case, args, stream)
         if args.command == "ensemble":
             ensemble_case(case, members=args.members, seed=args.seed,
                           scheduler=args.scheduler, workers=args.workers, fresh=args.fresh,
@@ -290,6 +290,19 @@ def _ensemble_command(args):
               file=sys.stderr)
         return 2
     return 0
+
+
+def _load_quietly(load_case, args, stream):
+    """``load_case``, its warnings (no CRS) as one line each on ``stream``, not as tracebacks."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        case = load_case(args.case, output=args.output)
+    if stream is not None:
+        for warning in caught:
+            print(f"Warning: {warning.message}", file=stream, flush=True)
+    return case
 
 
 def _parser():
@@ -383,8 +396,8 @@ def main(argv=None):
     if args.command == "run":
         from .case import CaseError, load_case, run_case
 
-        try:
-            case = load_case(args.case, output=args.output)
+        try:  # run_case prints the warnings (no CRS) in the run's output
+            case = _load_quietly(load_case, args, None)
         except CaseError as error:
             print(f"landlab-debris: error: {args.case}: {error}", file=sys.stderr)
             return 2

@@ -246,7 +246,8 @@ class Recorder:
             for term in _BUDGET_TERMS:
                 self._budget[f"{material}_{term}"].append(float(getattr(part, term)))
 
-    def run(self, duration, interval=None, progress=None, until_rest=False, speed=None):
+    def run(self, duration, interval=None, progress=None, until_rest=False, speed=None,
+            rain=None):
         """Run the component for ``duration`` seconds, recording every ``interval``.
 
         A snapshot is taken first unless one exists at the current time, then
@@ -269,6 +270,12 @@ class Recorder:
         speed : float, optional
             With ``until_rest``: the speed (m/s) below which the flow counts
             as at rest; see :meth:`DebrisFlowParticles.at_rest`.
+        rain : sequence of (float, float or array_like), optional
+            A rain schedule: ``(time, intensity)`` pairs, the time (s) since
+            the start of this run at which ``flow.rainfall_intensity`` (mm/hr)
+            becomes the intensity, in increasing order. A call of
+            ``run_one_step`` ends at each such time, so that the rain of a
+            hyetograph falls when it does (the water added is its integral).
 
         Returns
         -------
@@ -289,12 +296,23 @@ class Recorder:
                    bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
                               "{postfix}]")
         steps = max(1, math.ceil(duration / interval - 1e-9))
+        changes = [] if rain is None else [(float(t), value) for t, value in rain]
+        if any(b[0] <= a[0] for a, b in zip(changes, changes[1:])):
+            raise ValueError("rain: the times of the schedule must increase")
         done = 0.0
         try:
             for k in range(1, steps + 1):
                 target = duration if k == steps else k * interval
-                flow.run_one_step(target - done)
-                bar.update(target - done)
+                while changes and changes[0][0] < target * (1.0 + 1e-12):
+                    at, value = changes.pop(0)
+                    if at > done:  # run to the change, then change the rain
+                        flow.run_one_step(at - done)
+                        bar.update(at - done)
+                        done = at
+                    flow.rainfall_intensity = value
+                if target > done:
+                    flow.run_one_step(target - done)
+                    bar.update(target - done)
                 done = target
                 self.record()
                 bar.set_postfix_str(f"{flow.number_of_particles} particles, "
@@ -488,7 +506,7 @@ def _is_tty(stream):
 
 
 def run_and_record(flow, duration, interval, fields=None, progress=None, *, until_rest=False,
-                   speed=None, crs=None, reference_time=None):
+                   speed=None, crs=None, reference_time=None, rain=None):
     """Run ``flow`` for ``duration`` seconds and return snapshots every ``interval``.
 
     Parameters
@@ -510,6 +528,8 @@ def run_and_record(flow, duration, interval, fields=None, progress=None, *, unti
         :meth:`Recorder.run`.
     crs, reference_time : optional
         See :class:`Recorder`.
+    rain : optional
+        A rain schedule, ``(time, intensity)`` pairs; see :meth:`Recorder.run`.
 
     Returns
     -------
@@ -533,7 +553,7 @@ def run_and_record(flow, duration, interval, fields=None, progress=None, *, unti
     recorder = Recorder(flow, fields=fields, interval=interval, crs=crs,
                         reference_time=reference_time)
     recorder.run(duration, interval=interval, progress=progress, until_rest=until_rest,
-                 speed=speed)
+                 speed=speed, rain=rain)
     return recorder.to_dataset()
 
 
