@@ -346,3 +346,13 @@ def test_until_rest_with_a_hyetograph_stops_at_rest(tmp_path):
     assert case.flow.budget.water.added == 0.0
     assert math.isfinite(json.loads((case.output / "summary.json").read_text())[
         "simulated_time"])
+
+
+def test_ensemble_refuses_a_rain_schedule_before_writing(tmp_path):
+    path = write_case(tmp_path, extra='[rain]\nhyetograph = [[0, 10.0]]\n[ensemble]\nmembers = 2\n'
+                                      '[ensemble.parameters]\ncritical_slope = { distribution = '
+                                      '"uniform", low = 0.2, high = 0.4 }\n')
+    status, out, err = run_cli("ensemble", str(path))
+    assert status == 2 and out == ""
+    assert err.startswith(f"landlab-debris: error: {path}: rain.hyetograph: ")
+    assert not (tmp_path / "out").exists()

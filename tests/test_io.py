@@ -298,3 +298,23 @@ def test_progress_shows_particles_and_moving_volume(capsys):
     run_and_record(flow, 2.0, 1.0, progress=True)
     err = capsys.readouterr().err
     assert "particles" in err and "m3 moving" in err and "2/2 s" in err
+
+
+@pytest.mark.parametrize("epsg", [32610, 27700])
+def test_crs_round_trip_through_geotiff_and_netcdf(tmp_path, epsg):
+    """The CRS written is the CRS read back: GeoTIFF tags, and the NetCDF grid mapping."""
+    from pyproj import CRS
+
+    from landlab_debris.georaster import raster_of_grid, read_raster, write_raster
+
+    grid, flow = small_run()
+    crs = CRS.from_epsg(epsg)
+    template = raster_of_grid(grid, crs=f"EPSG:{epsg}", driver="GTiff")
+    write_raster(tmp_path / "z.tif", grid.at_node["topographic__elevation"], template)
+    assert CRS.from_wkt(read_raster(tmp_path / "z.tif").crs.to_wkt()).equals(crs)
+    ds = run_and_record(flow, 1.0, 1.0, progress=False, crs=crs)
+    write_netcdf(ds, tmp_path / "crs.nc")
+    with xr.open_dataset(tmp_path / "crs.nc") as back:
+        mapping = back[back["debris_flow__flow_depth"].attrs["grid_mapping"]].attrs
+        assert CRS.from_wkt(mapping["spatial_ref"]).equals(crs)  # as GDAL reads it
+        assert CRS.from_cf(mapping).equals(crs)  # as CF readers rebuild it

@@ -324,6 +324,13 @@ class Base:
         -------
         Base
         """
+        if getattr(case, "rain_schedule", None) is not None:
+            from ..case import CaseError
+
+            key = "rain.duration" if case.tables["rain"]["duration"] else "rain.hyetograph"
+            raise CaseError(key, "a rain schedule is taken by landlab-debris run only, not "
+                                 "yet by ensemble and calibrate (give a steady "
+                                 "rain.intensity)")
         run = case.tables["run"]
         timing = ({"until_rest": True, "max_time": run["max_time"],
                    "rest_speed": run["rest_speed"]} if run["until_rest"]
