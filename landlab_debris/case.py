@@ -4,22 +4,28 @@ A case file names a DEM and the inputs of a run, the component's parameters,
 how long to run and what to write::
 
     [dem]
-    path = "dem.asc"            # ESRI ASCII or GeoTIFF; NODATA pixels become closed nodes
+    path = "dem.asc"            # ESRI ASCII or GeoTIFF
     edges = "open"              # the DEM's outer edge: "open" (outlets) or "closed" (walls)
+    nodata = "wall"             # NODATA pixels: "wall" (closed nodes) or "error"
+    crs = "EPSG:32610"          # optional: when the files carry none (metres only)
 
     [soil]
     depth = 2.0                 # m: a number, or a raster of the DEM's pixels
 
     [release]
     thickness = "release.tif"   # m of soil that fails at t = 0 (<= soil depth); default 0
+    # or a table: { path = "dod.tif", kind = "negative_change", nodata = "zero" }
 
     [water]
     depth = 0.0                 # m of surface water at t = 0; default 0
 
     [rain]
     intensity = 97.0            # mm/hr through the run (number or raster); default 0
+    duration = 1800.0           # optional: s of rain at that intensity, then none
     runoff_coefficient = 1.0    # fraction that runs off (number or raster); default 1
     cumulative = 0.0            # mm fallen at once at t = 0 (number or raster); default 0
+    # or, instead of intensity: hyetograph = [[0, 10.0], [10, 45.0], [25, 0.0]]
+    # (rows of time, mm/hr; or a CSV file) with time_unit = "min" (default "s")
 
     [flow]                      # keywords of DebrisFlowParticles (docs/parameters.md)
     manning_n = 0.1             # number, or a raster for the per-node parameters
@@ -40,10 +46,24 @@ and builds the grid and the component; any problem raises :class:`CaseError`,
 whose message is one line that starts with the key (``flow.manning_n: ...``).
 Nothing is written until :func:`run_case`.
 
+A raster key takes a path, or a table ``{ path, nodata, kind }``: ``nodata``
+says what its NODATA pixels mean where the DEM has data (``"zero"``,
+``"error"`` or ``"wall"``; :data:`NODATA_DEFAULTS`), ``kind`` whether it
+holds the value or is a DEM of difference whose lowering is the value
+(:data:`RASTER_KINDS`). The grid goes to the component as the rasters make
+it: what :class:`~landlab_debris.DebrisFlowParticles` refuses (a release on
+the DEM's edge or in its NODATA, a NaN in the DEM not declared NODATA, a
+release thicker than the soil) the case refuses, naming the key, the raster,
+the first node and the node count. The CRS is the DEM's (GeoTIFF tags or a
+``.prj``) or ``dem.crs``, in metres or refused; a warning says when there is
+none. docs/case_file.md has the rules.
+
 Rain (``[rain]``) is the component's ``rainfall_intensity`` and
 ``runoff_coefficient``, and ``cumulative`` is a cumulative-rainfall start
 (:meth:`~landlab_debris.DebrisFlowParticles.add_rainfall`); the depth rain
 gathers before it becomes particles is ``flow.rain_particle_depth``.
+``rain.duration`` or ``rain.hyetograph`` make it a schedule, applied by
+setting ``rainfall_intensity`` between calls of ``run_one_step`` at its times.
 """
 
 import inspect

@@ -9,6 +9,7 @@ node, and no output folder.
 import json
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -356,3 +357,18 @@ def test_ensemble_refuses_a_rain_schedule_before_writing(tmp_path):
     assert status == 2 and out == ""
     assert err.startswith(f"landlab-debris: error: {path}: rain.hyetograph: ")
     assert not (tmp_path / "out").exists()
+
+
+def test_the_new_keys_are_documented():
+    from landlab_debris.case import SCHEMA
+
+    ROOT = Path(__file__).resolve().parent.parent
+    guide = (ROOT / "docs" / "case_file.md").read_text()
+    for key in ("dem.nodata", "dem.crs", "rain.duration", "rain.hyetograph", "rain.time_unit",
+                "<raster>.nodata", "<raster>.kind"):
+        table, _, name = key.partition(".")
+        assert table == "<raster>" or name in SCHEMA[table], key
+        assert f"| `{key}` |" in guide, key
+    assert "docs/case_file.md" in (ROOT / "README.md").read_text()
+    example = (ROOT / "examples" / "valley" / "case.toml").read_text()
+    assert "negative_change" in example and "hyetograph" in example
