@@ -76,7 +76,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CaseError", "Case", "load_case", "run_case", "SCHEMA", "RASTER_NAMES"]
+__all__ = ["CaseError", "NoCRSWarning", "Case", "load_case", "run_case", "SCHEMA",
+           "RASTER_NAMES"]
+
+
+class NoCRSWarning(UserWarning):
+    """A case whose DEM has no known CRS: its outputs carry none."""
 
 
 class CaseError(ValueError):
@@ -444,8 +449,10 @@ def _node_values(key, value, dem, base, grid):
     except (FileNotFoundError, ValueError) as error:
         raise CaseError(key, str(error)) from None
     missing = raster.missing.ravel()
-    if spec["kind"] == "negative_change":
-        values = np.where(values < 0.0, -values, np.where(np.isfinite(values), 0.0, values))
+    if spec["kind"] == "negative_change":  # the lowering; a rise is no thickness
+        values = np.clip(-values, 0.0, None) + 0.0  # (NaN stays NaN; + 0.0: no -0.0)
+    if raster.crs is not None and dem.crs is not None and not _same_crs(raster.crs, dem.crs):
+        raise CaseError(key, f"{path.name}: its CRS differs from the DEM's")
     inside = missing & ~closed
     if np.any(inside):
         if spec["nodata"] == "error":
@@ -459,6 +466,20 @@ def _node_values(key, value, dem, base, grid):
     if key not in _CORE_SOURCES:
         values[closed] = 0.0  # never read there
     return values, walls
+
+
+def _same_crs(a, b):
+    from pyproj import CRS
+
+    return CRS.from_wkt(a.to_wkt()).equals(CRS.from_wkt(b.to_wkt()), ignore_axis_order=True)
+
+
+def _is_number(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _raster_name(tables, key):
@@ -507,8 +528,7 @@ def _case_crs(tables, dem):
         crs = metric_crs(given, f"dem.crs = {given!r}")
     except ValueError as error:
         raise CaseError("dem.crs", str(error).partition(": ")[2]) from None
-    if own is not None and not ProjCRS.from_wkt(own.to_wkt()).equals(
-            ProjCRS.from_wkt(crs.to_wkt()), ignore_axis_order=True):
+    if own is not None and not _same_crs(own, crs):
         raise CaseError("dem.crs", f"{given} differs from the CRS of {dem.path.name} "
                                    f"({ProjCRS.from_wkt(own.to_wkt()).name})")
     return crs
@@ -533,8 +553,7 @@ def _rain_schedule(tables, base, intensity):
         try:
             with open(path) as stream:
                 lines = [line.strip() for line in stream if line.strip()]
-            if lines and not lines[0].replace(",", " ").split()[0].lstrip("+-").replace(
-                    ".", "", 1).replace("e", "", 1).isdigit():
+            if lines and not _is_number(lines[0].replace(",", " ").split()[0]):
                 lines = lines[1:]  # a header
             rows = [[float(v) for v in line.replace(",", " ").split()] for line in lines]
         except FileNotFoundError:
@@ -581,8 +600,8 @@ def load_case(path, output=None):
 
     Warns
     -----
-    UserWarning
-        When no CRS is known (no GeoTIFF tags, no ``.prj``, no ``dem.crs``).
+    NoCRSWarning
+        A UserWarning, when no CRS is known (no GeoTIFF tags, no ``.prj``, no ``dem.crs``).
     """
     import dataclasses
     import warnings
@@ -619,7 +638,7 @@ def load_case(path, output=None):
     if crs is None:
         crs_warning = (f"{dem.path.name} has no CRS (no GeoTIFF tags, no .prj beside it, no "
                        f"dem.crs in the case): the outputs carry none")
-        warnings.warn(crs_warning, UserWarning, stacklevel=2)
+        warnings.warn(crs_warning, NoCRSWarning, stacklevel=2)
 
     keys = {"soil.depth": tables["soil"]["depth"],
             "release.thickness": tables["release"]["thickness"],

@@ -293,15 +293,21 @@ def _ensemble_command(args):
 
 
 def _load_quietly(load_case, args, stream):
-    """``load_case``, its warnings (no CRS) as one line each on ``stream``, not as tracebacks."""
+    """``load_case``; its warning that no CRS is known as one line on ``stream`` (if any)."""
     import warnings
 
+    from .case import NoCRSWarning
+
     with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
+        warnings.simplefilter("always", NoCRSWarning)
         case = load_case(args.case, output=args.output)
-    if stream is not None:
-        for warning in caught:
-            print(f"Warning: {warning.message}", file=stream, flush=True)
+    for warning in caught:
+        if issubclass(warning.category, NoCRSWarning):
+            if stream is not None:
+                print(f"Warning: {warning.message}", file=stream, flush=True)
+        else:  # not ours to word: as Python would have shown it
+            warnings.warn_explicit(warning.message, warning.category, warning.filename,
+                                   warning.lineno)
     return case
 
 

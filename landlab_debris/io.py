@@ -43,6 +43,7 @@ from tqdm import tqdm
 
 from .budget import VolumeBudget
 from .component import DebrisFlowParticles
+from .validate import node_parameter
 
 __all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING",
            "cf_crs", "map_coordinates", "map_variables", "global_attributes"]
@@ -299,6 +300,8 @@ class Recorder:
         changes = [] if rain is None else [(float(t), value) for t, value in rain]
         if any(b[0] <= a[0] for a, b in zip(changes, changes[1:])):
             raise ValueError("rain: the times of the schedule must increase")
+        for k, (_, value) in enumerate(changes):  # bad values refused before the run
+            node_parameter(f"rain[{k}]", value, flow.grid, 0.0)
         done = 0.0
         try:
             for k in range(1, steps + 1):

@@ -372,3 +372,19 @@ def test_the_new_keys_are_documented():
     assert "docs/case_file.md" in (ROOT / "README.md").read_text()
     example = (ROOT / "examples" / "valley" / "case.toml").read_text()
     assert "negative_change" in example and "hyetograph" in example
+
+
+def test_a_raster_in_another_crs_is_refused(tmp_path):
+    path = write_case(tmp_path)
+    write_tif(tmp_path / "soil.tif", np.full(SHAPE, 2.0), crs="EPSG:32611")
+    refused(path, "soil.depth", "soil.tif: its CRS differs from the DEM's")
+
+
+def test_recorder_refuses_a_bad_schedule_before_running():
+    from landlab_debris.io import Recorder
+    from landlab_debris.synthetic import valley
+
+    flow = DebrisFlowParticles(valley((10, 6), 5.0))
+    with pytest.raises(ValueError, match=r"rain\[1\]: must be >= 0"):
+        Recorder(flow).run(10.0, rain=[(0.0, 5.0), (4.0, -1.0)])
+    assert flow.time == 0.0
