@@ -204,6 +204,11 @@ def _flow_keywords():
             if p.kind is inspect.Parameter.KEYWORD_ONLY}
 
 
+def _is_raster_keyword(name, keywords):
+    """Whether a string given for the keyword is a raster path (its default is no string)."""
+    return not isinstance(keywords[name], str)
+
+
 def _type_name(value):
     return {str: "a string", bool: "a boolean", int: "an integer", float: "a number",
             list: "an array", dict: "a table"}.get(type(value), type(value).__name__)
@@ -315,7 +320,10 @@ def _check_tables(document):
                 if key not in flow_keys:
                     raise CaseError(f"{table}.{key}", "unknown key (not a parameter of "
                                                       "DebrisFlowParticles)")
-                if isinstance(value, (dict, list)):
+                if isinstance(value, dict) and _is_raster_keyword(key, flow_keys):
+                    given = dict(given, **{key: _check_value(f"{table}.{key}", "raster",
+                                                             value)})
+                elif isinstance(value, (dict, list)):
                     raise CaseError(f"{table}.{key}", f"expected a number, a string or a "
                                                       f"boolean, got {_type_name(value)}")
             tables[table] = dict(given)
@@ -488,6 +496,8 @@ def _raster_name(tables, key):
     value = tables.get(table, {}).get(name)
     if key == "dem.path":
         return Path(value).name
+    if table == "flow" and not _is_raster_keyword(name, _flow_keywords()):
+        return None  # a choice such as pressure_model = "sph", not a raster
     spec = _raster_spec(key, value)
     return Path(spec["path"]).name if isinstance(spec, dict) else None
 
@@ -650,7 +660,7 @@ def load_case(path, output=None):
         if key in tables["flow"]:
             raise CaseError(f"flow.{key}", f"set it in [rain], not in [flow]")
     for key, value in tables["flow"].items():
-        if isinstance(value, str) and not isinstance(defaults[key], str):
+        if isinstance(value, (str, dict)) and _is_raster_keyword(key, defaults):
             keys[f"flow.{key}"] = value
     values, walls = {}, np.zeros(grid.number_of_nodes, dtype=bool)
     for key, value in keys.items():

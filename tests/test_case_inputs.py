@@ -388,3 +388,25 @@ def test_recorder_refuses_a_bad_schedule_before_running():
     with pytest.raises(ValueError, match=r"rain\[1\]: must be >= 0"):
         Recorder(flow).run(10.0, rain=[(0.0, 5.0), (4.0, -1.0)])
     assert flow.time == 0.0
+
+
+def test_a_parameter_raster_takes_a_table_and_names_itself(tmp_path):
+    manning = np.full(SHAPE, 0.08)
+    manning[6, 1] = NODATA
+    write_tif(tmp_path / "manning.tif", manning)
+    path = write_case(tmp_path, flow=FAST + 'manning_n = "manning.tif"\n')
+    refused(path, "flow.manning_n", "manning.tif: NODATA at 1 node(s)",
+            f"first node {node_of(6, 1)}")
+    path = write_case(tmp_path, flow=FAST + 'manning_n = { path = "manning.tif", '
+                                            'nodata = "wall" }\n')
+    case = load_case(path)
+    assert case.grid.status_at_node[node_of(6, 1)] == 4
+    assert case.flow.manning_n[node_of(5, 1)] == pytest.approx(0.08)
+    manning[6, 1] = -0.5
+    write_tif(tmp_path / "manning.tif", manning)
+    path = write_case(tmp_path, flow=FAST + 'manning_n = "manning.tif"\n')
+    refused(path, "flow.manning_n", "manning.tif: every value must be >= 0",
+            f"node {node_of(6, 1)}: -0.5", "1 node(s) in all")
+    path = write_case(tmp_path, flow=FAST + 'pressure_model = "magic"\n')
+    line = refused(path, "flow.pressure_model", "'magic'")
+    assert "magic:" not in line  # a choice, not a raster
