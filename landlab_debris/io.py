@@ -12,14 +12,18 @@ The dataset follows the CF conventions 1.8 (``Conventions = "CF-1.8"``):
 units in UDUNITS spelling (``"1"`` for dimensionless values), a
 ``standard_name`` where CF has one (``surface_altitude`` for
 ``topographic__elevation``; ``projection_x_coordinate`` and
-``projection_y_coordinate`` when the CRS is projected), closed nodes as
+``projection_y_coordinate`` for x and y, in metres), closed nodes as
 missing values (NaN, the ``_FillValue``) rather than the DEM's NODATA
-elevations, ``status_at_node`` as a flag variable and, when the grid's CRS is
+elevations, no ``_FillValue`` on the coordinates, no 64-bit integers,
+``status_at_node`` as a flag variable and, when the grid's CRS is
 given, a grid-mapping variable ``spatial_ref`` (CF attributes and the WKT that
-GDAL reads) named by every map's ``grid_mapping``. Time is in seconds since
-the component was created, or ``seconds since`` a ``reference_time`` given to
-the :class:`Recorder`; ``debris_flow__arrival_time`` is in seconds since the
-event began.
+GDAL reads) named by every map's ``grid_mapping``. Time is in ``seconds since``
+a ``reference_time`` given to the :class:`Recorder` or, without one, since the
+nominal date :data:`NOMINAL_REFERENCE_TIME` (the component's creation; open
+the file with ``decode_times=False`` to read plain seconds);
+``debris_flow__arrival_time`` is in seconds since the event began. The files
+pass the IOOS compliance checker (``compliance-checker --test cf:1.8``) with
+no high- or medium-priority failure; the tests check it.
 
 Budget variables are named ``<material>_<term>``, e.g. ``soil_moving``,
 ``soil_bed``, ``soil_outflow``, ``water_relative_error``; the terms are those
@@ -39,12 +43,17 @@ from tqdm import tqdm
 
 from .budget import VolumeBudget
 from .component import DebrisFlowParticles
+from .validate import node_parameter
 
 __all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING",
            "cf_crs", "map_coordinates", "map_variables", "global_attributes"]
 
 #: Name of the CF grid-mapping variable written when a CRS is known.
 GRID_MAPPING = "spatial_ref"
+
+#: The date of time zero written when a run has no ``reference_time`` (CF
+#: time units need one): read the times as seconds since the start.
+NOMINAL_REFERENCE_TIME = "1970-01-01 00:00:00"
 
 #: CF standard names of the node fields that have one.
 STANDARD_NAMES = {"topographic__elevation": "surface_altitude"}
@@ -238,7 +247,8 @@ class Recorder:
             for term in _BUDGET_TERMS:
                 self._budget[f"{material}_{term}"].append(float(getattr(part, term)))
 
-    def run(self, duration, interval=None, progress=None, until_rest=False, speed=None):
+    def run(self, duration, interval=None, progress=None, until_rest=False, speed=None,
+            rain=None):
         """Run the component for ``duration`` seconds, recording every ``interval``.
 
         A snapshot is taken first unless one exists at the current time, then
@@ -261,6 +271,12 @@ class Recorder:
         speed : float, optional
             With ``until_rest``: the speed (m/s) below which the flow counts
             as at rest; see :meth:`DebrisFlowParticles.at_rest`.
+        rain : sequence of (float, float or array_like), optional
+            A rain schedule: ``(time, intensity)`` pairs, the time (s) since
+            the start of this run at which ``flow.rainfall_intensity`` (mm/hr)
+            becomes the intensity, in increasing order. A call of
+            ``run_one_step`` ends at each such time, so that the rain of a
+            hyetograph falls when it does (the water added is its integral).
 
         Returns
         -------
@@ -281,12 +297,25 @@ class Recorder:
                    bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
                               "{postfix}]")
         steps = max(1, math.ceil(duration / interval - 1e-9))
+        changes = [] if rain is None else [(float(t), value) for t, value in rain]
+        if any(b[0] <= a[0] for a, b in zip(changes, changes[1:])):
+            raise ValueError("rain: the times of the schedule must increase")
+        for k, (_, value) in enumerate(changes):  # bad values refused before the run
+            node_parameter(f"rain[{k}]", value, flow.grid, 0.0)
         done = 0.0
         try:
             for k in range(1, steps + 1):
                 target = duration if k == steps else k * interval
-                flow.run_one_step(target - done)
-                bar.update(target - done)
+                while changes and changes[0][0] < target * (1.0 + 1e-12):
+                    at, value = changes.pop(0)
+                    if at > done:  # run to the change, then change the rain
+                        flow.run_one_step(at - done)
+                        bar.update(at - done)
+                        done = at
+                    flow.rainfall_intensity = value
+                if target > done:
+                    flow.run_one_step(target - done)
+                    bar.update(target - done)
                 done = target
                 self.record()
                 bar.set_postfix_str(f"{flow.number_of_particles} particles, "
@@ -312,8 +341,12 @@ class Recorder:
         grid = flow.grid
         shape = grid.shape
         if self._reference_time is None:
-            time_attrs = {"units": "s", "long_name": "time since the component was created",
-                          "axis": "T"}
+            # CF wants a date: a nominal one, said so, rather than plain "s"
+            time_attrs = {"units": f"seconds since {NOMINAL_REFERENCE_TIME}",
+                          "standard_name": "time", "calendar": "standard",
+                          "long_name": "time since the component was created", "axis": "T",
+                          "comment": f"no reference_time was given: the component's time "
+                                     f"zero is the nominal date {NOMINAL_REFERENCE_TIME}"}
         else:
             time_attrs = {"units": f"seconds since {self._reference_time}",
                           "standard_name": "time", "calendar": "standard",
@@ -369,8 +402,9 @@ def map_coordinates(grid, crs=None):
     ----------
     grid : RasterModelGrid
     crs : tuple, optional
-        From :func:`cf_crs`; a projected CRS gives the coordinates their CF
-        standard names.
+        From :func:`cf_crs` (unused: the coordinates are projection
+        coordinates in metres either way; kept for symmetry with
+        :func:`map_variables`).
 
     Returns
     -------
@@ -378,11 +412,14 @@ def map_coordinates(grid, crs=None):
         ``{"y": (dims, values, attrs), "x": ...}`` for :class:`xarray.Dataset`.
     """
     shape = grid.shape
-    x_attrs = {"units": "m", "long_name": "x of node", "axis": "X"}
-    y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y"}
-    if crs is not None and crs[0].is_projected:
-        x_attrs["standard_name"] = "projection_x_coordinate"
-        y_attrs["standard_name"] = "projection_y_coordinate"
+    # projected coordinates in metres whether or not a CRS is known (a
+    # geographic or non-metric CRS is refused where it is read:
+    # georaster.metric_crs); without the standard names, CF checkers take
+    # the Y axis for latitude
+    x_attrs = {"units": "m", "long_name": "x of node", "axis": "X",
+               "standard_name": "projection_x_coordinate"}
+    y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y",
+               "standard_name": "projection_y_coordinate"}
     return {"y": ("y", grid.y_of_node.reshape(shape)[:, 0].copy(), y_attrs),
             "x": ("x", grid.x_of_node.reshape(shape)[0, :].copy(), x_attrs)}
 
@@ -472,7 +509,7 @@ def _is_tty(stream):
 
 
 def run_and_record(flow, duration, interval, fields=None, progress=None, *, until_rest=False,
-                   speed=None, crs=None, reference_time=None):
+                   speed=None, crs=None, reference_time=None, rain=None):
     """Run ``flow`` for ``duration`` seconds and return snapshots every ``interval``.
 
     Parameters
@@ -494,6 +531,8 @@ def run_and_record(flow, duration, interval, fields=None, progress=None, *, unti
         :meth:`Recorder.run`.
     crs, reference_time : optional
         See :class:`Recorder`.
+    rain : optional
+        A rain schedule, ``(time, intensity)`` pairs; see :meth:`Recorder.run`.
 
     Returns
     -------
@@ -517,7 +556,7 @@ def run_and_record(flow, duration, interval, fields=None, progress=None, *, unti
     recorder = Recorder(flow, fields=fields, interval=interval, crs=crs,
                         reference_time=reference_time)
     recorder.run(duration, interval=interval, progress=progress, until_rest=until_rest,
-                 speed=speed)
+                 speed=speed, rain=rain)
     return recorder.to_dataset()
 
 
@@ -547,9 +586,21 @@ def write_netcdf(dataset, path, engine=None):
             engine = "netcdf4"
         except ImportError:
             engine = "scipy"
-    encoding = None
+    encoding = {}
     if engine in ("netcdf4", "h5netcdf"):
         encoding = {name: {"zlib": True, "complevel": 4}
                     for name, var in dataset.data_vars.items() if var.ndim >= 2}
+    # CF 2.5.1: a coordinate variable has no missing values, hence no _FillValue
+    for name in dataset.coords:
+        if name in dataset.dims:
+            encoding.setdefault(name, {})["_FillValue"] = None
+    # CF 1.8 (2.2) knows no 64-bit integers: counts and member numbers as int32
+    limit = np.iinfo(np.int32)
+    for name, var in dataset.variables.items():
+        if var.dtype.kind in "iu" and var.dtype.itemsize > 4:
+            if var.size and (int(var.min()) < limit.min or int(var.max()) > limit.max):
+                raise ValueError(f"{name}: integers beyond 32 bits cannot be written in "
+                                 f"CF-1.8 NetCDF")
+            encoding.setdefault(name, {})["dtype"] = "int32"
     dataset.to_netcdf(path, engine=engine, encoding=encoding)
     return path
