@@ -310,6 +310,9 @@ class Case:
         The keywords the component was built with (rain included).
     cumulative_rain : ndarray or None
         ``rain.cumulative`` per node (mm), where any is given.
+    started : float
+        ``time.perf_counter()`` when :func:`load_case` began, so that the
+        wall time of the summary counts reading the case too.
     """
 
     path: Path
@@ -323,6 +326,7 @@ class Case:
     keywords: dict = field(default_factory=dict)
     cumulative_rain: object = None
     written: list = field(default_factory=list)
+    started: float = field(default_factory=time.perf_counter)
 
 
 def _resolve(base, value):
@@ -376,6 +380,7 @@ def load_case(path, output=None):
     from .component import DebrisFlowParticles
     from .georaster import grid_from_dem, read_raster
 
+    started = time.perf_counter()
     path = Path(path)
     try:
         with open(path, "rb") as stream:
@@ -448,7 +453,7 @@ def load_case(path, output=None):
     released = float(release.sum() * grid.dx * grid.dy)
     return Case(path=path, tables=tables, dem=dem, grid=grid, flow=flow, source=source,
                 released=released, output=output, keywords=keywords,
-                cumulative_rain=cumulative)
+                cumulative_rain=cumulative, started=started)
 
 
 def run_case(case, progress=None, stream=None):
@@ -495,8 +500,17 @@ def run_case(case, progress=None, stream=None):
     dataset = run_and_record(flow, duration, interval, progress=progress,
                              until_rest=run["until_rest"], speed=run["rest_speed"],
                              crs=case.dem.crs, reference_time=run["reference_time"])
-    summary = event_summary(flow, case.source, case.released, out["runout_depth"])
-    summary["wall_time"] = time.perf_counter() - start
+    simulation_wall = time.perf_counter() - start
+    rained = bool(np.any(np.asarray(flow.rainfall_intensity) > 0.0)
+                  or case.cumulative_rain is not None)
+    summary = event_summary(flow, case.source, case.released, out["runout_depth"],
+                            dataset=dataset, rain=rained)
+    summary["simulation_wall_time"] = simulation_wall
+    if summary.get("short_runout_warning"):
+        import warnings
+
+        warnings.warn(f"{case.path.name}: {summary['short_runout_warning']}", UserWarning,
+                      stacklevel=2)
 
     folder = case.output
     folder.mkdir(parents=True, exist_ok=True)
@@ -518,11 +532,16 @@ def run_case(case, progress=None, stream=None):
                          "debris_flow__arrival_time", "debris_flow__net_bed_change"],
                   folder / "hazard.png")
         files.append(folder / "hazard.png")
-        front = front_distance(dataset, grid, case.source, out["runout_depth"])
-        plot_time_series(dataset, folder / "timeseries.png", front=front)
+        slide = "runout_length" in summary
+        front = (front_distance(dataset, grid, case.source, out["runout_depth"])
+                 if slide else None)
+        plot_time_series(dataset, folder / "timeseries.png", front=front,
+                         hydrograph=rained)
         files.append(folder / "timeseries.png")
     if out["animation"]:
         files.append(animate(dataset, folder / "animation.gif"))
+    # the whole command but the two summary files: reading, running, writing
+    summary["wall_time"] = time.perf_counter() - case.started
     text = format_summary(summary)
     (folder / "summary.txt").write_text(f"{case.path.name}\n{text}\n")
     files.append(folder / "summary.txt")

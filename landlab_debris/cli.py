@@ -388,8 +388,18 @@ def main(argv=None):
         except CaseError as error:
             print(f"landlab-debris: error: {args.case}: {error}", file=sys.stderr)
             return 2
-        run_case(case, progress=False if args.quiet else None,
-                 stream=None if args.quiet else sys.stdout)
+        import warnings
+
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
+            run_case(case, progress=False if args.quiet else None,
+                     stream=None if args.quiet else sys.stdout)
+        for warning in caught:  # one line each, without the source line of the code
+            if issubclass(warning.category, UserWarning):
+                print(f"landlab-debris: warning: {warning.message}", file=sys.stderr)
+            else:
+                warnings.warn_explicit(warning.message, warning.category, warning.filename,
+                                       warning.lineno)
         return 0
     if args.command in ("ensemble", "calibrate"):
         return _ensemble_command(args)

@@ -78,7 +78,7 @@ def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=No
     >>> plt.close(fig)
     """
     from matplotlib.colors import LightSource
-    from matplotlib.ticker import MaxNLocator
+    from matplotlib.lines import Line2D
 
     for name in ("topographic__elevation",) + tuple(name for name, _, _ in _PANELS):
         if name not in grid.at_node:
@@ -135,18 +135,40 @@ def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=No
         if eroded is not None and np.any(eroded) and not np.all(eroded):
             axis.contour(xs, ys, eroded.astype(float), levels=[0.5], colors="tab:red",
                          linewidths=1.0)
+            axis.legend(handles=[Line2D([], [], color="tab:red", linewidth=1.0,
+                                        label="released or eroded ground")],
+                        loc="lower right", fontsize="small", framealpha=0.8)
         fig.colorbar(mappable, ax=axis, label=f"{title.lower()} ({_units(name)})",
                      shrink=0.85)
         axis.set_title(title)
         axis.set_aspect("equal")
-        axis.set_xlabel("x (m)")
-        axis.xaxis.set_major_locator(MaxNLocator(nbins=4))
-        axis.ticklabel_format(useOffset=False, style="plain")
+        _coordinate_ticks(axis, fig, len(axes))
     axes[0].set_ylabel("y (m)")
 
     if path is not None:
         fig.savefig(path, dpi=dpi, format="png")
     return fig
+
+
+def _coordinate_ticks(axis, fig, columns, *, ylabel=False):
+    """Map coordinates that stay readable: few x ticks, plain numbers, turned when long.
+
+    Projected coordinates have six or seven digits; on a panel a few inches
+    wide, more than about three of them run into each other, so the number
+    of x ticks follows the panel's width and long labels are turned.
+    """
+    from matplotlib.ticker import MaxNLocator
+
+    width = fig.get_size_inches()[0] / max(1, columns)
+    axis.xaxis.set_major_locator(MaxNLocator(nbins=max(2, int(width // 1.6)), prune=None))
+    axis.yaxis.set_major_locator(MaxNLocator(nbins=5))
+    axis.ticklabel_format(useOffset=False, style="plain")
+    axis.tick_params(axis="x", labelrotation=30)
+    for label in axis.get_xticklabels():
+        label.set_horizontalalignment("right")
+    axis.set_xlabel("x (m)")
+    if ylabel:
+        axis.set_ylabel("y (m)")
 
 
 def _figure_size(grid, width=10.0):
@@ -311,7 +333,7 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120, tit
         fig.colorbar(image, ax=axis, label=f"{title.lower()} ({units})", shrink=0.85)
         axis.set_title(title)
         axis.set_aspect("equal")
-        axis.ticklabel_format(useOffset=False, style="plain")
+        _coordinate_ticks(axis, fig, cols, ylabel=k % cols == 0)
     for axis in axes[len(names):]:
         axis.set_visible(False)
     if path is not None:
@@ -447,8 +469,8 @@ def plot_particles(flow, path=None, *, size=4.0, dpi=120):
     return fig
 
 
-def plot_time_series(dataset, path=None, *, front=None, dpi=120):
-    """Volumes (moving, deposited, out) and the flow front of a recorded run against time.
+def plot_time_series(dataset, path=None, *, front=None, hydrograph=False, dpi=120):
+    """Volumes of a recorded run against time, with the front of a slide or the outlet hydrograph.
 
     Parameters
     ----------
@@ -459,16 +481,39 @@ def plot_time_series(dataset, path=None, *, front=None, dpi=120):
     front : array_like, optional
         Distance of the front at each snapshot (m), e.g. from
         :func:`landlab_debris.summary.front_distance`: drawn on a second axis.
+    hydrograph : bool, optional
+        Add a panel of the discharge of water and of soil through the open
+        boundaries against time (:func:`landlab_debris.summary.outlet_hydrograph`),
+        with its peak marked: the figure of a rain event.
     dpi : int, optional
         Resolution of the saved PNG.
 
     Returns
     -------
     matplotlib.figure.Figure
+        Its axes: the volumes, then the front's (if given), then the
+        hydrograph's (if asked).
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> zero = ("time", [0.0, 0.0, 0.0])
+    >>> ds = xr.Dataset({f"{m}_{t}": zero for m in ("soil", "water")
+    ...                  for t in ("moving", "deposited", "outflow", "entrained")},
+    ...                 coords={"time": [0.0, 5.0, 10.0]})
+    >>> ds["water_outflow"] = ("time", [0.0, 10.0, 15.0])
+    >>> fig = plot_time_series(ds, hydrograph=True)
+    >>> fig.axes[1].get_ylabel(), fig.axes[1].get_legend() is not None
+    ('discharge (m3/s)', True)
+    >>> import matplotlib.pyplot as plt
+    >>> plt.close(fig)
     """
-    fig = _new_figure(path, (7.0, 4.0))
-    axis = fig.subplots()
-    t = np.asarray(dataset["time"].values, dtype=float)
+    from .summary import _seconds, outlet_hydrograph
+
+    fig = _new_figure(path, (7.0, 6.5 if hydrograph else 4.0))
+    axes = np.atleast_1d(fig.subplots(2 if hydrograph else 1, 1, sharex=bool(hydrograph)))
+    axis = axes[0]
+    t = _seconds(dataset["time"].values)
     for label, terms in (("moving", ("moving",)), ("deposited", ("deposited",)),
                          ("out of the grid", ("outflow",)), ("entrained", ("entrained",))):
         volume = sum(dataset[f"{m}_{term}"].values for m in ("soil", "water") for term in terms)
@@ -483,7 +528,26 @@ def plot_time_series(dataset, path=None, *, front=None, dpi=120):
         more = other.get_legend_handles_labels()
         lines = (lines[0] + more[0], lines[1] + more[1])
     axis.legend(*lines, loc="best", fontsize="small")
-    axis.set_title("Volumes and front")
+    axis.set_title("Volumes and front" if front is not None else "Volumes")
+    if hydrograph:
+        q = outlet_hydrograph(dataset)
+        lower = axes[1]
+        # a step per interval between snapshots: the mean discharge over it
+        edges = np.concatenate([[t[0]], q["time"]]) if q["time"].size else t[:1]
+        for key, label, colour in (("water_discharge", "water", "tab:blue"),
+                                   ("soil_discharge", "soil", "tab:brown")):
+            values = q[key]
+            lower.stairs(values, edges, color=colour, label=label) if values.size else (
+                lower.plot([], [], color=colour, label=label))
+        if q["time"].size and np.max(q["water_discharge"]) > 0.0:
+            k = int(np.argmax(q["water_discharge"]))
+            lower.plot(q["time"][k], q["water_discharge"][k], "v", color="tab:blue",
+                       label=f"water peak {q['water_discharge'][k]:.3g} m3/s at "
+                             f"{q['time'][k]:g} s")
+        lower.set_xlabel("time (s)")
+        lower.set_ylabel("discharge (m3/s)")
+        lower.set_title("Outlet hydrograph (through the open boundaries)")
+        lower.legend(loc="best", fontsize="small")
     if path is not None:
         fig.savefig(path, dpi=dpi, format="png")
     return fig

@@ -1,9 +1,19 @@
-"""Figures of a run: volumes, growth factor and runout, from the grid and the component.
+"""Figures of a run, per kind of event: volumes, runout of a slide, hydrograph of rain.
 
 :func:`runout_length` measures how far the flow went from the top of its
 source; :func:`front_distance` does so at every snapshot of a recorded run;
-:func:`event_summary` gathers the figures that ``landlab-debris run`` prints
-and writes as ``summary.json``.
+:func:`outlet_hydrograph` gives the discharge of water and soil through the
+grid's open boundaries against time; :func:`by_zone` splits erosion and
+deposition between slope zones; :func:`event_summary` gathers the figures
+that ``landlab-debris run`` prints and writes as ``summary.json``, and
+:func:`format_summary` prints them, never as NaN.
+
+The figures depend on the kind of event (``event_kind``): a *slide* (a
+release, no rain) gets the runout length, drop height, travel angle and
+growth factor; *rain* (rain, no release) gets the outlet hydrograph (peak
+discharge and the time to it) and the volumes, since a runout "from the top
+of the release" has no meaning without a release; a *slide and rain* event
+gets both. Every event gets erosion and deposition by zone.
 
 Volumes are of mixture (soil and water) in m3. The *delivered* volume is what
 the flow laid down on the bed (``debris_flow__deposit_thickness`` times the
@@ -16,10 +26,26 @@ import math
 
 import numpy as np
 
-__all__ = ["RUNOUT_DEPTH", "runout_length", "front_distance", "event_summary", "format_summary"]
+__all__ = ["RUNOUT_DEPTH", "SHORT_RUNOUT_CELLS", "SLOPE_ZONES", "runout_length",
+           "front_distance", "outlet_hydrograph", "by_zone", "event_summary",
+           "short_runout_warning", "format_summary"]
 
 #: Depth (m) above which a node counts as reached by the flow, for the runout length.
 RUNOUT_DEPTH = 0.1
+
+#: A slide whose flow ends within this many cells of its release gets a warning.
+SHORT_RUNOUT_CELLS = 3
+
+#: Slope zones of a terrain without ``catchment__zone``: name to (lowest, highest)
+#: slope (tan). The bounds, 15 and 10 degrees, are the field rule of Hungr, Morgan &
+#: Kellerhals (1984, Can. Geotech. J. 21, 663-677): debris flows erode their channel
+#: where it is steeper than about 15 degrees and begin to deposit below about 10
+#: degrees (unconfined).
+SLOPE_ZONES = {
+    "steeper than 15 deg (erosion)": (math.tan(math.radians(15.0)), math.inf),
+    "10 to 15 deg (transport)": (math.tan(math.radians(10.0)), math.tan(math.radians(15.0))),
+    "gentler than 10 deg (deposition)": (0.0, math.tan(math.radians(10.0))),
+}
 
 
 def _top_of_source(grid, source):
@@ -100,7 +126,117 @@ def front_distance(dataset, grid, source, depth=RUNOUT_DEPTH):
                      for row in peaks])
 
 
-def event_summary(flow, source, released, depth=RUNOUT_DEPTH):
+def outlet_hydrograph(dataset):
+    """Discharge of water and of soil through the open boundaries, between snapshots.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A recorded run (:func:`landlab_debris.io.run_and_record`) with the
+        budget terms ``water_outflow`` and ``soil_outflow`` (m3 since the start).
+
+    Returns
+    -------
+    dict
+        ``time`` (s, the end of each interval between snapshots),
+        ``water_discharge`` and ``soil_discharge`` (m3/s, the mean over the
+        interval: the volume that left divided by its length).
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset({"water_outflow": ("time", [0.0, 10.0, 40.0]),
+    ...                  "soil_outflow": ("time", [0.0, 0.0, 5.0])},
+    ...                 coords={"time": [0.0, 5.0, 10.0]})
+    >>> q = outlet_hydrograph(ds)
+    >>> q["time"].tolist(), q["water_discharge"].tolist(), q["soil_discharge"].tolist()
+    ([5.0, 10.0], [2.0, 6.0], [0.0, 1.0])
+    """
+    t = _seconds(dataset["time"].values)
+    water = np.asarray(dataset["water_outflow"].values, dtype=float)
+    soil = np.asarray(dataset["soil_outflow"].values, dtype=float)
+    span = np.diff(t)
+    keep = span > 0.0
+    return {"time": t[1:][keep], "water_discharge": np.diff(water)[keep] / span[keep],
+            "soil_discharge": np.diff(soil)[keep] / span[keep]}
+
+
+def _seconds(times):
+    """Times of a dataset as seconds from the first (numbers, or CF dates decoded)."""
+    times = np.asarray(times)
+    if np.issubdtype(times.dtype, np.datetime64):
+        return (times - times[0]) / np.timedelta64(1, "s")
+    return times.astype(float)
+
+
+def _slope(grid, z):
+    closed = (grid.status_at_node == 4).reshape(grid.shape)
+    z = np.where(closed, np.nan, np.asarray(z, dtype=float).reshape(grid.shape))
+    fill = np.nanmean(z) if np.any(~closed) else 0.0
+    dzdy, dzdx = np.gradient(np.where(closed, fill, z), grid.dy, grid.dx)
+    return np.hypot(dzdx, dzdy).ravel()
+
+
+def by_zone(grid):
+    """Erosion and deposition (m3) in each zone of the terrain.
+
+    The zones are those of the field ``catchment__zone`` where the grid has
+    it (:data:`landlab_debris.synthetic.ZONES`), else the slope zones of
+    :data:`SLOPE_ZONES`, from the terrain before the event
+    (``topographic__elevation`` less ``debris_flow__net_bed_change``).
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        After a run, with ``debris_flow__erosion_depth`` and
+        ``debris_flow__deposit_thickness``.
+
+    Returns
+    -------
+    dict
+        Zone name to ``{"eroded": m3, "deposited": m3}``.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((4, 4), xy_spacing=10.0)
+    >>> _ = grid.add_field("topographic__elevation", grid.y_of_node * 0.5, at="node")
+    >>> for name in ("debris_flow__erosion_depth", "debris_flow__deposit_thickness",
+    ...              "debris_flow__net_bed_change"):
+    ...     _ = grid.add_zeros(name, at="node")
+    >>> grid.at_node["debris_flow__erosion_depth"][5] = 1.0
+    >>> zones = by_zone(grid)
+    >>> zones["steeper than 15 deg (erosion)"]
+    {'eroded': 100.0, 'deposited': 0.0}
+    """
+    from .synthetic import ZONE, ZONES
+
+    f = grid.at_node
+    area = grid.dx * grid.dy
+    open_nodes = grid.status_at_node != 4
+    if ZONE in f:
+        masks = {name: f[ZONE] == code for code, name in ZONES.items()}
+    else:
+        start = f["topographic__elevation"] - f.get("debris_flow__net_bed_change", 0.0)
+        slope = _slope(grid, start)
+        masks = {name: (slope >= low) & (slope < high)
+                 for name, (low, high) in SLOPE_ZONES.items()}
+    return {name: {"eroded": float(np.sum(f["debris_flow__erosion_depth"][mask & open_nodes])
+                                   * area),
+                   "deposited": float(np.sum(f["debris_flow__deposit_thickness"][
+                       mask & open_nodes]) * area)}
+            for name, mask in masks.items()}
+
+
+def _raining(flow):
+    grid = flow.grid
+    if np.any(np.asarray(flow.rainfall_intensity)[grid.core_nodes] > 0.0):
+        return True
+    return bool("rainfall__flux" in grid.at_node
+                and np.any(grid.at_node["rainfall__flux"][grid.core_nodes] > 0.0))
+
+
+def event_summary(flow, source, released, depth=RUNOUT_DEPTH, *, dataset=None, rain=None):
     """The figures of a finished run.
 
     Parameters
@@ -113,14 +249,28 @@ def event_summary(flow, source, released, depth=RUNOUT_DEPTH):
         Volume released (m3).
     depth : float, optional
         Depth (m) from which a node counts as reached, for the runout.
+    dataset : xarray.Dataset, optional
+        The recorded run (:func:`landlab_debris.io.run_and_record`): with
+        it, a rain event gets its outlet hydrograph.
+    rain : bool, optional
+        Whether rain fell (the component's ``rainfall_intensity`` or
+        ``rainfall__flux``, or a cumulative rainfall); by default, whether
+        the component has a rainfall intensity or flux anywhere.
 
     Returns
     -------
     dict
-        Volumes (m3), the growth factor, runout length (m), drop height
-        (m) and travel angle (degrees) from the top of the source to the
-        furthest node reached, the largest depth, speed and momentum flux,
-        the time to reach the furthest node, the budget errors.
+        ``event_kind`` ("slide", "rain", "slide and rain" or "none"); the
+        volumes (m3), the largest depth, speed and momentum flux, the budget
+        errors and ``by_zone`` (:func:`by_zone`). A slide adds the growth
+        factor, runout length (m), drop height (m) and travel angle (degrees)
+        from the top of the source to the furthest node reached, the time
+        to reach that node, and ``short_runout_warning`` (a sentence, or
+        None: :func:`short_runout_warning`). Rain with ``dataset`` adds
+        ``peak_water_discharge``, ``peak_soil_discharge`` (m3/s, through the
+        open boundaries), ``time_to_peak`` (s, of the water) and
+        ``outlet_hydrograph`` (:func:`outlet_hydrograph`, as lists).
+        Figures that have no value are left out, never NaN.
     """
     grid = flow.grid
     f = grid.at_node
@@ -131,9 +281,12 @@ def event_summary(flow, source, released, depth=RUNOUT_DEPTH):
     outflow = budget.soil.outflow + budget.water.outflow
     moving = flow.moving_volume
     delivered = deposited + outflow + moving
-    length = runout_length(grid, source, depth)
+    source = np.asarray(source, dtype=bool)
+    slide = released > 0.0 and bool(np.any(source))
+    rained = _raining(flow) if rain is None else bool(rain)
+    length = runout_length(grid, source, depth) if slide else 0.0
     drop = 0.0
-    arrival_far = float("nan")
+    arrival_far = None
     if length > 0.0:
         top = _top_of_source(grid, source)
         reached = np.flatnonzero(f["debris_flow__max_flow_depth"] >= depth)
@@ -141,9 +294,13 @@ def event_summary(flow, source, released, depth=RUNOUT_DEPTH):
                      grid.y_of_node[reached] - grid.y_of_node[top])
         far = reached[np.argmax(d)]
         drop = float(f["topographic__elevation"][top] - f["topographic__elevation"][far])
-        arrival_far = float(f["debris_flow__arrival_time"][far])
+        arrival = float(f["debris_flow__arrival_time"][far])
+        arrival_far = arrival if math.isfinite(arrival) else None
     open_nodes = grid.status_at_node != 4
-    return {
+    kind = ("slide and rain" if slide and rained else "slide" if slide
+            else "rain" if rained else "none")
+    summary = {
+        "event_kind": kind,
         "released_volume": float(released),
         "entrained_volume": budget.soil.entrained + budget.water.entrained,
         "water_added": budget.water.added,
@@ -152,12 +309,7 @@ def event_summary(flow, source, released, depth=RUNOUT_DEPTH):
         "outflow_volume": outflow,
         "moving_volume": moving,
         "delivered_volume": delivered,
-        "growth_factor": delivered / released if released > 0.0 else float("nan"),
         "net_volume_change": float(np.sum(f["debris_flow__net_bed_change"][open_nodes]) * area),
-        "runout_length": length,
-        "drop_height": drop,
-        "travel_angle": math.degrees(math.atan2(drop, length)) if length > 0.0 else float("nan"),
-        "arrival_time_at_runout": arrival_far,
         "max_flow_depth": float(f["debris_flow__max_flow_depth"].max()),
         "max_speed": float(f["debris_flow__max_speed"].max()),
         "max_momentum_flux": float(f["debris_flow__max_momentum_flux"].max()),
@@ -166,10 +318,72 @@ def event_summary(flow, source, released, depth=RUNOUT_DEPTH):
         "soil_relative_error": budget.soil.relative_error,
         "water_relative_error": budget.water.relative_error,
         "runout_depth": float(depth),
+        "by_zone": by_zone(grid),
     }
+    if slide:
+        summary.update(growth_factor=delivered / released, runout_length=length,
+                       drop_height=drop)
+        if length > 0.0:
+            summary["travel_angle"] = math.degrees(math.atan2(drop, length))
+        if arrival_far is not None:
+            summary["arrival_time_at_runout"] = arrival_far
+        summary["short_runout_warning"] = short_runout_warning(flow, source, depth)
+    if rained and dataset is not None:
+        q = outlet_hydrograph(dataset)
+        summary["outlet_hydrograph"] = {key: values.tolist() for key, values in q.items()}
+        if q["time"].size:
+            peak = int(np.argmax(q["water_discharge"]))
+            summary.update(peak_water_discharge=float(q["water_discharge"][peak]),
+                           time_to_peak=float(q["time"][peak]),
+                           peak_soil_discharge=float(q["soil_discharge"].max()))
+    return summary
+
+
+def short_runout_warning(flow, source, depth=RUNOUT_DEPTH, cells=SHORT_RUNOUT_CELLS):
+    """A sentence when a slide stopped within ``cells`` cells of its release, else None.
+
+    The reach is the largest distance from a reached node (largest depth
+    ``>= depth``) to the nearest released node. A flow still moving gets no
+    warning: it has not stopped.
+
+    Parameters
+    ----------
+    flow : DebrisFlowParticles
+        After the run.
+    source : ndarray of bool
+        The released nodes.
+    depth : float, optional
+        Depth (m) from which a node counts as reached.
+    cells : float, optional
+        The reach (in cells) below which the warning is given.
+
+    Returns
+    -------
+    str or None
+    """
+    grid = flow.grid
+    source = np.flatnonzero(np.asarray(source, dtype=bool))
+    if source.size == 0 or flow.number_of_particles > 0:
+        return None
+    reached = np.flatnonzero(grid.at_node["debris_flow__max_flow_depth"] >= depth)
+    x, y = grid.x_of_node, grid.y_of_node
+    reach = 0.0
+    for first in range(0, reached.size, 4096):  # reached x source distances, in chunks
+        part = reached[first:first + 4096]
+        d = np.hypot(x[part, None] - x[None, source], y[part, None] - y[None, source])
+        reach = max(reach, float(d.min(axis=1).max()))
+    if reach > cells * grid.dx:
+        return None
+    slope = getattr(flow, "critical_slope", None)
+    said = ("" if slope is None else
+            f" at critical_slope {float(np.max(np.broadcast_to(slope, x.shape)[source])):g}")
+    return (f"the flow stopped {reach:.0f} m ({reach / grid.dx:.1f} cells) beyond its "
+            f"release{said}: a deposit slope this steep may not suit the material "
+            f"(see the typical values in docs/parameters.md)")
 
 
 _LINES = (
+    ("event_kind", "event", "{:>12s}"),
     ("released_volume", "released volume", "{:12,.0f} m3"),
     ("entrained_volume", "entrained volume", "{:12,.0f} m3  (soil and water taken from the bed)"),
     ("water_added", "water added", "{:12,.0f} m3"),
@@ -186,16 +400,54 @@ _LINES = (
     ("max_flow_depth", "max flow depth", "{:12.2f} m"),
     ("max_speed", "max speed", "{:12.2f} m/s"),
     ("max_momentum_flux", "max momentum flux", "{:12.2f} m3/s2"),
+    ("peak_water_discharge", "peak water discharge", "{:12,.2f} m3/s  (through the open "
+                                                    "boundaries)"),
+    ("time_to_peak", "time to peak", "{:12.1f} s"),
+    ("peak_soil_discharge", "peak soil discharge", "{:12,.2f} m3/s"),
     ("simulated_time", "simulated time", "{:12.1f} s"),
+    ("simulation_wall_time", "wall time, run", "{:12.1f} s"),
+    ("wall_time", "wall time, all", "{:12.1f} s   (reading, running and writing)"),
     ("soil_relative_error", "soil budget error", "{:12.1e}"),
     ("water_relative_error", "water budget error", "{:12.1e}"),
 )
 
 
+#: Why a figure may have no value, for the line that says so instead of NaN.
+_NO_VALUE = {
+    "growth_factor": "nothing was released",
+    "travel_angle": "the flow reached no node",
+    "arrival_time_at_runout": "the furthest node was never reached",
+}
+
+
 def format_summary(summary):
-    """The summary as aligned text lines (one figure a line)."""
+    """The summary as aligned text lines (one figure a line); no NaN is ever printed.
+
+    A figure that is missing is left out; one that is NaN, infinite or None
+    is printed as "n/a" with the reason. Erosion and deposition by zone and
+    any warning follow the figures.
+
+    Examples
+    --------
+    >>> print(format_summary({"released_volume": 10.0, "growth_factor": float("nan")}))
+      released volume               10 m3
+      growth factor                n/a     (nothing was released)
+    """
     lines = []
     for key, label, fmt in _LINES:
-        if key in summary:
-            lines.append(f"  {label:<20s}" + fmt.format(summary[key]))
+        if key not in summary:
+            continue
+        value = summary[key]
+        if value is None or (isinstance(value, float) and not math.isfinite(value)):
+            lines.append(f"  {label:<20s}{'n/a':>12s}     ({_NO_VALUE.get(key, 'no value')})")
+        else:
+            lines.append(f"  {label:<20s}" + fmt.format(value))
+    zones = {name: v for name, v in (summary.get("by_zone") or {}).items()
+             if v["eroded"] > 0.0 or v["deposited"] > 0.0}
+    if zones:
+        lines.append(f"  {'by zone':<36s}{'eroded':>12s}  {'deposited':>12s}")
+        for name, v in zones.items():
+            lines.append(f"    {name:<34s}{v['eroded']:9,.0f} m3  {v['deposited']:9,.0f} m3")
+    if summary.get("short_runout_warning"):
+        lines.append(f"  warning: {summary['short_runout_warning']}")
     return "\n".join(lines)

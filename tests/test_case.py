@@ -25,7 +25,7 @@ from landlab_debris.synthetic import landslide, valley
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "valley" / "case.toml"
-SHARED_DATA = ROOT.parent / "shared" / "data"
+STHELENS = ROOT / "examples" / "sthelens"  # Landlab's tutorial data, MIT
 
 FAST_FLOW = """
 [flow]
@@ -342,13 +342,11 @@ def test_grid_from_dem_round_trip(tmp_path):
                                grid.at_node["topographic__elevation"], rtol=1e-6)
 
 
-@pytest.mark.skipif(not (SHARED_DATA / "sthelens_2021_pre_runout_DEM.asc").exists(),
-                    reason="the St. Helens DEM is not beside the project")
 def test_real_dem_case(tmp_path):
-    dem = read_raster(SHARED_DATA / "sthelens_2021_pre_runout_DEM.asc")
-    depth = read_raster(SHARED_DATA / "sthelens_2021_landslide_depth.asc")
+    dem = read_raster(STHELENS / "dem.asc")
+    depth = read_raster(STHELENS / "landslide_depth.asc")
     release = np.nan_to_num(-depth.values, nan=0.0).clip(min=0.0)
-    shutil.copy(SHARED_DATA / "sthelens_2021_pre_runout_DEM.asc", tmp_path / "dem.asc")
+    shutil.copy(STHELENS / "dem.asc", tmp_path / "dem.asc")
     write_raster(tmp_path / "release.asc", release.ravel(), dem)
     (tmp_path / "case.toml").write_text("""
 [dem]
@@ -425,3 +423,64 @@ def test_rain_table(tmp_path):
     rain = 0.5 * (10.0 + 36.0 * 4.0 / 3600.0) * 1e-3 * cells
     assert summary["water_added"] == pytest.approx(rain + 0.4 * summary["released_volume"])
     assert case.flow.budget.relative_error < 1e-9
+
+
+def _finite_everywhere(value, where="summary"):
+    """No NaN or infinity in a JSON record (null is how it says "no value")."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _finite_everywhere(item, f"{where}.{key}")
+    elif isinstance(value, list):
+        for k, item in enumerate(value):
+            _finite_everywhere(item, f"{where}[{k}]")
+    elif isinstance(value, float):
+        assert np.isfinite(value), where
+
+
+def test_rain_case_summary_has_a_hydrograph_and_no_nan(tmp_path):
+    """Rain on the valley, no release: the figures of rain, none of a slide, no NaN."""
+    write_inputs(tmp_path)
+    text = case_text(run="duration = 20.0\ninterval = 2.0",
+                     output="rasters = false\nnetcdf = false",
+                     extra="[rain]\nintensity = 200.0\ncumulative = 30.0\n")
+    text = text.replace('thickness = "release.asc"', "thickness = 0.0")
+    (tmp_path / "case.toml").write_text(text)
+    case = load_case(tmp_path / "case.toml")
+    summary = run_case(case)
+    record = json.loads((case.output / "summary.json").read_text())
+    _finite_everywhere(record)
+    assert record["event_kind"] == "rain"
+    for key in ("runout_length", "travel_angle", "growth_factor", "drop_height"):
+        assert key not in record  # a runout from the top of no release means nothing
+    q = record["outlet_hydrograph"]
+    assert len(q["time"]) == len(q["water_discharge"]) == len(q["soil_discharge"]) == 10
+    assert record["peak_water_discharge"] == max(q["water_discharge"]) > 0.0
+    assert record["time_to_peak"] == q["time"][int(np.argmax(q["water_discharge"]))]
+    # the hydrograph integrates to what left the grid
+    spans = np.diff([0.0] + q["time"])
+    assert np.sum(np.array(q["water_discharge"]) * spans) == pytest.approx(
+        case.flow.budget.water.outflow, rel=1e-9)
+    assert np.sum(np.array(q["soil_discharge"]) * spans) == pytest.approx(
+        case.flow.budget.soil.outflow, rel=1e-9)
+    zones = record["by_zone"]
+    assert sum(z["eroded"] for z in zones.values()) == pytest.approx(
+        summary["eroded_volume"], rel=1e-9)
+    text = (case.output / "summary.txt").read_text()
+    assert "nan" not in text.lower() and "peak water discharge" in text
+    assert "runout length" not in text
+
+
+def test_summary_wall_time_counts_reading_and_writing(tmp_path):
+    """The wall time of summary.json is the whole run: reading, running and the outputs."""
+    import time
+
+    write_inputs(tmp_path)
+    (tmp_path / "case.toml").write_text(case_text())  # with the animation: slow to write
+    start = time.perf_counter()
+    case = load_case(tmp_path / "case.toml")
+    run_case(case)
+    elapsed = time.perf_counter() - start
+    record = json.loads((tmp_path / "out" / "summary.json").read_text())
+    # only the two summary files are written after it is taken
+    assert 0.9 * elapsed <= record["wall_time"] <= elapsed
+    assert record["simulation_wall_time"] < record["wall_time"]
