@@ -683,14 +683,18 @@ def plot_two_step(result, path=None, *, threshold=0.05, dpi=120):
     axes[0].legend(loc="lower left", fontsize="small")
     axis = axes[3]
     minutes = result["times"] / 60.0
-    axis.plot(minutes, result["soil_past_mouth"], color="tab:brown")
+    axis.plot(minutes, result["soil_past_mouth"], color="tab:brown",
+              label="soil past the mouth")
     axis.set_xlabel("time since the rain began (min)")
     axis.set_ylabel("soil past the valley mouth (m3 of solids)")
     axis.set_title("Step 2: soil delivered past the mouth")
     twin = axis.twinx()
-    twin.plot(minutes, result["mouth_concentration"], color="tab:blue", alpha=0.6)
+    twin.plot(minutes, result["mouth_concentration"], color="tab:blue", alpha=0.6,
+              label="concentration at the mouth")
     twin.set_ylabel("soil concentration at the mouth", color="tab:blue")
     twin.set_ylim(0.0, 0.7)
+    handles = [line for a in (axis, twin) for line in a.get_lines()]
+    axis.legend(handles=handles, loc="upper left", fontsize="small")
     if path is not None:
         fig.savefig(path, dpi=dpi, format="png")
     return fig
