@@ -216,9 +216,12 @@ def _check_value(key, kind, value):
                                  f"{_type_name(value)}")
         return [_check_value(f"{key}[{k}]", "nonnegative", v) for k, v in enumerate(value)]
     if kind == "points":
+        if isinstance(value, str) and value:  # a file of points, read where it is used
+            return value
         if (not isinstance(value, list) or len(value) < 2
                 or not all(isinstance(p, list) and len(p) == 2 for p in value)):
-            raise CaseError(key, "expected an array of at least two [x, y] points")
+            raise CaseError(key, "expected an array of at least two [x, y] points, or the "
+                                 "path of a file of them")
         return [[_check_value(f"{key}[{k}]", "number", c) for c in p]
                 for k, p in enumerate(value)]
     if kind == "table":

@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 __all__ = ["RUNOUT_DEPTH", "SHORT_RUNOUT_CELLS", "SLOPE_ZONES", "runout_length",
-           "front_distance", "outlet_hydrograph", "by_zone", "event_summary",
+           "flow_path", "front_distance", "outlet_hydrograph", "by_zone", "event_summary",
            "short_runout_warning", "format_summary"]
 
 #: Depth (m) above which a node counts as reached by the flow, for the runout length.
@@ -92,6 +92,94 @@ def runout_length(grid, source, depth=RUNOUT_DEPTH):
     distance = np.hypot(grid.x_of_node[reached] - grid.x_of_node[top],
                         grid.y_of_node[reached] - grid.y_of_node[top])
     return float(distance.max())
+
+
+def flow_path(grid, source, depth=RUNOUT_DEPTH, max_depth=None):
+    """The flow's own path: from the top of its source to the node farthest along its footprint.
+
+    The footprint is the ground the flow passed over (largest depth > 0, and
+    the source). The distance of a node along it is the length of the
+    shortest line from the top of the source to that node that stays on the
+    footprint (moves between neighbours, diagonals included, each its
+    horizontal length). The path ends at the node reached (largest depth
+    ``>= depth``) whose distance is largest, so that it follows the flow's
+    bends and stops where the flow stopped: it is never shorter than
+    :func:`runout_length` (a straight line is the shortest) and never goes
+    where the flow did not. Parts of the footprint that touch the rest at no
+    node are left out.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        After a run, with ``debris_flow__max_flow_depth`` (unless
+        ``max_depth`` is given).
+    source : ndarray of bool
+        The released nodes.
+    depth : float, optional
+        Largest flow depth (m) from which a node counts as reached.
+    max_depth : ndarray, optional
+        The largest flow depth per node, instead of the grid's field.
+
+    Returns
+    -------
+    length : float
+        The length of the path (m); 0 when nothing was released or reached.
+    nodes : ndarray of int
+        The nodes of the path, from the top of the source to its end.
+
+    Examples
+    --------
+    A flow that turns a corner: 40 m down, then 30 m across. Its straight
+    runout is 50 m; along its path 64 m (the corner cut by a diagonal).
+
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((5, 4), xy_spacing=10.0)
+    >>> _ = grid.add_field("topographic__elevation", grid.y_of_node.copy(), at="node")
+    >>> h = grid.add_zeros("debris_flow__max_flow_depth", at="node")
+    >>> h[[16, 12, 8, 4, 0, 1, 2, 3]] = 1.0
+    >>> source = np.zeros(20, dtype=bool)
+    >>> source[16] = True
+    >>> length, nodes = flow_path(grid, source)
+    >>> float(runout_length(grid, source)), round(length, 2), nodes.tolist()
+    (50.0, 64.14, [16, 12, 8, 4, 1, 2, 3])
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    source = np.asarray(source, dtype=bool)
+    h = np.asarray(grid.at_node["debris_flow__max_flow_depth"] if max_depth is None
+                   else max_depth, dtype=float)
+    if not np.any(source):
+        return 0.0, np.empty(0, dtype=np.int64)
+    top = int(_top_of_source(grid, source))
+    passed = ((np.nan_to_num(h) > 0.0) | source) & (np.asarray(grid.status_at_node) != 4)
+    reached = np.nan_to_num(h) >= depth
+    nrows, ncols = grid.shape
+    index = np.arange(nrows * ncols).reshape(nrows, ncols)
+    heads, tails, lengths = [], [], []
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each neighbour pair once
+        a = index[max(0, -dr):nrows - max(0, dr), max(0, -dc):ncols - max(0, dc)]
+        b = index[max(0, dr):nrows - max(0, -dr) or None, max(0, dc):ncols - max(0, -dc)
+                  or None]
+        a, b = a.ravel(), b.ravel()
+        keep = passed[a] & passed[b]
+        heads.append(a[keep])
+        tails.append(b[keep])
+        lengths.append(np.full(int(keep.sum()), math.hypot(dr * grid.dy, dc * grid.dx)))
+    heads, tails = np.concatenate(heads), np.concatenate(tails)
+    graph = coo_matrix((np.concatenate(lengths), (heads, tails)),
+                       shape=(h.size, h.size)).tocsr()
+    distance, previous = dijkstra(graph, directed=False, indices=top,
+                                  return_predecessors=True)
+    ends = np.flatnonzero(reached & np.isfinite(distance))
+    if ends.size == 0:
+        return 0.0, np.array([top], dtype=np.int64)
+    end = int(ends[np.argmax(distance[ends])])
+    nodes = [end]
+    while nodes[-1] != top:
+        nodes.append(int(previous[nodes[-1]]))
+    return float(distance[end]), np.array(nodes[::-1], dtype=np.int64)
 
 
 def front_distance(dataset, grid, source, depth=RUNOUT_DEPTH):

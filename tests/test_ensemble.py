@@ -109,6 +109,62 @@ def test_exceedance_probabilities(base, on_cluster):
     np.testing.assert_allclose(ds["growth_factor"], growth)
 
 
+def test_path_runout_follows_each_members_flow():
+    """By default each member's runout along its own path. On a valley with a pit 3 m
+    deep below the release, a D8 steepest-descent line stops in the pit (the old default:
+    25 m for most members while their runouts range 18-36 m); the flow's own path gives
+    members that went farther a longer path runout, never shorter than the straight runout
+    and, on this straight valley, not much longer."""
+    from landlab_debris.ensemble import steepest_descent_path
+
+    grid = small_grid()
+    grid.at_node["topographic__elevation"][19 * 12 + 5] -= 3.0  # (25, 95): a pit
+    top = 22 * 12 + 5  # (25, 110)
+    assert steepest_descent_path(grid, top)[-1].tolist() == [25.0, 95.0]
+    pit_base = Base.from_grid(grid, duration=6.0, interval=2.0, particle_height=1.0,
+                              relaxation_steps=30)
+    results = run_members(pit_base, sample_members(DISTRIBUTIONS, 8, seed=11),
+                          scheduler="synchronous")
+    runout = np.array([r.summary["runout_length"] for r in results])
+    along = np.array([r.summary["path_runout_length"] for r in results])
+    spacing = pit_base.spacing
+    assert np.ptp(runout) > 2 * spacing  # the members' runouts differ
+    assert np.all(along >= runout - 1e-9)
+    # 8-neighbour steps overstate a straight line by at most 8 % (at 22.5 degrees)
+    assert np.all(along <= 1.09 * runout + spacing)
+    for i in range(len(results)):
+        for j in range(len(results)):
+            if runout[i] > runout[j] + spacing:
+                assert along[i] > along[j], (i, j)
+
+
+def test_flow_path_stays_on_the_footprint():
+    """A flow down a valley that bends: its path goes round the bend, stops where the flow
+    stopped and leaves out a patch the flow never joined."""
+    from landlab import RasterModelGrid
+
+    from landlab_debris.summary import flow_path, runout_length
+
+    grid = RasterModelGrid((12, 12), xy_spacing=10.0)
+    grid.add_field("topographic__elevation", grid.y_of_node + grid.x_of_node, at="node")
+    h = grid.add_zeros("debris_flow__max_flow_depth", at="node")
+    rows, cols = grid.shape
+    h[[r * cols + 2 for r in range(2, 11)]] = 1.0       # down column 2 ...
+    h[[2 * cols + c for c in range(2, 10)]] = 1.0       # ... then along row 2
+    h[9 * cols + 9] = 5.0                                # a patch apart from the rest
+    source = np.zeros(grid.number_of_nodes, dtype=bool)
+    source[10 * cols + 2] = True
+    length, nodes = flow_path(grid, source)
+    assert nodes[0] == 10 * cols + 2 and nodes[-1] == 2 * cols + 9
+    assert np.all(h[nodes] > 0.0)                        # never off the footprint
+    steps = np.hypot(np.diff(grid.x_of_node[nodes]), np.diff(grid.y_of_node[nodes]))
+    assert length == pytest.approx(steps.sum())
+    assert length == pytest.approx(70.0 + 10.0 * np.sqrt(2.0) + 60.0)  # the corner cut
+    assert length > runout_length(grid, source)  # the straight line ends at the patch
+    h[:] = 0.0
+    assert flow_path(grid, source)[0] == 0.0
+
+
 def test_netcdf_and_plot(base, on_cluster, tmp_path):
     from landlab_debris.plot import plot_probability
 
@@ -363,6 +419,8 @@ def test_command_line_calibrate_finds_the_run_of_the_case(tmp_path, client):
     ("[calibration.parameters]\nmanning_n = { low = 0.1, high = 0.2 }\n",
      "calibration.parameters.manning_n.steps"),
     ("[calibration.weights]\nrunout = -1.0\n", "calibration.weights"),
+    ('[ensemble]\npath = "no_such_path.csv"\n[ensemble.parameters]\ncritical_slope = 0.2\n',
+     "ensemble.path"),
 ])
 def test_command_line_refuses_bad_tables_naming_the_key(tmp_path, tables, key):
     from test_case import run_cli
@@ -372,3 +430,20 @@ def test_command_line_refuses_bad_tables_naming_the_key(tmp_path, tables, key):
     assert status == 2
     assert f": {key}: " in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_path_from_a_file_is_the_path_given_inline(tmp_path):
+    from landlab_debris.case import load_case
+    from landlab_debris.ensemble.casefile import _base_of
+
+    (tmp_path / "path.csv").write_text("x,y\n27.5,120.0\n27.5,60.0\n30.0,5.0\n")
+    inline = write_case(tmp_path, tables="[ensemble]\npath = [[27.5, 120.0], [27.5, 60.0], "
+                                         "[30.0, 5.0]]\n")
+    from_inline = _base_of(load_case(inline)).path
+    from_file = _base_of(load_case(write_case(tmp_path, tables='[ensemble]\npath = '
+                                                               '"path.csv"\n'))).path
+    np.testing.assert_array_equal(from_file, from_inline)
+    assert from_file.shape == (3, 2)
+    (tmp_path / "path.csv").write_text("27.5 120.0\n")  # one point: not a path
+    with pytest.raises(ValueError, match="ensemble.path: path.csv: expected at least two"):
+        _base_of(load_case(write_case(tmp_path, tables='[ensemble]\npath = "path.csv"\n')))

@@ -162,7 +162,8 @@ class Base:
     runout_depth : float
         Largest flow depth (m) from which a node counts as reached.
     path : ndarray of shape (n, 2)
-        The path (x, y) along which the AIMEC-style runout is measured.
+        The path (x, y) along which the AIMEC-style runout is measured; empty
+        (shape (0, 2)) for each member's own flow path.
     path_width : float
         Nodes farther than half of it from the path are left out of the
         runout along the path.
@@ -211,8 +212,11 @@ class Base:
         runout_depth : float, optional
             Depth (m) from which a node counts as reached.
         path : array_like of shape (n, 2), optional
-            A polyline (x, y) from the source down the valley; by default the
-            steepest-descent line from the highest released node.
+            A polyline (x, y) from the source down the valley, along which
+            every member's runout is measured; by default each member's own
+            flow path (:func:`landlab_debris.summary.flow_path`), which
+            follows the flow where it went rather than a steepest-descent
+            line that stops in the first pit.
         path_width : float, optional
             Width (m) of the band around the path that counts for the runout
             along it; by default the whole grid.
@@ -283,14 +287,8 @@ class Base:
                 raise ValueError("cumulative_rain: must be finite and >= 0")
         keywords = {name: (np.array(value, dtype=float) if np.ndim(value) else value)
                     for name, value in keywords.items()}
-        release = fields.get(_RELEASE, np.zeros(n))
-        if path is None:
-            if np.any(release > 0.0):
-                top = np.flatnonzero(release > 0.0)
-                top = top[np.argmax(fields["topographic__elevation"][top])]
-                path = steepest_descent_path(grid, top)
-            else:
-                path = np.empty((0, 2))
+        if path is None:  # each member's own flow path (summary.flow_path)
+            path = np.empty((0, 2))
         path = np.asarray(path, dtype=float)
         if path.size and (path.ndim != 2 or path.shape[1] != 2 or len(path) < 2
                           or not np.all(np.isfinite(path))):
@@ -448,9 +446,12 @@ def run_member(base, parameters):
         ``maps``: the event maps of :data:`MAPS` (one value per node);
         ``summary``: the figures of :func:`landlab_debris.summary.event_summary`
         with ``released_volume`` of this member and ``path_runout_length``
-        (m along the path, AIMEC-style: the farthest reached node within the
-        path's band, projected on the path, from the path's start), and
-        ``wall_time`` (s).
+        (m): along the base's ``path`` where it has one (AIMEC-style: the
+        farthest reached node within the path's band, projected on the path,
+        from the path's start), else along the member's own flow path
+        (:func:`landlab_debris.summary.flow_path`: the shortest line over its
+        footprint from the top of the release to the node reached farthest
+        along it; left out when nothing was released), and ``wall_time`` (s).
 
     Examples
     --------
@@ -467,7 +468,7 @@ def run_member(base, parameters):
     """
     from ..component import DebrisFlowParticles
     from ..io import Recorder
-    from ..summary import event_summary
+    from ..summary import event_summary, flow_path
 
     start = time.perf_counter()
     grid, keywords, rain = _member_inputs(base, parameters)
@@ -484,11 +485,16 @@ def run_member(base, parameters):
     recorder.run(base.max_time if base.until_rest else base.duration, interval=base.interval,
                  progress=False, until_rest=base.until_rest, speed=base.rest_speed)
     summary = event_summary(flow, source, released, base.runout_depth)
-    along, across = base.path_coordinates()
-    reached = ((grid.at_node["debris_flow__max_flow_depth"] >= base.runout_depth)
-               & (across <= 0.5 * base.path_width))
-    summary["path_runout_length"] = float(along[reached].max()) if np.any(reached) else (
-        0.0 if len(base.path) >= 2 else math.nan)
+    # the member table holds numbers: the kind of event, zones and sentences stay out
+    summary = {key: value for key, value in summary.items()
+               if isinstance(value, numbers.Real) and not isinstance(value, bool)}
+    if len(base.path) >= 2:  # the user's path, AIMEC-style
+        along, across = base.path_coordinates()
+        reached = ((grid.at_node["debris_flow__max_flow_depth"] >= base.runout_depth)
+                   & (across <= 0.5 * base.path_width))
+        summary["path_runout_length"] = float(along[reached].max()) if np.any(reached) else 0.0
+    elif np.any(source):  # the member's own path over its footprint
+        summary["path_runout_length"] = flow_path(grid, source, base.runout_depth)[0]
     summary["wall_time"] = time.perf_counter() - start
     maps = {key: np.array(grid.at_node[name], dtype=float) for key, name in MAPS.items()}
     return {"maps": maps, "summary": summary}

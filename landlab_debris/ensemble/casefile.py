@@ -10,7 +10,9 @@ tables describe the members::
     depth_thresholds = [0.1, 0.5, 1.0, 2.0]   # m: P(largest depth > each) is mapped
     speed_thresholds = [0.5, 1.0, 2.0, 5.0]   # m/s
     quantiles = [0.05, 0.5, 0.95]             # of the deposit thickness
-    path = [[500.0, 2000.0], [520.0, 900.0]]  # optional: the path of the runout along it
+    path = [[500.0, 2000.0], [520.0, 900.0]]  # optional: the path of the runout along it,
+                                  # or a file of x, y lines ("path.csv"); by default each
+                                  # member's own flow path
     path_width = 200.0                        # m, optional: its band
 
     [ensemble.parameters]         # or: table = "members.csv" (one column per name)
@@ -212,11 +214,42 @@ def _members_of(case, members, seed):
                           sampling=table["sampling"])
 
 
+def _read_path(case, value):
+    """``ensemble.path``: the points given, or those of a file (x, y a line; CSV or blanks).
+
+    A first line that is not two numbers (a header such as ``x,y``) is skipped.
+    """
+    if not isinstance(value, str):
+        return value
+    path = _resolve(case.path.parent, value)
+    try:
+        lines = [line.replace(",", " ").split() for line in path.read_text().splitlines()
+                 if line.strip() and not line.lstrip().startswith("#")]
+    except FileNotFoundError:
+        raise CaseError("ensemble.path", f"no such file: {path}") from None
+    if lines:
+        try:
+            [float(v) for v in lines[0]]
+        except ValueError:
+            lines = lines[1:]  # a header
+    try:
+        points = [[float(v) for v in line] for line in lines]
+    except ValueError as error:
+        raise CaseError("ensemble.path", f"{path.name}: {error}") from None
+    if len(points) < 2 or any(len(p) != 2 for p in points):
+        raise CaseError("ensemble.path", f"{path.name}: expected at least two lines of "
+                                         f"x, y")
+    if not np.all(np.isfinite(points)):
+        raise CaseError("ensemble.path", f"{path.name}: the points must be finite")
+    return points
+
+
 def _base_of(case):
     from .base import Base
 
     table = case.tables["ensemble"]
-    return Base.from_case(case, path=table["path"], path_width=table["path_width"])
+    return Base.from_case(case, path=_read_path(case, table["path"]),
+                          path_width=table["path_width"])
 
 
 def _member_folder(folder, fresh):

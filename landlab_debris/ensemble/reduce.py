@@ -37,8 +37,8 @@ QUANTILES = (0.05, 0.5, 0.95)
 #: Figures of each member in the table: name to (units, long name).
 TABLE = {
     "runout_length": ("m", "runout length: top of the release to the farthest node reached"),
-    "path_runout_length": ("m", "runout along the path (AIMEC-style): distance along the "
-                                "path of the farthest node reached within its band"),
+    "path_runout_length": ("m", "runout along the path: along the given path (AIMEC-style), "
+                                "else along the member's own flow path over its footprint"),
     "released_volume": ("m3", "released volume"),
     "entrained_volume": ("m3", "entrained volume (soil and water taken from the bed)"),
     "deposited_volume": ("m3", "deposited volume"),
