@@ -40,6 +40,7 @@ instead releases a landslide in a synthetic valley
 """
 
 import argparse
+import contextlib
 import math
 import sys
 import time
@@ -262,6 +263,24 @@ def _count0(text):
     return value
 
 
+@contextlib.contextmanager
+def _warnings_as_lines():
+    """A user's warnings (UserWarning) on stderr as one line each, without the code's line."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        try:
+            yield
+        finally:
+            for warning in caught:
+                if issubclass(warning.category, UserWarning):
+                    print(f"landlab-debris: warning: {warning.message}", file=sys.stderr)
+                else:
+                    warnings.warn_explicit(warning.message, warning.category,
+                                           warning.filename, warning.lineno)
+
+
 def _ensemble_command(args):
     """``ensemble`` and ``calibrate``: the exit status."""
     from .case import CaseError, load_case
@@ -388,21 +407,13 @@ def main(argv=None):
         except CaseError as error:
             print(f"landlab-debris: error: {args.case}: {error}", file=sys.stderr)
             return 2
-        import warnings
-
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", UserWarning)
+        with _warnings_as_lines():
             run_case(case, progress=False if args.quiet else None,
                      stream=None if args.quiet else sys.stdout)
-        for warning in caught:  # one line each, without the source line of the code
-            if issubclass(warning.category, UserWarning):
-                print(f"landlab-debris: warning: {warning.message}", file=sys.stderr)
-            else:
-                warnings.warn_explicit(warning.message, warning.category, warning.filename,
-                                       warning.lineno)
         return 0
     if args.command in ("ensemble", "calibrate"):
-        return _ensemble_command(args)
+        with _warnings_as_lines():
+            return _ensemble_command(args)
     if args.command == "demo" and args.landslide:
         duration = 300.0 if args.duration is None else args.duration
         interval = 5.0 if args.interval is None else args.interval

@@ -332,6 +332,49 @@ def test_calibration_recovers_known_parameters(client):
     assert found.table["score"].iloc[-1] < 0.9  # far parameters score worse
 
 
+def test_calibration_warns_when_the_dod_holds_only_the_scar(recwarn):
+    """A DoD of the scar alone (no deposit): calibrate says so, and does not call the
+    deposit or the runout evidence for any parameter."""
+    base = Base.from_grid(small_grid(), duration=6.0, interval=2.0, particle_height=1.0,
+                          relaxation_steps=30)
+    maps = run_member(base, {"critical_slope": 0.3})["maps"]
+    scar = -maps["erosion_depth"]
+    assert np.any(scar <= -0.1) and not np.any(scar >= 0.1)
+    candidates = grid_members({"critical_slope": [0.15, 0.3, 0.6]})
+    with pytest.warns(UserWarning, match="observed: no deposition") as caught:
+        found = calibrate(base, scar, candidates, scheduler="synchronous")
+    assert not any("no erosion" in str(w.message) for w in caught)
+    assert len(found.warnings) == 1 and "no deposition" in found.warnings[0]
+    assert set(found.constraints.columns) >= {"constrained", "profile_range", "good_values"}
+    # the whole DoD: nothing lacking, no warning
+    whole = maps["deposit_thickness"] - maps["erosion_depth"]
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        found = calibrate(base, whole, candidates, scheduler="synchronous")
+    assert found.warnings == []
+    assert found.constraints.loc["critical_slope", "constrained"]
+
+
+def test_constraints_tell_a_parameter_the_score_ignores():
+    """A score that depends on one parameter only: that one is constrained, the other not."""
+    import pandas as pd
+
+    from landlab_debris.ensemble.calibrate import constraints
+
+    table = grid_members({"critical_slope": [0.1, 0.2, 0.3, 0.4],
+                          "manning_n": [0.05, 0.1, 0.2]})
+    table = pd.DataFrame(table)
+    table["score"] = 1.0 - np.abs(table["critical_slope"] - 0.2)
+    found = constraints(table, ["critical_slope", "manning_n"], tolerance=0.05)
+    assert found.loc["critical_slope", "constrained"]
+    assert found.loc["critical_slope", "good_values"] == 1
+    assert found.loc["critical_slope", "profile_range"] == pytest.approx(0.2)
+    assert not found.loc["manning_n", "constrained"]
+    assert found.loc["manning_n", "profile_range"] == pytest.approx(0.0)
+
+
 # -- the command line -------------------------------------------------------------------
 ENSEMBLE_TABLES = """
 [ensemble]
@@ -405,6 +448,7 @@ def test_command_line_calibrate_finds_the_run_of_the_case(tmp_path, client):
     assert record["best"] == {"critical_slope": 0.25, "manning_n": 0.1}
     assert record["best_scores"]["f1"] == 1.0 and record["best_scores"]["score"] > 0.999
     assert record["spread"]["critical_slope"]["min"] <= 0.25
+    assert record["warnings"] == [] and record["constrained"]["critical_slope"] is True
 
 
 @pytest.mark.parametrize("tables, key", [

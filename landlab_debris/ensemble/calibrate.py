@@ -19,15 +19,30 @@ and ``score``, their weighted mean with each error taken as ``1 - min(1,
 error)``: 1 for a perfect match. It returns every candidate sorted by score,
 the best, and the spread (min, max, mean, standard deviation) of the
 parameters of the good ones, those within ``tolerance`` of the best score.
+
+It also says what the data can tell. :func:`observed_warnings` warns (a
+``UserWarning``, and in ``warnings``) when the observed DoD has no deposition
+(only a scar: the deposited volume and the runout of the footprint cannot
+be matched) or no erosion. :func:`constraints` reports, per parameter,
+whether the data constrain it: the profile of the score over the
+parameter's values (the best score at each value, whatever the others), and
+how many of its values are among the good candidates. A parameter whose
+profile varies by less than ``tolerance``, or all of whose values are good,
+is not constrained by these data.
 """
 
 import math
 import numbers
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["calibrate", "score_member", "CalibrationResult", "WEIGHTS"]
+__all__ = ["calibrate", "score_member", "observed_warnings", "constraints",
+           "CalibrationResult", "WEIGHTS"]
+
+#: Parameters with more distinct values than this are profiled over as many bins.
+PROFILE_BINS = 5
 
 #: Default weights of the parts of the score.
 WEIGHTS = {"f1": 1.0, "deposited": 1.0, "eroded": 1.0, "runout": 1.0}
@@ -54,6 +69,102 @@ def _footprint(base, dod, threshold):
         top = nodes[np.argmax(base.fields["topographic__elevation"][nodes])]
         runout = float(np.hypot(x[changed] - x[top], y[changed] - y[top]).max())
     return changed, deposited, eroded, runout
+
+
+def observed_warnings(observed, threshold=0.1, closed=None):
+    """Sentences on what an observed DoD lacks for a calibration (an empty list if nothing).
+
+    Parameters
+    ----------
+    observed : ndarray
+        The observed DoD (m); NaN where there is no data.
+    threshold : float, optional
+        Smallest magnitude (m) of change that counts.
+    closed : ndarray of bool, optional
+        Nodes left out (closed).
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> scar_only = np.array([0.0, -2.0, -1.5, 0.0])
+    >>> observed_warnings(scar_only)[0][:46]
+    'observed: no deposition (no node rises >= 0.1 '
+    >>> observed_warnings(np.array([0.5, -1.0]))
+    []
+    """
+    dod = np.nan_to_num(np.asarray(observed, dtype=float))
+    if closed is not None:
+        dod = np.where(closed, 0.0, dod)
+    out = []
+    if not np.any(dod >= threshold):
+        out.append(f"observed: no deposition (no node rises >= {threshold:g} m): the DoD "
+                   f"holds only a scar, so the deposited volume and the runout of the "
+                   f"footprint cannot be matched and say nothing about the parameters; "
+                   f"use a DoD that includes the deposit")
+    if not np.any(dod <= -threshold):
+        out.append(f"observed: no erosion (no node falls by >= {threshold:g} m): the "
+                   f"release's scar and the entrainment cannot be matched; check the sign "
+                   f"(after minus before) and that the DoD covers the source")
+    return out
+
+
+def constraints(table, names, tolerance=0.05):
+    """Which parameters the scores of the candidates constrain.
+
+    For each parameter, the candidates are grouped by its value (or, with
+    more than :data:`PROFILE_BINS` distinct values, by as many bins of
+    equal count), and each group keeps its best score: the profile of the
+    score over the parameter. The data constrain the parameter when that
+    profile varies by more than ``tolerance`` and some of its values are
+    not among the good candidates (within ``tolerance`` of the best score).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The scored candidates (a ``score`` column and one per parameter).
+    names : sequence of str
+        The parameters.
+    tolerance : float, optional
+        As in :func:`calibrate`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per parameter: ``values`` (groups), ``profile_range`` (the
+        largest less the smallest best score over them), ``good_values``
+        (groups with a good candidate) and ``constrained`` (bool).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> table = pd.DataFrame({"a": [1, 1, 2, 2], "b": [5, 6, 5, 6],
+    ...                       "score": [0.9, 0.9, 0.4, 0.4]})
+    >>> constraints(table, ["a", "b"])["constrained"].to_dict()
+    {'a': True, 'b': False}
+    """
+    import pandas as pd
+
+    scored = table[table["score"].notna()]
+    best = scored["score"].max()
+    rows = {}
+    for name in names:
+        values = scored[name]
+        if values.nunique() > PROFILE_BINS:
+            groups = pd.qcut(values.rank(method="first"), PROFILE_BINS, labels=False)
+        else:
+            groups = values
+        profile = scored["score"].groupby(groups).max()
+        spread = float(profile.max() - profile.min()) if len(profile) else 0.0
+        good = int(np.sum(profile >= best - tolerance))
+        rows[name] = {"values": int(len(profile)), "profile_range": spread,
+                      "good_values": good,
+                      "constrained": bool(len(profile) > 1 and spread > tolerance
+                                          and good < len(profile))}
+    return pd.DataFrame.from_dict(rows, orient="index")
 
 
 def score_member(base, observed, maps, *, threshold=0.1, weights=None):
@@ -148,6 +259,10 @@ class CalibrationResult:
         ``good``.
     parameters : list of str
         The names searched.
+    constraints : pandas.DataFrame
+        Per parameter, whether the data constrain it (:func:`constraints`).
+    warnings : list of str
+        What the observed DoD lacks (:func:`observed_warnings`).
     """
 
     table: object
@@ -155,6 +270,8 @@ class CalibrationResult:
     good: object
     spread: object
     parameters: list
+    constraints: object = None
+    warnings: list = field(default_factory=list)
 
 
 def calibrate(base, observed, members, *, threshold=0.1, weights=None, tolerance=0.05,
@@ -218,6 +335,9 @@ def calibrate(base, observed, members, *, threshold=0.1, weights=None, tolerance
     if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
             tolerance >= 0.0):
         raise ValueError(f"tolerance: must be a number >= 0, got {tolerance!r}")
+    lacking = observed_warnings(observed, threshold, closed=base.closed)
+    for sentence in lacking:  # before the runs, so that a user may stop them
+        warnings.warn(sentence, UserWarning, stacklevel=2)
     results = run_members(base, members, scheduler=scheduler, workers=workers, folder=folder,
                           retries=retries, stream=stream)
     rows = []
@@ -243,7 +363,9 @@ def calibrate(base, observed, members, *, threshold=0.1, weights=None, tolerance
                            "mean": good[names].mean(),
                            "std": good[names].std(ddof=0)})
     return CalibrationResult(table=table, best=best, good=good, spread=spread,
-                             parameters=names)
+                             parameters=names,
+                             constraints=constraints(scored, names, tolerance),
+                             warnings=lacking)
 
 
 def _plain(value):

@@ -400,7 +400,10 @@ def calibrate_case(case, *, observed=None, scheduler=None, workers=None, fresh=F
                               ("score", "f1", "deposited_error", "eroded_error",
                                "runout_error")},
               "good": int(len(found.good)), "tolerance": table["tolerance"],
-              "spread": {name: found.spread.loc[name].to_dict() for name in found.parameters}}
+              "spread": {name: found.spread.loc[name].to_dict() for name in found.parameters},
+              "constrained": {name: bool(found.constraints.loc[name, "constrained"])
+                              for name in found.parameters},
+              "warnings": found.warnings}
     (folder / "calibration.json").write_text(json.dumps(_json_safe(record), indent=2) + "\n")
     for name in ("calibration.csv", "calibration.json"):
         _say(stream, f"Wrote {folder / name}")
@@ -408,4 +411,8 @@ def calibrate_case(case, *, observed=None, scheduler=None, workers=None, fresh=F
     _say(stream, found.table[found.parameters + ["score", "f1"]].head(5).to_string())
     _say(stream, f"Spread of the {len(found.good)} within {table['tolerance']:g} of the best")
     _say(stream, found.spread.to_string())
+    _say(stream, "What the data constrain (the best score at each value of a parameter)")
+    _say(stream, found.constraints.to_string())
+    for sentence in found.warnings:
+        _say(stream, f"warning: {sentence}")
     return found
