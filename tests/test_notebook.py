@@ -1,6 +1,7 @@
 """Every notebook runs from top to bottom, quickly, and is stored without outputs."""
 
 import os
+import tempfile
 import time
 from pathlib import Path
 
@@ -32,6 +33,24 @@ def test_notebook_is_stored_without_outputs(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_needs_nothing_outside_the_project(path):
+    """A fresh clone runs every cell: the data come from examples/, nothing is skipped."""
+    text = path.read_text()
+    assert "shared/data" not in text and "HAVE_DATA" not in text
+    for folder in ("examples/sthelens", "examples/hugo_site"):
+        if folder.split("/")[1] in text:
+            assert (ROOT / folder).is_dir()
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_ends_with_a_figure(path):
+    """The last code cell draws a figure (a teacher's last slide)."""
+    notebook = nbformat.read(path, as_version=4)
+    last = [cell for cell in notebook.cells if cell.cell_type == "code"][-1].source
+    assert any(call in last for call in ("plt.", "plot_", "fig", ".plot(")), path.name
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_runs(path, monkeypatch):
     # the kernel imports the package of this checkout, not another installed copy
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(
@@ -40,9 +59,12 @@ def test_notebook_runs(path, monkeypatch):
     notebook = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(notebook, timeout=600, kernel_name="python3",
                                      resources={"metadata": {"path": str(path.parent)}})
+    temporary = set(Path(tempfile.gettempdir()).glob("landlab_debris_case_*"))
     start = time.perf_counter()
     client.execute()  # raises CellExecutionError on the first failing cell
     elapsed = time.perf_counter() - start
+    left = set(Path(tempfile.gettempdir()).glob("landlab_debris_case_*")) - temporary
+    assert left == set(), f"{path.name} left {sorted(map(str, left))}"
     errors = [out for cell in notebook.cells if cell.cell_type == "code"
               for out in cell.outputs if out.get("output_type") == "error"]
     assert errors == []
