@@ -355,15 +355,18 @@ def format_two_step(result):
     if by_zone:
         zones = " (" + ", ".join(f"{name} {volume:,.0f}" for name, volume in by_zone.items()
                                  if volume > 0.0) + ")"
+    growth = (f"{r['growth_factor']:.2f}" if math.isfinite(r["growth_factor"])
+              else "n/a (step 1 released no soil)")
+    speed = (f"{r['front_mean_speed']:.1f} m/s" if math.isfinite(r["front_mean_speed"])
+             else "n/a (the front reached no node past the mouth after the apex)")
     rows = [
         ("soil delivered past the mouth", f"{r['delivered_soil']:,.0f} m3 of solids",
          ZHOUQU["delivered"]),
-        ("growth: delivered / step-1 soil", f"{r['growth_factor']:.2f}", ""),
+        ("growth: delivered / step-1 soil", growth, ""),
         ("growth: delivered / moving at start", start_text, ""),
         ("peak speed at the valley mouth", f"{r['peak_mouth_speed']:.1f} m/s",
          ZHOUQU["front_speed"]),
-        ("front speed, mouth to runout", f"{r['front_mean_speed']:.1f} m/s",
-         ZHOUQU["front_mean_speed"]),
+        ("front speed, mouth to runout", speed, ZHOUQU["front_mean_speed"]),
         ("runout beyond the mouth", f"{r['runout_beyond_mouth']:,.0f} m", ZHOUQU["runout"]),
         (f"deposit (net rise >= {r['deposit_threshold']:g} m)",
          f"{r['deposit_volume']:,.0f} m3 on {r['deposit_area']:,.0f} m2{zones}",

@@ -163,3 +163,11 @@ def test_mixing_keyword_goes_to_step_two_only():
                             diffusion_coefficient=0.01, particle_height=0.5)
     assert result["component"].diffusion_coefficient == 0.01
     assert result["relative_error"] < 1e-9
+
+
+def test_report_never_prints_nan(event):
+    """A front that never passed the apex, a step 1 that released nothing: n/a, with why."""
+    _, r = event
+    text = format_two_step(dict(r, front_mean_speed=float("nan"), growth_factor=float("nan")))
+    assert "nan" not in text.lower()
+    assert "n/a (step 1 released no soil)" in text and "n/a (the front reached" in text
