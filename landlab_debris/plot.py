@@ -518,7 +518,8 @@ def plot_time_series(dataset, path=None, *, front=None, hydrograph=False, dpi=12
                          ("out of the grid", ("outflow",)), ("entrained", ("entrained",))):
         volume = sum(dataset[f"{m}_{term}"].values for m in ("soil", "water") for term in terms)
         axis.plot(t, volume, label=label)
-    axis.set_xlabel("time (s)")
+    if not hydrograph:  # else the hydrograph below carries the shared time axis
+        axis.set_xlabel("time (s)")
     axis.set_ylabel("volume of mixture (m3)")
     lines = axis.get_legend_handles_labels()
     if front is not None:
