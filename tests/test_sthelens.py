@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from landlab_debris.case import load_case, run_case
+from landlab_debris.case import load_case
 from landlab_debris.cli import main
 from landlab_debris.georaster import read_raster
 
@@ -75,3 +75,15 @@ def test_a_slide_that_stops_on_its_scar_is_warned_about(tmp_path, capsys):
     record = json.loads((tmp_path / "output" / "summary.json").read_text())
     assert record["runout_length"] < 100.0  # the mapped event: 763 m
     assert "warning:" in (tmp_path / "output" / "summary.txt").read_text()
+
+
+def test_the_shipped_case_file_is_the_documented_one():
+    """examples/sthelens/case.toml as shipped: until rest (at most 600 s), n 0.1, 0.156."""
+    case = load_case(FOLDER / "case.toml")
+    run = case.tables["run"]
+    assert run["until_rest"] is True and run["max_time"] == 600.0
+    assert case.tables["flow"] == {"manning_n": 0.1, "critical_slope": 0.156}
+    assert int(case.source.sum()) == 30
+    # the release is inside the DEM's data: no released node on a boundary
+    assert not np.any(case.source[case.grid.boundary_nodes])
+    assert case.released == pytest.approx(22_481.0, abs=1.0)
