@@ -289,9 +289,12 @@ def _check_value(key, kind, value):
                                  f"{_type_name(value)}")
         return [_check_value(f"{key}[{k}]", "nonnegative", v) for k, v in enumerate(value)]
     if kind == "points":
+        if isinstance(value, str) and value:  # a file of points, read where it is used
+            return value
         if (not isinstance(value, list) or len(value) < 2
                 or not all(isinstance(p, list) and len(p) == 2 for p in value)):
-            raise CaseError(key, "expected an array of at least two [x, y] points")
+            raise CaseError(key, "expected an array of at least two [x, y] points, or the "
+                                 "path of a file of them")
         return [[_check_value(f"{key}[{k}]", "number", c) for c in p]
                 for k, p in enumerate(value)]
     if kind == "table":
@@ -400,6 +403,9 @@ class Case:
         ``run_one_step``; None for a steady rain.
     crs_warning : str or None
         Why the outputs carry no CRS, when none is known.
+    started : float
+        ``time.perf_counter()`` when :func:`load_case` began, so that the
+        wall time of the summary counts reading the case too.
     """
 
     path: Path
@@ -415,6 +421,7 @@ class Case:
     written: list = field(default_factory=list)
     rain_schedule: object = None
     crs_warning: object = None
+    started: float = field(default_factory=time.perf_counter)
 
 
 def _resolve(base, value):
@@ -621,6 +628,7 @@ def load_case(path, output=None):
     from .component import DebrisFlowParticles
     from .georaster import grid_from_dem, read_raster
 
+    started = time.perf_counter()
     path = Path(path)
     try:
         with open(path, "rb") as stream:
@@ -703,7 +711,8 @@ def load_case(path, output=None):
     released = float(release.sum() * grid.dx * grid.dy)
     return Case(path=path, tables=tables, dem=dem, grid=grid, flow=flow, source=source,
                 released=released, output=output, keywords=keywords,
-                cumulative_rain=cumulative, rain_schedule=schedule, crs_warning=crs_warning)
+                cumulative_rain=cumulative, rain_schedule=schedule, crs_warning=crs_warning,
+                started=started)
 
 
 def run_case(case, progress=None, stream=None):
@@ -753,8 +762,18 @@ def run_case(case, progress=None, stream=None):
                              until_rest=run["until_rest"], speed=run["rest_speed"],
                              crs=case.dem.crs, reference_time=run["reference_time"],
                              rain=case.rain_schedule)
-    summary = event_summary(flow, case.source, case.released, out["runout_depth"])
-    summary["wall_time"] = time.perf_counter() - start
+    simulation_wall = time.perf_counter() - start
+    scheduled = any(np.any(np.asarray(value) > 0.0) for _, value in case.rain_schedule or [])
+    rained = bool(np.any(np.asarray(flow.rainfall_intensity) > 0.0) or scheduled
+                  or case.cumulative_rain is not None)
+    summary = event_summary(flow, case.source, case.released, out["runout_depth"],
+                            dataset=dataset, rain=rained)
+    summary["simulation_wall_time"] = simulation_wall
+    if summary.get("short_runout_warning"):
+        import warnings
+
+        warnings.warn(f"{case.path.name}: {summary['short_runout_warning']}", UserWarning,
+                      stacklevel=2)
 
     folder = case.output
     folder.mkdir(parents=True, exist_ok=True)
@@ -776,11 +795,16 @@ def run_case(case, progress=None, stream=None):
                          "debris_flow__arrival_time", "debris_flow__net_bed_change"],
                   folder / "hazard.png")
         files.append(folder / "hazard.png")
-        front = front_distance(dataset, grid, case.source, out["runout_depth"])
-        plot_time_series(dataset, folder / "timeseries.png", front=front)
+        slide = "runout_length" in summary
+        front = (front_distance(dataset, grid, case.source, out["runout_depth"])
+                 if slide else None)
+        plot_time_series(dataset, folder / "timeseries.png", front=front,
+                         hydrograph=rained)
         files.append(folder / "timeseries.png")
     if out["animation"]:
         files.append(animate(dataset, folder / "animation.gif"))
+    # the whole command but the two summary files: reading, running, writing
+    summary["wall_time"] = time.perf_counter() - case.started
     text = format_summary(summary)
     (folder / "summary.txt").write_text(f"{case.path.name}\n{text}\n")
     files.append(folder / "summary.txt")
