@@ -769,11 +769,18 @@ def run_case(case, progress=None, stream=None):
     summary = event_summary(flow, case.source, case.released, out["runout_depth"],
                             dataset=dataset, rain=rained)
     summary["simulation_wall_time"] = simulation_wall
-    if summary.get("short_runout_warning"):
-        import warnings
+    if run["until_rest"]:
+        summary["at_rest"] = bool(flow.at_rest(run["rest_speed"]))
+        if not summary["at_rest"]:
+            summary["rest_warning"] = (
+                f"the flow was still moving at max_time = {duration:g} s "
+                f"({flow.moving_volume:,.0f} m3 in {flow.number_of_particles} particles): "
+                "raise run.max_time, or give run.rest_speed")
+    for key in ("short_runout_warning", "rest_warning"):
+        if summary.get(key):
+            import warnings
 
-        warnings.warn(f"{case.path.name}: {summary['short_runout_warning']}", UserWarning,
-                      stacklevel=2)
+            warnings.warn(f"{case.path.name}: {summary[key]}", UserWarning, stacklevel=2)
 
     folder = case.output
     folder.mkdir(parents=True, exist_ok=True)

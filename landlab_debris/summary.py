@@ -493,6 +493,7 @@ _LINES = (
     ("time_to_peak", "time to peak", "{:12.1f} s"),
     ("peak_soil_discharge", "peak soil discharge", "{:12,.2f} m3/s"),
     ("simulated_time", "simulated time", "{:12.1f} s"),
+    ("at_rest", "came to rest", "{!s:>12}  (run until rest)"),
     ("simulation_wall_time", "wall time, run", "{:12.1f} s"),
     ("wall_time", "wall time, all", "{:12.1f} s   (reading, running and writing)"),
     ("soil_relative_error", "soil budget error", "{:12.1e}"),
@@ -536,6 +537,7 @@ def format_summary(summary):
         lines.append(f"  {'by zone':<36s}{'eroded':>12s}  {'deposited':>12s}")
         for name, v in zones.items():
             lines.append(f"    {name:<34s}{v['eroded']:9,.0f} m3  {v['deposited']:9,.0f} m3")
-    if summary.get("short_runout_warning"):
-        lines.append(f"  warning: {summary['short_runout_warning']}")
+    for key in ("short_runout_warning", "rest_warning"):
+        if summary.get(key):
+            lines.append(f"  warning: {summary[key]}")
     return "\n".join(lines)

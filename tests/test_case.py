@@ -217,6 +217,7 @@ maps = false
     summary = run_case(case)
     assert summary["simulated_time"] < 200.0
     assert not case.flow.is_moving
+    assert summary["at_rest"] is True and "rest_warning" not in summary
     assert (tmp_path / "case_output" / "max_flow_depth.asc").exists()
     assert (tmp_path / "case_output" / "run.nc").exists()
     assert not (tmp_path / "case_output" / "runout.png").exists()  # maps = false
@@ -390,6 +391,21 @@ def test_example_rasters_come_from_the_synthetic_valley(tmp_path):
         shipped = read_raster(EXAMPLE.parent / name)
         np.testing.assert_array_equal(ours.values, shipped.values, err_msg=name)
         assert ours.transform == shipped.transform
+
+
+def test_a_run_until_rest_that_stops_at_max_time_says_so(tmp_path):
+    """The summary, its text and a warning say that the flow still moved at max_time."""
+    write_inputs(tmp_path)
+    run = "until_rest = true\nmax_time = 2.0\ninterval = 1.0"
+    text = case_text(run=run, output="maps = false\nrasters = false\nnetcdf = false")
+    (tmp_path / "case.toml").write_text(text)
+    case = load_case(tmp_path / "case.toml")
+    with pytest.warns(UserWarning, match="still moving at max_time = 2 s"):
+        summary = run_case(case)
+    assert summary["at_rest"] is False
+    text = (case.output / "summary.txt").read_text()
+    assert "came to rest" in text and "False" in text and "raise run.max_time" in text
+    assert json.loads((case.output / "summary.json").read_text())["at_rest"] is False
 
 
 def test_water_and_rest_speed(tmp_path):
