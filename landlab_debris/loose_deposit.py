@@ -13,6 +13,8 @@ The source is never chosen automatically: a bed is stable where it lies
 (Section 5), and step 1 moves only what the user names.
 """
 
+import warnings
+
 import numpy as np
 from numba import njit
 
@@ -99,7 +101,13 @@ def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, 
         grid.add_zeros(_RELEASE, at="node")
     grid.at_node[_RELEASE][:] = depth
     released = float(depth.sum() * grid.dx * grid.dy)
-    elapsed, at_rest = flow.run_until_rest(max_time, dt=dt) if released > 0.0 else (0.0, True)
+    elapsed, at_rest = 0.0, True
+    if released > 0.0:
+        with warnings.catch_warnings():
+            # what still moves at max_time is laid down below, and said in
+            # "at_rest": not a run the caller has to lengthen
+            warnings.filterwarnings("ignore", message="run_until_rest", category=RuntimeWarning)
+            elapsed, at_rest = flow.run_until_rest(max_time, dt=dt)
     if not at_rest:
         flow.deposit_moving()
     budget = flow.budget
