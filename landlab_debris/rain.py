@@ -38,8 +38,7 @@ import math
 import numpy as np
 
 from .particles import DEPTH, VOLUME, VX, VY, X, Y
-from .physics.rainfall import join_runoff, wet_depth_at_nodes
-from .terrain import WALL
+from .physics.rainfall import halves_fit, join_runoff, wet_depth_at_nodes
 from .validate import node_parameter, require_number
 
 #: mm/hr to m/s.
@@ -297,11 +296,6 @@ class Rain:
         offset = 0.5 * np.minimum(spacing, geometry.dx)
         offset_x = offset * across_x
         offset_y = offset * across_y
-        fits = np.ones(grown.size, dtype=bool)
-        for sign in (-1.0, 1.0):
-            col = np.floor((data[X, grown] + sign * offset_x - geometry.x0) / geometry.dx + 0.5)
-            row = np.floor((data[Y, grown] + sign * offset_y - geometry.y0) / geometry.dx + 0.5)
-            inside = (col >= 0) & (col < geometry.ncols) & (row >= 0) & (row < geometry.nrows)
-            node = np.where(inside, row * geometry.ncols + col, 0).astype(np.int64)
-            fits &= inside & (node_code[node] != WALL)
+        fits = halves_fit(data[X], data[Y], grown, offset_x, offset_y, node_code,
+                          *geometry.args())
         particles.split(grown[fits], offset_x[fits], offset_y[fits])

@@ -26,9 +26,10 @@ applies). Its soil is kept, so it is diluted.
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
-from ..terrain import node_of
+from ..terrain import WALL, node_of
 from .kernel import wendland
 
 #: The grid kernel's support, in node spacings: a particle wets the nodes
@@ -108,3 +109,28 @@ def join_runoff(x, y, vx, vy, volume, n, wet_depth, runoff, cell_area, x0, y0, d
             vx[j] *= keep
             vy[j] *= keep
             volume[j] += gained
+
+
+@njit(cache=True)
+def halves_fit(x, y, parents, offset_x, offset_y, node_code, x0, y0, dx, nrows, ncols):
+    """Whether both halves of each split parent, ``offset`` (m) either side, lie in open cells.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from landlab_debris.terrain import WALL
+    >>> code = np.array([0, 0, WALL], dtype=np.int8)    # the third node a wall
+    >>> fits = halves_fit(np.array([0.0, 1.0]), np.zeros(2), np.array([0, 1]),
+    ...                   np.full(2, 0.4), np.zeros(2), code, 0.0, 0.0, 1.0, 1, 3)
+    >>> fits.tolist()                   # the second's right half is in the wall
+    [True, False]
+    """
+    fits = np.ones(parents.size, dtype=np.bool_)
+    for k in range(parents.size):
+        i = parents[k]
+        for sign in (-1.0, 1.0):
+            node = node_of(x[i] + sign * offset_x[k], y[i] + sign * offset_y[k], x0, y0, dx,
+                           nrows, ncols)
+            if node < 0 or node_code[node] == WALL:
+                fits[k] = False
+    return fits
