@@ -120,9 +120,9 @@ def halves_fit(x, y, parents, offset_x, offset_y, node_code, x0, y0, dx, nrows, 
     >>> import numpy as np
     >>> from landlab_debris.terrain import WALL
     >>> code = np.array([0, 0, WALL], dtype=np.int8)    # the third node a wall
-    >>> fits = halves_fit(np.array([0.0, 1.0]), np.zeros(2), np.array([0, 1]),
+    >>> fits = halves_fit(np.array([0.0, 1.2]), np.zeros(2), np.array([0, 1]),
     ...                   np.full(2, 0.4), np.zeros(2), code, 0.0, 0.0, 1.0, 1, 3)
-    >>> fits.tolist()                   # the second's right half is in the wall
+    >>> fits.tolist()                   # the second one's right half (x = 1.6) is in the wall
     [True, False]
     """
     fits = np.ones(parents.size, dtype=np.bool_)
