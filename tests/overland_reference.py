@@ -136,6 +136,10 @@ class RunoffRecord:
         the resetting of depths below ``h_init``; zero for ours.
     wall_time : float
         Seconds of wall time for the run (grid building excluded).
+    cpu_time : float
+        Seconds of CPU time of this process over the run, all threads
+        (``time.process_time``): a check on the wall time when other work
+        shares the machine.
     extra : dict
         Model-specific figures (time steps, particle counts, pending rain).
     """
@@ -151,6 +155,7 @@ class RunoffRecord:
     imbalance: float
     adjustment: float
     wall_time: float
+    cpu_time: float
     extra: dict = field(default_factory=dict)
 
     @property
@@ -365,7 +370,7 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
     t, out, adjustment = 0.0, 0.0, 0.0
     times, volume_out, moving = [], [], []
     dts, max_depth = [], 0.0
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     for record in records:
         while t < record:
             raining = t < storm.duration
@@ -397,7 +402,7 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
         model="OverlandFlow", storm=storm, times=times, discharge=discharge,
         volume_out=volume_out, moving_fraction=np.array(moving), rain_volume=rain_volume,
         on_grid=on_grid, imbalance=on_grid + out - rain_volume - adjustment,
-        adjustment=adjustment, wall_time=wall,
+        adjustment=adjustment, wall_time=wall, cpu_time=time.process_time() - cpu,
         extra={"steps": int(dts.size), "min_dt": float(dts.min()),
                "median_dt": float(np.median(dts)), "max_depth": max_depth},
     )
@@ -433,7 +438,8 @@ def run_particles(grid, storm, *, manning_n, interval=30.0, progress=None, max_w
     Returns
     -------
     RunoffRecord
-        ``extra`` holds ``complete``, ``simulated`` (s), ``particles`` (the
+        ``extra`` holds ``complete``, ``simulated`` (s), ``rain_added`` (m3,
+        the budget's rain so far: the imbalance is against it), ``particles`` (the
         count at each record), ``pending`` (m3 of rain not yet in the flow, at
         each record), ``substeps`` and ``flow`` (the component).
     """
@@ -450,7 +456,7 @@ def run_particles(grid, storm, *, manning_n, interval=30.0, progress=None, max_w
     calls = np.union1d(records, [storm.duration])
     times, volume_out, moving, counts, pending = [], [], [], [], []
     t, complete = 0.0, True
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     for stop in calls:
         flow.rainfall_intensity = storm.intensity if t < storm.duration else 0.0
         flow.run_one_step(stop - t)
@@ -482,8 +488,9 @@ def run_particles(grid, storm, *, manning_n, interval=30.0, progress=None, max_w
         model="DebrisFlowParticles", storm=storm, times=times, discharge=discharge,
         volume_out=volume_out, moving_fraction=np.array(moving), rain_volume=rain_volume,
         on_grid=on_grid, imbalance=on_grid + water.outflow - rain_so_far, adjustment=0.0,
-        wall_time=wall,
-        extra={"complete": complete, "simulated": t, "rain_added": rain_so_far, "particles": np.array(counts),
+        wall_time=wall, cpu_time=time.process_time() - cpu,
+        extra={"complete": complete, "simulated": t, "rain_added": rain_so_far,
+               "particles": np.array(counts),
                "pending": np.array(pending), "substeps": flow.number_of_substeps,
                "flow": flow},
     )

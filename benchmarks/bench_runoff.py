@@ -1,0 +1,199 @@
+"""Water-only runoff from a storm on real DEMs: ours against Landlab's ``OverlandFlow``.
+
+What it measures
+----------------
+For each DEM (by default ``examples/hugo_site/hugo_site.asc`` and the St.
+Helens DEM at ``examples/sthelens/sthelens_2021_pre_runout_DEM.asc``; skipped
+with a note if absent), the grid is read with NODATA closed and the watershed
+outlet open (``tests/overland_reference.py``, :func:`dem_grid`), and one storm
+(``--intensity`` mm/hr for ``--duration`` s, watched until ``--total`` s) runs
+on it, water only, in Landlab's ``OverlandFlow`` (de Almeida et al. 2012,
+``steep_slopes=True``) and in ``DebrisFlowParticles`` (``soil__depth`` 0, the
+same Manning n, ``--particle-height``). Side by side it prints:
+
+- the fraction of the rain that has left through the outlet at the storm's
+  end and at twice its length;
+- the peak of the outflow hydrograph (mean over each ``--interval``) and its time;
+- the fraction of the rain on the grid faster than 0.05 m/s at ``--total``;
+- our rain still pending (not yet particles) at the storm's end;
+- ``OverlandFlow`` twice: the reference (``theta`` 1, ``alpha`` 0.35, whose
+  results do not depend on its step; see ``tests/overland_reference.py``) and
+  Landlab's defaults (0.8, 0.7), whose results do;
+- the wall time of each run: ``OverlandFlow`` as the harness drives it (one
+  internal step per call, the outflow summed at every step) and bare (two
+  ``run_one_step`` calls: the storm, then the drainage), and ours (after an
+  untimed warm-up that compiles or loads the numba kernels).
+
+The defaults are issue 21's storm: 50 mm/hr for 10 minutes, 30 minutes in
+all, n 0.05, ``particle_height`` 0.05.
+
+Run it
+------
+::
+
+    .venv/bin/python benchmarks/bench_runoff.py
+    .venv/bin/python benchmarks/bench_runoff.py --dem path/to/dem.asc --intensity 60 \\
+        --duration 600 --total 1800
+    .venv/bin/python benchmarks/bench_runoff.py --max-wall 120   # stop ours after 2 minutes
+"""
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench_scaling  # noqa: E402  (the machine header shared by the benchmarks)
+from overland_reference import (  # noqa: E402
+    ALPHA,
+    THETA,
+    MM_PER_HR,
+    Storm,
+    dem_grid,
+    run_overland_flow,
+    run_particles,
+)
+
+DEMS = [ROOT / "examples" / "hugo_site" / "hugo_site.asc",
+        ROOT / "examples" / "sthelens" / "sthelens_2021_pre_runout_DEM.asc"]
+
+
+def warm_up(particle_height):
+    """Compile or load the numba kernels on a small raining plane (untimed)."""
+    from landlab import RasterModelGrid
+
+    grid = RasterModelGrid((6, 8), xy_spacing=10.0)
+    grid.add_field("topographic__elevation", 0.1 * grid.x_of_node, at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
+    run_particles(grid, Storm(200.0, 60.0, 120.0), manning_n=0.05,
+                  particle_height=particle_height, rain_particle_depth=0.001)
+
+
+def bare_overland_flow(path, storm, n, boundaries):
+    """Wall and CPU time (s) of ``OverlandFlow`` as a user runs it: the storm, then the drainage."""
+    from landlab.components import OverlandFlow
+
+    grid, _ = dem_grid(path, boundaries=boundaries)
+    grid.add_zeros("surface_water__depth", at="node")
+    of = OverlandFlow(grid, mannings_n=n, steep_slopes=True, alpha=ALPHA, theta=THETA,
+                      rainfall_intensity=storm.intensity * MM_PER_HR)
+    start, cpu = time.perf_counter(), time.process_time()
+    of.run_one_step(storm.duration)
+    of.rainfall_intensity = 0.0
+    of.run_one_step(storm.total - storm.duration)
+    return time.perf_counter() - start, time.process_time() - cpu
+
+
+def fraction_at(record, t):
+    """Outflow fraction at ``t``, or NaN where the record stops earlier."""
+    if record.times.size == 0 or t > record.times[-1] * (1.0 + 1e-12):
+        return float("nan")
+    return record.outflow_fraction_at(t)
+
+
+def table(path, storm, args):
+    """Run both models on one DEM and print the table; returns the two records."""
+    grid, outlet = dem_grid(path, boundaries=args.boundaries)
+    reference = run_overland_flow(grid, storm, mannings_n=args.manning_n,
+                                  interval=args.interval)
+    grid, _ = dem_grid(path, boundaries=args.boundaries)
+    defaults = run_overland_flow(grid, storm, mannings_n=args.manning_n,
+                                 interval=args.interval, alpha=0.7, theta=0.8)
+    bare = bare_overland_flow(path, storm, args.manning_n, args.boundaries)
+
+    def progress(t, wall, n):
+        if args.verbose:
+            print(f"    ours: t = {t:6.0f} s, wall {wall:7.1f} s, {n} particles", flush=True)
+
+    grid, _ = dem_grid(path, boundaries=args.boundaries)
+    ours = run_particles(grid, storm, manning_n=args.manning_n, interval=args.interval,
+                         particle_height=args.particle_height, progress=progress,
+                         max_wall=args.max_wall)
+    d = storm.duration
+    records = (reference, defaults, ours)
+    rows = [
+        (f"outflow / rain at {d:.0f} s (storm end)",
+         [fraction_at(r, d) for r in records], "{:.4f}"),
+        (f"outflow / rain at {2 * d:.0f} s", [fraction_at(r, 2 * d) for r in records], "{:.4f}"),
+    ]
+    if not np.isclose(storm.total, 2 * d):
+        rows.append((f"outflow / rain at {storm.total:.0f} s",
+                     [fraction_at(r, storm.total) for r in records], "{:.4f}"))
+    rows += [
+        ("peak outflow (m3/s)", [r.peak_discharge for r in records], "{:.4f}"),
+        ("time of the peak (s)", [r.peak_time for r in records], "{:.0f}"),
+        (f"rain faster than 0.05 m/s at {ours.times[-1]:.0f} s",
+         [r.final_moving_fraction for r in records], "{:.4f}"),
+        ("wall time (s)", [r.wall_time for r in records], "{:.2f}"),
+        ("CPU time (s, all threads)", [r.cpu_time for r in records], "{:.2f}"),
+    ]
+    core = grid.number_of_core_nodes
+    print(f"\n{path.name}: {grid.shape[0]} x {grid.shape[1]} nodes, {core} core, "
+          f"dx {grid.dx:g} m, outlet node {outlet}; rain {reference.rain_volume:.1f} m3")
+    print(f"  {'':44s} {'OverlandFlow':>13s} {'OF defaults':>13s} {'ours':>13s} "
+          f"{'ours / OF':>10s}")
+    for name, values, fmt in rows:
+        a, _, b = values
+        ratio = b / a if a else float("nan")
+        print(f"  {name:44s} " + " ".join(f"{fmt.format(v):>13s}" for v in values)
+              + f" {ratio:10.3f}")
+    pending_end = ours.extra["pending"][np.searchsorted(ours.times, d)] \
+        if ours.times[-1] >= d else float("nan")
+    print(f"  OverlandFlow bare (2 calls): wall {bare[0]:.2f} s, CPU {bare[1]:.2f} s; "
+          f"harness steps "
+          f"{reference.extra['steps']}, median dt {reference.extra['median_dt']:.2f} s, "
+          f"smallest {reference.extra['min_dt']:.3f} s (cut to a record), deepest water "
+          f"{reference.extra['max_depth']:.2f} m; its own volume adjustment "
+          f"{reference.adjustment:.3g} m3, imbalance {reference.imbalance:.2g} m3")
+    print(f"  ours: pending rain at the storm's end {pending_end:.1f} m3 "
+          f"({pending_end / ours.rain_volume:.3f} of the rain); particles at the end "
+          f"{ours.extra['particles'][-1]}; substeps {ours.extra['substeps']}; "
+          f"imbalance {ours.imbalance:.2g} m3")
+    if not ours.extra["complete"]:
+        print(f"  ours STOPPED at --max-wall: simulated {ours.extra['simulated']:.0f} s in "
+              f"{ours.wall_time:.1f} s, {60.0 * ours.wall_time / ours.extra['simulated']:.2f} "
+              "s of wall time per simulated minute")
+    else:
+        print(f"  ours: {60.0 * ours.wall_time / storm.total:.2f} s of wall time per "
+              "simulated minute")
+    return reference, ours
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--dem", type=Path, action="append",
+                        help="DEM (ESRI ASCII or GeoTIFF); repeat for several "
+                             "(default: hugo_site and the St. Helens DEM in examples/)")
+    parser.add_argument("--intensity", type=float, default=50.0, help="rain (mm/hr)")
+    parser.add_argument("--duration", type=float, default=600.0, help="storm length (s)")
+    parser.add_argument("--total", type=float, default=1800.0, help="time simulated (s)")
+    parser.add_argument("--manning-n", type=float, default=0.05)
+    parser.add_argument("--particle-height", type=float, default=0.05)
+    parser.add_argument("--interval", type=float, default=30.0,
+                        help="recording interval of the hydrograph (s)")
+    parser.add_argument("--boundaries", choices=("watershed", "open"), default="watershed")
+    parser.add_argument("--max-wall", type=float, default=None,
+                        help="stop our run after this many seconds of wall time")
+    parser.add_argument("--verbose", action="store_true", help="print our progress")
+    args = parser.parse_args(argv)
+    storm = Storm(args.intensity, args.duration, args.total)
+
+    bench_scaling.machine_header()
+    print(f"storm: {storm.intensity:g} mm/hr for {storm.duration:g} s, {storm.total:g} s in all; "
+          f"n {args.manning_n:g}; particle_height {args.particle_height:g} m; hydrograph "
+          f"over {args.interval:g} s")
+    warm_up(args.particle_height)
+    for path in args.dem or DEMS:
+        if not path.is_file():
+            print(f"\n{path}: not found, skipped")
+            continue
+        table(path, storm, args)
+
+
+if __name__ == "__main__":
+    main()
