@@ -35,6 +35,7 @@ Run it
     .venv/bin/python benchmarks/bench_runoff.py --dem path/to/dem.asc --intensity 60 \\
         --duration 600 --total 1800
     .venv/bin/python benchmarks/bench_runoff.py --max-wall 120   # stop ours after 2 minutes
+    .venv/bin/python benchmarks/bench_runoff.py --tilted-v --interval 60
 """
 
 import argparse
@@ -53,10 +54,12 @@ from overland_reference import (  # noqa: E402
     ALPHA,
     THETA,
     MM_PER_HR,
+    TILTED_V_STORM,
     Storm,
     dem_grid,
     run_overland_flow,
     run_particles,
+    tilted_v_grid,
 )
 
 DEMS = [ROOT / "examples" / "hugo_site" / "hugo_site.asc",
@@ -74,13 +77,14 @@ def warm_up(particle_height):
                   particle_height=particle_height, rain_particle_depth=0.001)
 
 
-def bare_overland_flow(path, storm, n, boundaries):
+def bare_overland_flow(grid, storm, n):
     """Wall and CPU time (s) of ``OverlandFlow`` as a user runs it: the storm, then the drainage."""
     from landlab.components import OverlandFlow
 
-    grid, _ = dem_grid(path, boundaries=boundaries)
     grid.add_zeros("surface_water__depth", at="node")
-    of = OverlandFlow(grid, mannings_n=n, steep_slopes=True, alpha=ALPHA, theta=THETA,
+    n_node = np.broadcast_to(np.asarray(n, dtype=float), (grid.number_of_nodes,))
+    n_link = grid.map_mean_of_link_nodes_to_link(np.array(n_node))
+    of = OverlandFlow(grid, mannings_n=n_link, steep_slopes=True, alpha=ALPHA, theta=THETA,
                       rainfall_intensity=storm.intensity * MM_PER_HR)
     start, cpu = time.perf_counter(), time.process_time()
     of.run_one_step(storm.duration)
@@ -96,22 +100,23 @@ def fraction_at(record, t):
     return record.outflow_fraction_at(t)
 
 
-def table(path, storm, args):
-    """Run both models on one DEM and print the table; returns the two records."""
-    grid, outlet = dem_grid(path, boundaries=args.boundaries)
-    reference = run_overland_flow(grid, storm, mannings_n=args.manning_n,
-                                  interval=args.interval)
-    grid, _ = dem_grid(path, boundaries=args.boundaries)
-    defaults = run_overland_flow(grid, storm, mannings_n=args.manning_n,
+def table(name, make_grid, storm, manning_n, args):
+    """Run both models on fresh grids from ``make_grid()`` (grid, outlet) and print the table.
+
+    Returns the records of the reference, of ``OverlandFlow`` at Landlab's
+    defaults, and of ours.
+    """
+    grid, outlet = make_grid()
+    reference = run_overland_flow(grid, storm, mannings_n=manning_n, interval=args.interval)
+    defaults = run_overland_flow(make_grid()[0], storm, mannings_n=manning_n,
                                  interval=args.interval, alpha=0.7, theta=0.8)
-    bare = bare_overland_flow(path, storm, args.manning_n, args.boundaries)
+    bare = bare_overland_flow(make_grid()[0], storm, manning_n)
 
     def progress(t, wall, n):
         if args.verbose:
             print(f"    ours: t = {t:6.0f} s, wall {wall:7.1f} s, {n} particles", flush=True)
 
-    grid, _ = dem_grid(path, boundaries=args.boundaries)
-    ours = run_particles(grid, storm, manning_n=args.manning_n, interval=args.interval,
+    ours = run_particles(make_grid()[0], storm, manning_n=manning_n, interval=args.interval,
                          particle_height=args.particle_height, progress=progress,
                          max_wall=args.max_wall)
     d = storm.duration
@@ -133,7 +138,7 @@ def table(path, storm, args):
         ("CPU time (s, all threads)", [r.cpu_time for r in records], "{:.2f}"),
     ]
     core = grid.number_of_core_nodes
-    print(f"\n{path.name}: {grid.shape[0]} x {grid.shape[1]} nodes, {core} core, "
+    print(f"\n{name}: {grid.shape[0]} x {grid.shape[1]} nodes, {core} core, "
           f"dx {grid.dx:g} m, outlet node {outlet}; rain {reference.rain_volume:.1f} m3")
     print(f"  {'':44s} {'OverlandFlow':>13s} {'OF defaults':>13s} {'ours':>13s} "
           f"{'ours / OF':>10s}")
@@ -161,7 +166,7 @@ def table(path, storm, args):
     else:
         print(f"  ours: {60.0 * ours.wall_time / storm.total:.2f} s of wall time per "
               "simulated minute")
-    return reference, ours
+    return reference, defaults, ours
 
 
 def main(argv=None):
@@ -179,20 +184,33 @@ def main(argv=None):
     parser.add_argument("--boundaries", choices=("watershed", "open"), default="watershed")
     parser.add_argument("--max-wall", type=float, default=None,
                         help="stop our run after this many seconds of wall time")
+    parser.add_argument("--tilted-v", action="store_true",
+                        help="the tilted V-catchment (20 m cells) with its own storm, "
+                             "10.8 mm/hr for 90 min, 3 hours in all, n 0.015 / 0.15, "
+                             "instead of the default DEMs (beside those of --dem)")
     parser.add_argument("--verbose", action="store_true", help="print our progress")
     args = parser.parse_args(argv)
     storm = Storm(args.intensity, args.duration, args.total)
 
     bench_scaling.machine_header()
-    print(f"storm: {storm.intensity:g} mm/hr for {storm.duration:g} s, {storm.total:g} s in all; "
-          f"n {args.manning_n:g}; particle_height {args.particle_height:g} m; hydrograph "
-          f"over {args.interval:g} s")
+    dems = args.dem or ([] if args.tilted_v else DEMS)
+    print(f"particle_height {args.particle_height:g} m; hydrograph over {args.interval:g} s")
+    if dems:
+        print(f"storm on the DEMs: {storm.intensity:g} mm/hr for {storm.duration:g} s, "
+              f"{storm.total:g} s in all; n {args.manning_n:g}; boundaries {args.boundaries}")
     warm_up(args.particle_height)
-    for path in args.dem or DEMS:
+    for path in dems:
         if not path.is_file():
             print(f"\n{path}: not found, skipped")
             continue
-        table(path, storm, args)
+        table(path.name, lambda: dem_grid(path, boundaries=args.boundaries), storm,
+              args.manning_n, args)
+    if args.tilted_v:
+        print(f"\ntilted V-catchment: {TILTED_V_STORM.intensity:g} mm/hr for "
+              f"{TILTED_V_STORM.duration:g} s, {TILTED_V_STORM.total:g} s in all")
+        manning = tilted_v_grid()[2]
+        table("tilted V-catchment", lambda: tilted_v_grid()[:2], TILTED_V_STORM, manning,
+              args)
 
 
 if __name__ == "__main__":
