@@ -27,6 +27,30 @@ same Manning n, ``--particle-height``). Side by side it prints:
 The defaults are issue 21's storm: 50 mm/hr for 10 minutes, 30 minutes in
 all, n 0.05, ``particle_height`` 0.05.
 
+Measured ("before": main at a9dbcbe, 19 Dec 2026, 2 shared cores, load 4-6)
+--------------------------------------------------------------------------
+Default storm, watershed boundaries; OverlandFlow (theta 1, alpha 0.35) / at
+Landlab's defaults (0.8, 0.7) / ours:
+
+=============================  =====================  =====================
+                               hugo_site              St. Helens DEM
+=============================  =====================  =====================
+out / rain at 600 s            0.0135 / 0.0116 / 0.0020  0.0042 / 0.0037 / 0.0023
+out / rain at 1200 s           0.129 / 0.125 / 0.046  0.037 / 0.029 / 0.0056
+out / rain at 1800 s           0.316 / 0.292 / 0.066  0.140 / 0.122 / 0.012
+peak (m3/s)                    0.786 / 0.733 / 0.254  1.558 / 1.406 / 0.203
+time of the peak (s)           1485 / 1545 / 945      1245 / 1275 / 1785
+faster than 0.05 m/s, 1800 s   0.311 / 0.326 / 0.495  0.393 / 0.414 / 0.577
+wall time (s)                  0.75 bare / - / 13.9   1.8 bare / - / 341
+=============================  =====================  =====================
+
+The wall times vary 2-10x from run to run on this shared machine; the step
+counts do not: OverlandFlow 1309 (hugo_site) and 1876 (St. Helens) steps, ours
+2325 and 3853 substeps. Ours has 39 % of the rain still pending at the storm's
+end on both DEMs. With the watershed boundaries the St. Helens DEM's closed
+edges hold depressions of 1.2e5 m3 (16 times the storm; 6.5e3 m3 with its
+edges open, ``--boundaries open``).
+
 Run it
 ------
 ::
