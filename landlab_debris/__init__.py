@@ -13,7 +13,12 @@ import os
 # busy process (even at 30000). Passive it stays; the solver instead runs its
 # light loops on one thread below 50,000 particles, which took the passive
 # run to 3.6-3.7 s: ParticleSolver.kernel_threads.)
-os.environ.setdefault("OMP_WAIT_POLICY", "passive")
+#
+# Opt-out: a user's own OMP_WAIT_POLICY is never replaced, and with
+# LANDLAB_DEBRIS_KEEP_OMP=1 in the environment the import leaves os.environ
+# as it found it (docs/development.md, "The environment").
+if os.environ.get("LANDLAB_DEBRIS_KEEP_OMP", "") != "1":
+    os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
 from .component import DebrisFlowParticles  # noqa: E402
 

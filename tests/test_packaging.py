@@ -1,0 +1,56 @@
+"""What a packaged scientific project carries: licence, citation, no silent environment change."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+import landlab_debris
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_the_licence_is_the_one_pyproject_declares():
+    text = (ROOT / "LICENSE").read_text()
+    assert text.startswith("MIT License")
+    assert "landlab-debris developers" in text
+    assert 'license = { text = "MIT" }' in (ROOT / "pyproject.toml").read_text()
+
+
+def test_the_citation_file_names_this_version_and_the_paper():
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert cff["cff-version"] == "1.2.0"
+    assert cff["version"] == landlab_debris.__version__
+    assert cff["license"] == "MIT"
+    assert cff["authors"]
+    (paper,) = cff["references"]
+    assert paper["title"] == ("Simulation of rainfall-induced debris flow considering "
+                              "material entrainment")
+    assert paper["journal"] == "Engineering Geology"
+    assert paper["year"] == 2016
+
+
+def _policy_after_import(**environment):
+    """OMP_WAIT_POLICY as a fresh interpreter sees it after importing the package."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OMP_WAIT_POLICY", "LANDLAB_DEBRIS_KEEP_OMP")}
+    env.update(environment)
+    out = subprocess.run(
+        [sys.executable, "-c",
+         "import os, landlab_debris; print(os.environ.get('OMP_WAIT_POLICY', '<unset>'))"],
+        env=env, capture_output=True, text=True, check=True, cwd=ROOT)
+    return out.stdout.strip()
+
+
+@pytest.mark.parametrize("environment, policy", [
+    ({}, "passive"),                                      # the default the kernels want
+    ({"OMP_WAIT_POLICY": "active"}, "active"),            # a user's own value wins
+    ({"LANDLAB_DEBRIS_KEEP_OMP": "1"}, "<unset>"),        # the opt-out: nothing set
+    ({"LANDLAB_DEBRIS_KEEP_OMP": "1", "OMP_WAIT_POLICY": "active"}, "active"),
+    ({"LANDLAB_DEBRIS_KEEP_OMP": "0"}, "passive"),        # only "1" opts out
+], ids=["default", "user-value", "opt-out", "opt-out-with-value", "not-opted-out"])
+def test_the_import_sets_the_omp_wait_policy_unless_told_not_to(environment, policy):
+    assert _policy_after_import(**environment) == policy
