@@ -169,12 +169,57 @@ def test_paper_force_wave_speed_on_hexagonal_lattice():
     assert c == pytest.approx(1.0, abs=0.05)
 
 
-def test_paper_force_is_unstable_on_a_square_lattice():
-    """Documented limit: the square lattice is unstable under the paper's force."""
-    x, y, lx, ly = square_lattice(16, 1.0)
-    with pytest.raises((AssertionError, FloatingPointError)):
-        c = wave_speed(x, y, (lx, ly), 1.0, (1, 0), PAPER, d0=1.0, h0=1.0)
-        assert 0.9 < c < 1.1
+def perturbation_growth(x0, y0, box, volume, model, steps, eps=1e-6, d0=1.0, h0=1.0,
+                        support=2.0, seed=0):
+    """Growth of a random 1e-6 d0 displacement of a lattice at rest after ``steps`` steps.
+
+    The largest displacement from the lattice at the end over the largest at
+    the start, integrated as :func:`wave_speed` does (the same step and forces).
+    """
+    lx, ly = box
+    rng = np.random.default_rng(seed)
+    x = x0 + eps * d0 * rng.standard_normal(x0.size)
+    y = y0 + eps * d0 * rng.standard_normal(y0.size)
+    start = np.hypot(x - x0, y - y0).max()
+    vx = np.zeros_like(x)
+    vy = np.zeros_like(y)
+    smoothing = 0.5 * support * d0
+    reach = max(2.0 * smoothing, 1.5 * d0)
+    stiffness = PAPER_STIFFNESS * G * h0 / d0
+    dt = 0.02 * d0 / math.sqrt(G * volume * x.size / (lx * ly))
+    for _ in range(steps):
+        _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model,
+                                    stiffness, d0, h0 * d0 * d0)
+        vx += dt * ax
+        vy += dt * ay
+        x += dt * vx
+        y += dt * vy
+    return np.hypot(x - x0, y - y0).max() / start
+
+
+@pytest.mark.parametrize("lattice, model, unstable", [
+    ("square", PAPER, True), ("hexagonal", PAPER, False), ("square", SPH, False)],
+    ids=["paper-square", "paper-hexagonal", "sph-square"])
+def test_paper_force_is_unstable_on_a_square_lattice(lattice, model, unstable):
+    """Documented limit: under the paper's force a square lattice is unstable.
+
+    A 1e-6 d0 random displacement of a square lattice at rest grows
+    exponentially (e-fold in about 33 steps: 900x after 300 steps, measured),
+    while on the hexagonal lattice of one particle per d0**2, and under the
+    SPH pressure on the square one, it stays within its starting size
+    (0.53x and 0.65x measured). (Until issue 25 this test passed on any
+    AssertionError: the square lattice's wave is slow, 0.65 sqrt(g h0), and
+    it never asserted the growth.)
+    """
+    if lattice == "square":
+        x, y, lx, ly = square_lattice(16, 1.0)
+    else:
+        x, y, lx, ly = hexagonal_lattice(16, 18, math.sqrt(2.0 / math.sqrt(3.0)))
+    growth = perturbation_growth(x, y, (lx, ly), 1.0, model, 300)
+    if unstable:
+        assert growth > 100.0
+    else:
+        assert growth < 2.0
 
 
 @pytest.mark.parametrize("window", [0, 1, 3, 8])
