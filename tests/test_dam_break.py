@@ -3,14 +3,28 @@
 Judged on the 0.1 h0 contour (at 1.051 sqrt(g h0) t past the dam), the depth at
 the dam site (4/9 h0) and the mean depth error over the wave, all read from the
 flow depth the component writes to the grid, averaged across the channel.
+
+Measured at t = 2, 4 and 6 s (seeds 0, 1 and 2 of the seeding jitter): the
+contour 0.3-6.6 % ahead (or up to 2.5 % behind, d0 = h0/2), the dam depth
+0.431-0.468 h0 (-3.0 % to +5.3 % of 4/9), the mean error 0.022-0.028 h0 at
+d0 = h0 and 0.007-0.020 h0 at d0 = h0/2. The model's requirements are 10 %,
+15 % and 0.1 h0; the contour keeps its 10 % (1.5x the largest), the dam depth
+is held to 8 % and the mean error to 0.04 h0 (1.5x and 1.4x the largest
+measured: the seeds move them by up to 0.3 % and 0.003 h0, so what the margin
+covers is another platform's round-off in a chaotic particle flow, not the
+seeds). Smoothing lengths of sqrt(V/h) instead of sqrt(2 V/h) pass the old
+15 % and fail 8 % (dam depth 0.406 and 0.384 h0 at 4 and 6 s, d0 = h0).
 """
 
-import numpy as np
 import pytest
 
-from cases import G, contour_position, dam_break, ritter_depth
+from cases import dam_break, ritter_errors
 
 TIMES = (2.0, 4.0, 6.0)
+
+CONTOUR = 0.10
+DAM_DEPTH = 0.08
+MEAN_ERROR = 0.04
 
 
 @pytest.mark.parametrize(
@@ -21,14 +35,10 @@ TIMES = (2.0, 4.0, 6.0)
 def test_dam_break_follows_ritter(particle_spacing, particle_height):
     h_res = 1.0
     xi, profiles, flow = dam_break(particle_spacing, particle_height, TIMES, h_res=h_res)
-    c0 = np.sqrt(G * h_res)
     for t, depth in zip(TIMES, profiles):
-        contour = contour_position(xi, depth, 0.1 * h_res)
-        assert contour == pytest.approx(1.051 * c0 * t, rel=0.10), t
-        dam_depth = np.interp(0.0, xi, depth)
-        assert dam_depth == pytest.approx(4.0 / 9.0 * h_res, rel=0.15), t
-        wave = (xi > -c0 * t) & (xi < 2.0 * c0 * t)
-        error = np.mean(np.abs(depth[wave] - ritter_depth(xi[wave], t, h_res)))
-        assert error < 0.1 * h_res, t
+        contour_error, dam_depth, mean_error = ritter_errors(xi, depth, t, h_res)
+        assert abs(contour_error) < CONTOUR, t
+        assert dam_depth == pytest.approx(4.0 / 9.0, rel=DAM_DEPTH), t
+        assert mean_error < MEAN_ERROR, t
     assert flow.budget.relative_error < 1e-9
     assert flow.budget.water.outflow == 0.0
