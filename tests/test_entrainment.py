@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import COURANT, HALF_COURANT
+from cases import COURANT, HALF_COURANT, release
 from flume import flume, loose_channel, pour, run_inflow
 from landlab_debris import DebrisFlowParticles
 
@@ -102,12 +102,9 @@ def test_deposition_on_a_slope_break():
     break_at = 50.0
     z = np.where(x > break_at, gentle * break_at + steep * (x - break_at), gentle * x)
     grid.add_field("topographic__elevation", z, at="node")
-    soil = grid.add_zeros("soil__depth", at="node")
-    release = grid.add_zeros("debris_flow__release_thickness", at="node")
+    grid.add_zeros("soil__depth", at="node")
     source = (x >= 75) & (x <= 85) & (grid.status_at_node == 0)
-    soil[source] = 1.0
-    grid.at_node["topographic__elevation"][source] += 1.0
-    release[source] = 1.0
+    release(grid, source, 1.0)
     flow = DebrisFlowParticles(grid, critical_slope=icr, particle_height=0.25, manning_n=0.05)
     released = 0.6 * source.sum() * 1.0
     for _ in range(120):
@@ -206,16 +203,19 @@ def reference_uptake():
                                               (2.0, 1.0, COURANT), (2.0, 2.0, HALF_COURANT)],
                          ids=["d0=dx=4", "d0=dx=1", "d0=dx/2", "half-step"])
 def test_uptake_does_not_depend_on_the_particle_size(dx, d0, courant, reference_uptake):
-    """The same inflow over the same loose channel takes up the same bed soil (15 %).
+    """The same inflow over the same loose channel takes up the same bed soil (6 %).
 
     4 m3/s of water for 30 s on a 0.25 channel of 2 m loose soil
     (critical_slope 0.7, so c_eq = 0.214 and at most 0.27 m3 of soil per m3
     of water). The reference is d0 = dx = 2 m at the default courant (measured
-    0.201 m3/m3; 0.206, 0.199, 0.205 and 0.203 in the four cases here); the
-    first build took up 4x more per halving of d0.
+    0.1884 m3/m3; +3.8 %, -2.3 %, -0.05 % and -0.2 % in the four cases here,
+    and the same to 0.1 % at seeds 1-3 of the seeding jitter, so the
+    differences are the particle size's, not noise). The model asks for 15 %
+    (docs/model.md Section 10, check 11); 6 % keeps 1.6x the largest measured
+    difference. The first build took up 4x more per halving of d0.
     """
     assert 0.1 < reference_uptake <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
-    assert channel_uptake(dx, d0, courant) == pytest.approx(reference_uptake, rel=0.15)
+    assert channel_uptake(dx, d0, courant) == pytest.approx(reference_uptake, rel=0.06)
 
 
 def hillside_with_film(film, gradient, **kwargs):

@@ -33,20 +33,33 @@ def event():
 
 
 def test_the_flow_grew_by_entrainment(event):
-    """Soil past the mouth exceeds what moved when the rain began, and the flow is debris.
+    """The soil past the mouth was taken up from the loose deposit, and the flow is debris.
 
-    Nothing moves when the rain begins (step 1 has settled, or what still
-    moved at its time limit was laid down where it was), so the first
-    assertion only says that soil got past the mouth at all. The second is the
-    stronger one: across the mouth the flow carried, at its peak, more than a
-    third of the soil concentration at which the loose deposit holds on the
-    0.09 lower channel (c_eq = 0.6 x 0.09 / 0.15 = 0.36, linear i_cr): it is a
-    debris flow that took up its bed, not a muddy flood.
+    Nothing moves when the rain begins (step 1 has settled), so every m3 of
+    soil that gets past the mouth was taken from the bed during step 2:
+    entrained soil (gross: 7,637 m3, deposits taken up again included)
+    bounds the 715 m3 delivered. It came out of step 1's loose deposit: the
+    in-situ soil beneath holds (``bed_critical_slope`` 3.0), and of step 2's
+    net erosion (2,938 m3) 7 m3 (0.24 %) cut below the soil of the start, at
+    most 0.018 m at a node; 1 % is the bound. Across the mouth the flow
+    carried, at its peak, 0.28 (more than a third of the concentration at
+    which the loose deposit holds on the 0.09 lower channel, c_eq = 0.6 x
+    0.09 / 0.15 = 0.36, linear i_cr): a debris flow that took up its bed, not
+    a muddy flood. (This test compared the delivered soil with the soil
+    moving at the start, which is 0 by construction.)
     """
-    _, r = event
-    assert r["step1"]["released_volume"] > 0.0
-    assert r["delivered_soil"] > r["soil_moving_at_start"]
-    assert r["delivered_soil"] > 0.0
+    grid, r = event
+    assert r["step1"]["at_rest"]
+    assert r["soil_moving_at_start"] == 0.0
+    assert 0.0 < r["delivered_soil"] <= r["entrained_soil"]
+    in_situ = catchment(SHAPE, 10.0, branches=2).at_node["soil__depth"]
+    area = grid.dx * grid.dy
+    step2 = grid.at_node["soil__depth"] - (in_situ + r["step1_bed_change"])
+    net_erosion = -np.sum(np.minimum(step2, 0.0)) * area
+    below_in_situ = -np.sum(np.minimum(grid.at_node["soil__depth"] - in_situ, 0.0)[
+        r["step1_bed_change"] >= 0.0]) * area
+    assert net_erosion > r["delivered_soil"]
+    assert below_in_situ < 0.01 * net_erosion
     assert r["mouth_concentration"].max() > 0.12
     assert r["runout_beyond_mouth"] > 0.0
 
@@ -79,6 +92,7 @@ def delivered_at_defaults(event):
     return np.mean([event[1]["delivered_soil"], _run(seed=1)[1]["delivered_soil"]])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("keywords", [{"rain_particle_depth": 0.0025},
                                       {"courant_number": HALF_COURANT}],
                          ids=["half rain_particle_depth", "half step"])
