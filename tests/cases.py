@@ -6,6 +6,7 @@ import numpy as np
 from landlab import RasterModelGrid
 
 from landlab_debris import DebrisFlowParticles
+from landlab_debris.synthetic import landslide, valley
 
 G = 9.81
 #: The component's default courant_number, and half of it: every physical
@@ -21,6 +22,52 @@ def flat_grid(shape, dx=1.0, closed=True):
         grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
     grid.add_zeros("topographic__elevation", at="node")
     grid.add_zeros("soil__depth", at="node")
+    return grid
+
+
+def plane(shape, gradient, dx=1.0, closed=True, open_foot=False, soil=0.0, along="x"):
+    """A plane rising at ``gradient`` along +x (or +y), under ``soil`` m of soil.
+
+    ``closed`` closes the four edges, all but the foot (the low edge, at
+    x = 0 or y = 0) with ``open_foot``; ``closed=False`` leaves them open.
+    The bed is the plane plus the soil.
+    """
+    grid = RasterModelGrid(shape, xy_spacing=dx)
+    if closed:
+        foot = not open_foot
+        grid.set_closed_boundaries_at_grid_edges(True, True, foot if along == "x" else True,
+                                                 foot if along == "y" else True)
+    rise = grid.x_of_node if along == "x" else grid.y_of_node
+    grid.add_field("topographic__elevation", gradient * rise + soil, at="node")
+    grid.add_full("soil__depth", soil, at="node")
+    return grid
+
+
+def release(grid, where, thickness):
+    """Lay ``thickness`` m of new soil on the nodes ``where`` and release it.
+
+    The soil and the bed rise by ``thickness`` there and
+    ``debris_flow__release_thickness`` (made if the grid has none) holds it.
+    """
+    grid.at_node["soil__depth"][where] += thickness
+    grid.at_node["topographic__elevation"][where] += thickness
+    if "debris_flow__release_thickness" not in grid.at_node:
+        grid.add_zeros("debris_flow__release_thickness", at="node")
+    grid.at_node["debris_flow__release_thickness"][where] = thickness
+
+
+def interior_speed(flow):
+    """Mean ``vx`` of the particles between the 35th and 65th percentiles of x."""
+    x = flow.particles["x"]
+    lo, hi = np.percentile(x, [35, 65])
+    inside = (x > lo) & (x < hi)
+    return flow.particles["vx"][inside].mean()
+
+
+def small_valley():
+    """The synthetic valley of 30 x 12 nodes at 5 m with a 12 m landslide, 2 m deep."""
+    grid = valley((30, 12), 5.0)
+    landslide(grid, (27.5, 110.0), 12.0, 2.0)
     return grid
 
 

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from cases import HALF_COURANT, dam_break, flat_grid, ritter_errors
+from cases import HALF_COURANT, dam_break, flat_grid, release, ritter_errors
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.particles import AX, AY, DEPTH, VOLUME, ParticleSet
 from landlab_debris.physics.kernel import wendland
@@ -205,9 +205,7 @@ def landslide(d0, dx=1.0, threshold=DEPOSIT_THRESHOLD, **kwargs):
     z[:] = np.tan(np.radians(30.0)) * np.maximum(foot - x, 0.0)
     block = (x > 3.0) & (x < 9.0) & (np.abs(y - 0.5 * (ny + 1) * dx) < 4.0)
     thickness = 40.0 / (block.sum() * dx * dx)
-    grid.at_node["soil__depth"][block] = thickness
-    z[block] += thickness
-    grid.add_zeros("debris_flow__release_thickness", at="node")[block] = thickness
+    release(grid, block, thickness)
     flow = DebrisFlowParticles(grid, critical_slope=0.3, manning_n=0.01, particle_height=0.25,
                                diffusion_coefficient=0.0, particle_spacing=d0, **kwargs)
     for _ in range(60):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import COURANT, HALF_COURANT, G, contour_position
+from cases import COURANT, HALF_COURANT, G, contour_position, release
 from landlab_debris import DebrisFlowParticles
 
 TAN30 = np.tan(np.radians(30.0))
@@ -26,14 +26,6 @@ def plane_onto_flat(dx, slope=TAN30, length=80.0, width=20.0, foot=40.0):
                    at="node")
     grid.add_zeros("soil__depth", at="node")
     return grid
-
-
-def release(grid, where, thickness):
-    soil = grid.at_node["soil__depth"]
-    soil[where] += thickness
-    grid.at_node["topographic__elevation"][where] += thickness
-    field = grid.add_zeros("debris_flow__release_thickness", at="node")
-    field[where] = thickness
 
 
 def slide_and_settle(dx, d0, courant=COURANT, critical_slope=0.3, particle_height=0.1, seed=0):
@@ -121,6 +113,7 @@ def runout_and_area(d0, courant=COURANT):
     return np.mean(runs, axis=0)
 
 
+@pytest.mark.slow
 def test_runout_and_deposit_area_converge():
     """The same release, d0 = dx and d0 = dx/2: runout and deposit area within 5 %.
 

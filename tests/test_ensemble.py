@@ -19,8 +19,8 @@ from landlab_debris.ensemble import (
     table_members,
 )
 from landlab_debris.io import write_netcdf
-from landlab_debris.synthetic import landslide, valley
 
+from cases import small_valley
 from cf_check import cf_failures
 
 DEPTHS = (0.05, 0.2, 0.5, 1.0, 2.0)
@@ -29,15 +29,9 @@ DISTRIBUTIONS = {"critical_slope": Uniform(0.15, 0.45), "manning_n": LogUniform(
                  "release_factor": Normal(1.0, 0.2, low=0.6, high=1.4)}
 
 
-def small_grid():
-    grid = valley((30, 12), 5.0)
-    landslide(grid, (27.5, 110.0), 12.0, 2.0)
-    return grid
-
-
 @pytest.fixture(scope="module")
 def base():
-    return Base.from_grid(small_grid(), duration=6.0, interval=2.0, particle_height=1.0,
+    return Base.from_grid(small_valley(), duration=6.0, interval=2.0, particle_height=1.0,
                           relaxation_steps=30)
 
 
@@ -150,6 +144,7 @@ def _kill_the_worker_for_negative_slopes(base, member, parameters):
     return run._task(base, member, parameters)
 
 
+@pytest.mark.slow
 def test_a_lost_worker_is_retried_once_then_reported(base, monkeypatch):
     """A member whose worker dies is run again once, then reported; the others are kept.
 
@@ -200,7 +195,7 @@ def test_resume_skips_finished_members(base, tmp_path):
     changed = table_members({"critical_slope": [0.25, 0.3, 0.4]})
     assert [r.attempts for r in run_members(base, changed, scheduler="synchronous",
                                             folder=tmp_path)] == [1, 0, 0]
-    other = Base.from_grid(small_grid(), duration=4.0, interval=2.0, particle_height=1.0,
+    other = Base.from_grid(small_valley(), duration=4.0, interval=2.0, particle_height=1.0,
                            relaxation_steps=30)
     assert other.fingerprint != base.fingerprint
     assert all(r.attempts == 1 for r in run_members(other, table.iloc[:1],
@@ -226,7 +221,7 @@ def test_seed_fixes_the_members(base):
 
 
 def test_factors_scale_the_release_and_the_rain():
-    grid = small_grid()
+    grid = small_valley()
     base = Base.from_grid(grid, duration=2.0, particle_height=1.0, relaxation_steps=30,
                           rainfall_intensity=200.0, rain_particle_depth=0.002)
     deeper = run_member(base, {"release_factor": 2.0})["summary"]
@@ -249,8 +244,8 @@ def test_factors_scale_the_release_and_the_rain():
     (lambda b: run_members(b, {"critical_slope": [0.2]}, scheduler="synchronous", workers=2),
      "workers"),
     (lambda b: reduce_members(b, [], depth_thresholds=[-1.0]), "depth_thresholds"),
-    (lambda b: Base.from_grid(small_grid()), "duration"),
-    (lambda b: Base.from_grid(small_grid(), until_rest=True), "max_time"),
+    (lambda b: Base.from_grid(small_valley()), "duration"),
+    (lambda b: Base.from_grid(small_valley(), until_rest=True), "max_time"),
     (lambda b: calibrate(b, np.zeros(3), {"critical_slope": [0.2]}), "observed"),
 ])
 def test_bad_input_is_refused_before_anything_runs(base, call, match):
@@ -259,7 +254,7 @@ def test_bad_input_is_refused_before_anything_runs(base, call, match):
 
 
 def test_calibration_recovers_known_parameters(client):
-    base = Base.from_grid(small_grid(), duration=10.0, interval=2.0, particle_height=1.0,
+    base = Base.from_grid(small_valley(), duration=10.0, interval=2.0, particle_height=1.0,
                           relaxation_steps=30)
     truth = {"critical_slope": 0.3, "manning_n": 0.1}
     maps = run_member(base, truth)["maps"]

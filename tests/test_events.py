@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from cases import small_valley
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.synthetic import landslide, valley
 
@@ -15,12 +16,6 @@ EVENT_MAPS = (
     "debris_flow__erosion_depth",
     "debris_flow__net_bed_change",
 )
-
-
-def small_valley():
-    grid = valley((30, 12), 5.0)
-    landslide(grid, (27.5, 110.0), 12.0, 2.0)
-    return grid
 
 
 def make_flow(grid, **kwargs):

@@ -19,7 +19,7 @@ tested at i_cr = 0.5, and the band at 0.1 and 1.0 as well.
 import numpy as np
 import pytest
 
-from cases import COURANT, HALF_COURANT, flat_grid
+from cases import COURANT, HALF_COURANT, flat_grid, release
 from landlab_debris import DebrisFlowParticles
 
 ICR = 0.5
@@ -28,19 +28,14 @@ ICR = 0.5
 def collapse(icr, **keywords):
     """The column's collapse on a closed 30 x 30 m flat grid; the surface and the component."""
     grid = flat_grid((30, 30))
-    soil = grid.at_node["soil__depth"]
-    z = grid.at_node["topographic__elevation"]
-    release = grid.add_zeros("debris_flow__release_thickness", at="node")
     column = (np.abs(grid.x_of_node - 14.5) < 2.5) & (np.abs(grid.y_of_node - 14.5) < 2.5)
-    soil[column] = 4.0
-    z[column] = 4.0
-    release[column] = 4.0
+    release(grid, column, 4.0)
     flow = DebrisFlowParticles(grid, critical_slope=icr, **keywords)
     for _ in range(60):
         flow.run_one_step(1.0)
         if flow.number_of_particles == 0:
             break
-    return z.reshape(grid.shape), column, flow
+    return grid.at_node["topographic__elevation"].reshape(grid.shape), column, flow
 
 
 def steepest_neighbour_slope(surface, dx):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import COURANT, HALF_COURANT, flat_grid
+from cases import COURANT, HALF_COURANT, flat_grid, plane
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.loose_deposit import settle_loose_deposit, steepest_descent
 
@@ -15,19 +15,10 @@ def rain_in(grid, flow):
     return b.moving + b.bed + b.outflow + b.pending - b.initial_bed, b.added
 
 
-def plane(shape, gradient, dx=2.0, soil=0.0, open_foot=True):
-    grid = RasterModelGrid(shape, xy_spacing=dx)
-    grid.set_closed_boundaries_at_grid_edges(True, True, not open_foot, True)
-    grid.add_field("topographic__elevation", gradient * grid.x_of_node, at="node")
-    grid.add_full("soil__depth", soil, at="node")
-    grid.at_node["topographic__elevation"] += soil
-    return grid
-
-
 @pytest.mark.parametrize("how", ["constant", "field", "hyetograph", "runoff"])
 def test_rain_in_is_water_out_plus_pending(how):
     """Rain in = water in particles + bed + outflow + pending, to 1e-9."""
-    grid = plane((10, 20), 0.2)
+    grid = plane((10, 20), 0.2, dx=2.0, open_foot=True)
     core = grid.core_nodes
     runoff = np.where(grid.x_of_node > 20.0, 0.3, 1.0) if how == "runoff" else 1.0
     flow = DebrisFlowParticles(grid, rainfall_intensity=97.0 if how != "field" else 0.0,
@@ -55,7 +46,7 @@ def test_rain_in_is_water_out_plus_pending(how):
 
 
 def test_a_cumulative_rainfall_is_one_call():
-    grid = plane((8, 12), 0.1)
+    grid = plane((8, 12), 0.1, dx=2.0, open_foot=True)
     flow = DebrisFlowParticles(grid, particle_height=0.01, runoff_coefficient=0.5)
     flow.add_rainfall(38.0)
     cells = grid.core_nodes.size * grid.dx * grid.dy
@@ -95,7 +86,7 @@ def test_a_storm_runs_off_the_same_in_short_and_long_calls():
     """Outflow of 5 minutes of rain on a 0.2 plane within 2 % for calls of 60 s and 10 s."""
     outflow = []
     for dt in (60.0, 10.0):
-        grid = plane((8, 16), 0.2)
+        grid = plane((8, 16), 0.2, dx=2.0, open_foot=True)
         flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, particle_height=0.01,
                                    rain_particle_depth=0.001)
         for _ in range(int(round(300.0 / dt))):
@@ -127,7 +118,7 @@ def test_rain_on_a_closed_basin_makes_a_lake_at_rest(runoff):
 
 
 def test_rain_on_bedrock_moves_no_soil():
-    grid = plane((10, 20), 0.5, soil=0.0)
+    grid = plane((10, 20), 0.5, dx=2.0, open_foot=True, soil=0.0)
     flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, critical_slope=0.15)
     for _ in range(30):
         flow.run_one_step(20.0)
@@ -142,7 +133,7 @@ def test_rain_on_soil_on_a_gentle_slope_moves_none():
     (It could carry soil up to c_eq = 0.086, but the bed's top 1 cm gives way
     only if the film, mixed with it, would fall below that concentration.)
     """
-    grid = plane((10, 20), 0.1, soil=1.0)
+    grid = plane((10, 20), 0.1, dx=2.0, open_foot=True, soil=1.0)
     before = grid.at_node["soil__depth"].copy()
     flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, critical_slope=0.7)
     for _ in range(30):

@@ -6,28 +6,15 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from cases import COURANT, HALF_COURANT, flat_grid
+from cases import COURANT, HALF_COURANT, flat_grid, interior_speed, plane, release
 from landlab_debris import DebrisFlowParticles
-
-
-def plane(shape, gradient, dx=1.0, closed=True):
-    """A plane dipping towards -x with the given gradient."""
-    grid = RasterModelGrid(shape, xy_spacing=dx)
-    if closed:
-        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
-    grid.add_field("topographic__elevation", gradient * grid.x_of_node, at="node")
-    grid.add_zeros("soil__depth", at="node")
-    return grid
 
 
 def release_block(grid, x_lo, x_hi, thickness):
     """Soil of the given thickness on a block of core nodes, all released."""
     core = grid.status_at_node == 0
     block = (grid.x_of_node >= x_lo) & (grid.x_of_node <= x_hi) & core
-    grid.at_node["soil__depth"][block] += thickness
-    grid.at_node["topographic__elevation"][block] += thickness
-    release = grid.add_zeros("debris_flow__release_thickness", at="node")
-    release[block] = thickness
+    release(grid, block, thickness)
     return block
 
 
@@ -143,17 +130,10 @@ def test_block_on_steep_plane_has_coulomb_acceleration(yield_exponent, tolerance
     release_block(grid, 40, 75, 1.0)
     flow = DebrisFlowParticles(grid, manning_n=0.0, critical_slope=icr, particle_height=0.5,
                                settle_time=100.0, yield_exponent=yield_exponent)
-
-    def interior_speed():
-        x = flow.particles["x"]
-        lo, hi = np.percentile(x, [35, 65])
-        inside = (x > lo) & (x < hi)
-        return flow.particles["vx"][inside].mean()
-
     flow.run_one_step(1.0)
-    v1 = interior_speed()
+    v1 = interior_speed(flow)
     flow.run_one_step(1.0)
-    v2 = interior_speed()
+    v2 = interior_speed(flow)
     expected = -9.81 * math.cos(phi) * (math.sin(phi) - math.cos(phi) * icr)
     assert (v2 - v1) / 1.0 == pytest.approx(expected, rel=tolerance)
     assert flow.budget.relative_error < 1e-9
@@ -169,13 +149,9 @@ def test_small_slope_form_overstates_steep_acceleration():
                                settle_time=100.0, yield_exponent=0.0,
                                gravity_model="small_slope")
     flow.run_one_step(1.0)
-    x = flow.particles["x"]
-    inside = (x > np.percentile(x, 35)) & (x < np.percentile(x, 65))
-    v1 = flow.particles["vx"][inside].mean()
+    v1 = interior_speed(flow)
     flow.run_one_step(1.0)
-    x = flow.particles["x"]
-    inside = (x > np.percentile(x, 35)) & (x < np.percentile(x, 65))
-    v2 = flow.particles["vx"][inside].mean()
+    v2 = interior_speed(flow)
     assert v2 - v1 == pytest.approx(-9.81 * (math.tan(phi) - icr), rel=1e-3)
 
 

@@ -4,24 +4,15 @@ import re
 
 import numpy as np
 import pytest
-from landlab import RasterModelGrid
 
+from cases import plane, release
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.particles import VX
 
 
-def _plane(shape=(12, 10), spacing=2.0, slope=0.3):
-    grid = RasterModelGrid(shape, xy_spacing=spacing)
-    grid.add_field("topographic__elevation", slope * grid.y_of_node, at="node")
-    grid.add_zeros("soil__depth", at="node")
-    grid.add_zeros("debris_flow__release_thickness", at="node")
-    return grid
-
-
-def _release(grid, nodes, thickness):
-    grid.at_node["soil__depth"][nodes] += thickness
-    grid.at_node["topographic__elevation"][nodes] += thickness
-    grid.at_node["debris_flow__release_thickness"][nodes] = thickness
+def _plane():
+    """An open 12 x 10 plane of 2 m cells rising at 0.3 along y, with no soil."""
+    return plane((12, 10), 0.3, dx=2.0, closed=False, along="y")
 
 
 def _assert_finite(flow):
@@ -44,33 +35,33 @@ def _core_block(grid, rows, cols):
 def _cliff(grid):
     z = grid.at_node["topographic__elevation"]
     z[grid.y_of_node < 10.0] -= 30.0  # a 30 m drop over one 2 m cell: gradient 15
-    _release(grid, _core_block(grid, (7, 10), (3, 7)), 1.0)
+    release(grid, _core_block(grid, (7, 10), (3, 7)), 1.0)
 
 
 def _pit(grid):
     z = grid.at_node["topographic__elevation"]
     z[_core_block(grid, (3, 5), (4, 6))] -= 8.0
-    _release(grid, _core_block(grid, (7, 10), (3, 7)), 1.0)
+    release(grid, _core_block(grid, (7, 10), (3, 7)), 1.0)
 
 
 def _spike(grid):
     z = grid.at_node["topographic__elevation"]
     z[5 * grid.shape[1] + 5] += 40.0  # one node 40 m up: gradient 20
     z[4 * grid.shape[1] + 4] -= 40.0
-    _release(grid, _core_block(grid, (7, 10), (3, 7)), 1.0)
+    release(grid, _core_block(grid, (7, 10), (3, 7)), 1.0)
 
 
 def _closed_edge(grid):
     grid.status_at_node[grid.nodes_at_left_edge] = grid.BC_NODE_IS_CLOSED
-    _release(grid, _core_block(grid, (5, 9), (1, 3)), 1.0)
+    release(grid, _core_block(grid, (5, 9), (1, 3)), 1.0)
 
 
 def _thin(grid):
-    _release(grid, _core_block(grid, (6, 10), (2, 8)), 0.001)
+    release(grid, _core_block(grid, (6, 10), (2, 8)), 0.001)
 
 
 def _thick(grid):
-    _release(grid, _core_block(grid, (6, 10), (2, 8)), 20.0)
+    release(grid, _core_block(grid, (6, 10), (2, 8)), 20.0)
 
 
 @pytest.mark.parametrize("make", [_cliff, _pit, _spike, _closed_edge, _thin, _thick],
@@ -90,10 +81,10 @@ def test_hard_cases_stay_finite(make):
 
 def test_a_non_finite_state_stops_naming_time_and_place(monkeypatch):
     grid = _plane()
-    _release(grid, _core_block(grid, (6, 9), (3, 7)), 1.0)
+    release(grid, _core_block(grid, (6, 9), (3, 7)), 1.0)
     flow = DebrisFlowParticles(grid, critical_slope=0.2, relaxation_steps=20)
     flow.run_one_step(1.0)
-    _release(grid, _core_block(grid, (2, 3), (4, 6)), 0.5)
+    release(grid, _core_block(grid, (2, 3), (4, 6)), 0.5)
     before = {name: grid.at_node[name].tobytes() for name in grid.at_node}
     solver = flow._solver
     step = type(solver).step
