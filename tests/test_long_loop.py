@@ -34,6 +34,7 @@ def diffuse(grid, diffusivity, dt):
     grid.at_node["soil__depth"][core] += change
 
 
+@pytest.mark.slow
 def test_ten_thousand_coupled_calls_stay_finite_and_closed():
     grid = RasterModelGrid((8, 7), xy_spacing=2.0)
     z = grid.add_field("topographic__elevation", 0.4 * grid.y_of_node, at="node")

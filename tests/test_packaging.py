@@ -1,5 +1,6 @@
 """What a packaged scientific project carries: licence, citation, no silent environment change."""
 
+import importlib
 import os
 import subprocess
 import sys
@@ -33,24 +34,30 @@ def test_the_citation_file_names_this_version_and_the_paper():
     assert paper["year"] == 2016
 
 
-def _policy_after_import(**environment):
-    """OMP_WAIT_POLICY as a fresh interpreter sees it after importing the package."""
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("OMP_WAIT_POLICY", "LANDLAB_DEBRIS_KEEP_OMP")}
-    env.update(environment)
+@pytest.mark.parametrize("environment, policy", [
+    ({}, "passive"),                                      # the default the kernels want
+    ({"OMP_WAIT_POLICY": "active"}, "active"),            # a user's own value wins
+    ({"LANDLAB_DEBRIS_KEEP_OMP": "1"}, None),             # the opt-out: nothing set
+    ({"LANDLAB_DEBRIS_KEEP_OMP": "1", "OMP_WAIT_POLICY": "active"}, "active"),
+    ({"LANDLAB_DEBRIS_KEEP_OMP": "0"}, "passive"),        # only "1" opts out
+], ids=["default", "user-value", "opt-out", "opt-out-with-value", "not-opted-out"])
+def test_the_import_sets_the_omp_wait_policy_unless_told_not_to(monkeypatch, environment,
+                                                               policy):
+    """The package's first lines, run again (a reload) in the environment given."""
+    monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
+    monkeypatch.delenv("LANDLAB_DEBRIS_KEEP_OMP", raising=False)
+    for name, value in environment.items():
+        monkeypatch.setenv(name, value)
+    importlib.reload(landlab_debris)
+    assert os.environ.get("OMP_WAIT_POLICY") == policy
+
+
+def test_the_opt_out_holds_in_a_fresh_interpreter():
+    """Before numba loads, as a user's script would import it."""
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    env["LANDLAB_DEBRIS_KEEP_OMP"] = "1"
     out = subprocess.run(
         [sys.executable, "-c",
          "import os, landlab_debris; print(os.environ.get('OMP_WAIT_POLICY', '<unset>'))"],
         env=env, capture_output=True, text=True, check=True, cwd=ROOT)
-    return out.stdout.strip()
-
-
-@pytest.mark.parametrize("environment, policy", [
-    ({}, "passive"),                                      # the default the kernels want
-    ({"OMP_WAIT_POLICY": "active"}, "active"),            # a user's own value wins
-    ({"LANDLAB_DEBRIS_KEEP_OMP": "1"}, "<unset>"),        # the opt-out: nothing set
-    ({"LANDLAB_DEBRIS_KEEP_OMP": "1", "OMP_WAIT_POLICY": "active"}, "active"),
-    ({"LANDLAB_DEBRIS_KEEP_OMP": "0"}, "passive"),        # only "1" opts out
-], ids=["default", "user-value", "opt-out", "opt-out-with-value", "not-opted-out"])
-def test_the_import_sets_the_omp_wait_policy_unless_told_not_to(environment, policy):
-    assert _policy_after_import(**environment) == policy
+    assert out.stdout.strip() == "<unset>"

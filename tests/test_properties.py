@@ -127,6 +127,7 @@ def check_outputs(flow):
     assert flow.budget.relative_error < 1e-9, flow.budget
 
 
+@pytest.mark.slow
 @settings(PROFILE)
 @given(t=terrain, p=parameters)
 def test_random_grids_raise_only_documented_errors_and_stay_finite(t, p):
