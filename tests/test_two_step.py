@@ -2,9 +2,9 @@
 
 Step 1 lets the soil of the slopes steeper than 0.75 run down and settle as the
 valley's loose deposit; step 2 rains 97 mm/hr on it for half an hour, with
-mixing on. The in-situ soil holds (``bed_critical_slope`` 1.0, stronger than
-every slope of the catchment), so whatever soil the rain water carries past
-the valley mouth it took up from the loose deposit.
+mixing on. The in-situ soil nearly holds (the workflow's ``bed_critical_slope``
+3.0: with 1.0 the rain films still take up the hillsides), so what soil the
+rain water carries past the valley mouth it took up from the loose deposit.
 """
 
 import numpy as np
