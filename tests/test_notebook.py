@@ -32,6 +32,7 @@ def test_notebook_is_stored_without_outputs(path):
             assert cell.outputs == [] and cell.execution_count is None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_needs_nothing_outside_the_project(path):
     """A fresh clone runs every cell: the data come from examples/, nothing is skipped."""
