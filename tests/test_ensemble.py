@@ -113,7 +113,7 @@ def test_path_runout_follows_each_members_flow():
     and, on this straight valley, not much longer."""
     from landlab_debris.ensemble import steepest_descent_path
 
-    grid = small_grid()
+    grid = small_valley()
     grid.at_node["topographic__elevation"][19 * 12 + 5] -= 3.0  # (25, 95): a pit
     top = 22 * 12 + 5  # (25, 110)
     assert steepest_descent_path(grid, top)[-1].tolist() == [25.0, 95.0]
@@ -333,7 +333,7 @@ def test_calibration_recovers_known_parameters(client):
 def test_calibration_warns_when_the_dod_holds_only_the_scar(recwarn):
     """A DoD of the scar alone (no deposit): calibrate says so, and does not call the
     deposit or the runout evidence for any parameter."""
-    base = Base.from_grid(small_grid(), duration=6.0, interval=2.0, particle_height=1.0,
+    base = Base.from_grid(small_valley(), duration=6.0, interval=2.0, particle_height=1.0,
                           relaxation_steps=30)
     maps = run_member(base, {"critical_slope": 0.3})["maps"]
     scar = -maps["erosion_depth"]
