@@ -37,6 +37,20 @@ from .kernel import wendland
 REACH = 2.0
 
 
+@njit(cache=True, inline="always")
+def _reach(px, py, x0, y0, dx, nrows, ncols):
+    """Rows and columns ``[lo, hi)`` of the nodes within :data:`REACH` cells of a point's
+    node (none for a point off the raster)."""
+    home = node_of(px, py, x0, y0, dx, nrows, ncols)
+    if home < 0:
+        return 0, 0, 0, 0
+    span = int(math.ceil(REACH))
+    row = home // ncols
+    col = home - row * ncols
+    return (max(row - span, 0), min(row + span + 1, nrows), max(col - span, 0),
+            min(col + span + 1, ncols))
+
+
 @njit(cache=True)
 def wet_depth_at_nodes(x, y, volume, n, x0, y0, dx, nrows, ncols, out):
     """Depth of the flow at the nodes on the grid's kernel (m), into ``out``.
@@ -54,15 +68,10 @@ def wet_depth_at_nodes(x, y, volume, n, x0, y0, dx, nrows, ncols, out):
     True
     """
     out[:] = 0.0
-    span = int(math.ceil(REACH))
     for j in range(n):
-        home = node_of(x[j], y[j], x0, y0, dx, nrows, ncols)
-        if home < 0:
-            continue
-        row0 = home // ncols
-        col0 = home - row0 * ncols
-        for row in range(max(row0 - span, 0), min(row0 + span + 1, nrows)):
-            for col in range(max(col0 - span, 0), min(col0 + span + 1, ncols)):
+        row_lo, row_hi, col_lo, col_hi = _reach(x[j], y[j], x0, y0, dx, nrows, ncols)
+        for row in range(row_lo, row_hi):
+            for col in range(col_lo, col_hi):
                 r = math.hypot(x0 + col * dx - x[j], y0 + row * dx - y[j])
                 out[row * ncols + col] += volume[j] * wendland(r, dx)
 
@@ -90,16 +99,11 @@ def join_runoff(x, y, vx, vy, volume, n, wet_depth, runoff, cell_area, x0, y0, d
     >>> bool(vx[0] * v[0] == 1.0)           # momentum kept
     True
     """
-    span = int(math.ceil(REACH))
     for j in prange(n):
-        home = node_of(x[j], y[j], x0, y0, dx, nrows, ncols)
-        if home < 0:
-            continue
-        row0 = home // ncols
-        col0 = home - row0 * ncols
+        row_lo, row_hi, col_lo, col_hi = _reach(x[j], y[j], x0, y0, dx, nrows, ncols)
         gained = 0.0
-        for row in range(max(row0 - span, 0), min(row0 + span + 1, nrows)):
-            for col in range(max(col0 - span, 0), min(col0 + span + 1, ncols)):
+        for row in range(row_lo, row_hi):
+            for col in range(col_lo, col_hi):
                 k = row * ncols + col
                 if runoff[k] > 0.0 and wet_depth[k] > 0.0:
                     r = math.hypot(x0 + col * dx - x[j], y0 + row * dx - y[j])
