@@ -50,7 +50,7 @@ class EventsMixIn:
 
     @property
     def moving_volume(self):
-        """Volume of soil and water in the particles (m3); zero once all is at rest."""
+        """Volume of soil and water in the particles (m3), still water included."""
         p = self._solver.particles
         return float(p.soil_volume + p.water_volume)
 
