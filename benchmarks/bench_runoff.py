@@ -3,7 +3,7 @@
 What it measures
 ----------------
 For each DEM (by default ``examples/hugo_site/hugo_site.asc`` and the St.
-Helens DEM at ``examples/sthelens/sthelens_2021_pre_runout_DEM.asc``; skipped
+Helens DEM at ``examples/sthelens/dem.asc``; skipped
 with a note if absent), the grid is read with NODATA closed and the watershed
 outlet open (``tests/overland_reference.py``, :func:`dem_grid`), and one storm
 (``--intensity`` mm/hr for ``--duration`` s, watched until ``--total`` s) runs
@@ -51,6 +51,62 @@ end on both DEMs. With the watershed boundaries the St. Helens DEM's closed
 edges hold depressions of 1.2e5 m3 (16 times the storm; 6.5e3 m3 with its
 edges open, ``--boundaries open``).
 
+Measured ("after": main at 6703356, rain joins the flow, 19 Dec 2026, 2 shared cores, load 3-5)
+------------------------------------------------------------------------------------------------
+The same columns (OverlandFlow theta 1, alpha 0.35 / at Landlab's defaults /
+ours). Default storm; hugo_site with its watershed outlet as before, the
+St. Helens DEM (``examples/sthelens/dem.asc``) with its edges open
+(``--boundaries open``; not the watershed boundaries of the "before" table):
+
+=============================  =========================  =========================
+                               hugo_site                  St. Helens DEM, open
+=============================  =========================  =========================
+out / rain at 600 s            0.0135 / 0.0116 / 0.0046   0.060 / 0.058 / 0.055
+out / rain at 1200 s           0.129 / 0.125 / 0.104      0.174 / 0.167 / 0.178
+out / rain at 1800 s           0.316 / 0.292 / 0.239      0.262 / 0.245 / 0.242
+peak (m3/s)                    0.786 / 0.733 / 0.734      1.767 / 1.757 / 2.659
+time of the peak (s)           1485 / 1545 / 1635         615 / 615 / 645
+faster than 0.05 m/s, 1800 s   0.311 / 0.326 / 0.712      0.366 / 0.388 / 0.742
+ours: substeps, CPU (s)        2474, 17.3                 4194, 193
+ours: pending at storm end     0.002 of the rain          0.003 of the rain
+=============================  =========================  =========================
+
+``--tilted-v --interval 60`` (10.8 mm/hr for 90 min, 3 h in all) and a long
+weak storm on hugo_site (``--intensity 10 --duration 3600 --total 7200
+--interval 60``):
+
+=============================  =========================  =========================
+                               tilted V-catchment         hugo_site, 10 mm/hr 1 h
+=============================  =========================  =========================
+out / rain at storm end        0.599 / 0.604 / 0.613      0.240 / 0.225 / 0.164
+out / rain at twice its length 0.963 / 0.970 / 0.948      0.644 / 0.638 / 0.572
+peak (m3/s)                    4.86 / 5.35 / 6.74         0.579 / 0.576 / 0.581
+time of the peak (s)           5370 / 3330 / 3630         3630 / 3630 / 3570
+faster than 0.05 m/s at end    0.033 / 0.028 / 0.050      0.041 / 0.042 / 0.397
+ours: substeps, CPU (s)        4938, 43.5                 9676, 67.5
+ours: pending at storm end     0.026 of the rain          0.040 of the rain
+=============================  =========================  =========================
+
+OverlandFlow's steps: 1309 (hugo_site), 1852 (St. Helens, open), 2221
+(V-catchment), 5674 (hugo_site, weak storm). CPU times on this machine are
+no steadier than wall times while other work runs: ``OverlandFlow``'s bare
+run of hugo_site took 2.1-3.8 s of CPU alone and 21-35 s beside two other
+runs, so compare only our CPU times with each other, and prefer the substeps.
+Our peaks above OverlandFlow's (V-catchment 1.39x, above the equilibrium of
+4.86 m3/s; St. Helens 1.5x) are the hydrograph stepping by particles, not
+more water. hugo_site's DEM has whole-metre elevations (terraces of flat
+cells and 1 m steps); on it our films stall on the flats and water still
+moves where OverlandFlow's is still: smoothed (3 x 3 mean, twice) the same
+storm gives out / rain 0.057 / 0.040 at 600 s, 0.609 / 0.685 at 1200 s,
+0.825 / 0.857 at 1800 s (OverlandFlow / ours), 0.16 / 0.13 faster than
+0.05 m/s; the St. Helens DEM (millimetre elevations) agrees within 8 %.
+
+Issue 21's loop on hugo_site (one component, water only; each storm 10 min
+of 50 mm/hr and 20 min of drainage; CPU s / substeps / fraction of its rain
+out / water left on the grid, m3): 17.7 / 2474 / 0.24 / 1360, 26.5 / 3427 /
+0.94 / 1471, 24.0 / 3414 / 0.95 / 1556, 24.1 / 3401 / 0.95 / 1640, 22.8 /
+3405 / 0.98 / 1679; 1932, 1697, 1631, 1576 and 1586 particles after each.
+
 Run it
 ------
 ::
@@ -87,7 +143,7 @@ from overland_reference import (  # noqa: E402
 )
 
 DEMS = [ROOT / "examples" / "hugo_site" / "hugo_site.asc",
-        ROOT / "examples" / "sthelens" / "sthelens_2021_pre_runout_DEM.asc"]
+        ROOT / "examples" / "sthelens" / "dem.asc"]
 
 
 def warm_up(particle_height):
