@@ -92,9 +92,13 @@ OverlandFlow's steps: 1309 (hugo_site), 1852 (St. Helens, open), 2221
 no steadier than wall times while other work runs: ``OverlandFlow``'s bare
 run of hugo_site took 2.1-3.8 s of CPU alone and 21-35 s beside two other
 runs, so compare only our CPU times with each other, and prefer the substeps.
-Our peaks above OverlandFlow's (V-catchment 1.39x, above the equilibrium of
-4.86 m3/s; St. Helens 1.5x) are the hydrograph stepping by particles, not
-more water. hugo_site's DEM has whole-metre elevations (terraces of flat
+Our V-catchment's peak (1.39x OverlandFlow's, above the equilibrium of
+4.86 m3/s) is a surge: every 20 m cell fills its 5 mm hold-back at once
+(after 28 minutes of 10.8 mm/hr) and the planes' films start together; the
+outflow then runs at 5.8-6.7 m3/s from 3100 to 4000 s. With
+``rain_particle_depth`` 1 mm the surge is gone (peak 5.75 m3/s, the 60 s
+windows scattering by 8 % about 4.83 m3/s; out / rain 0.610 and 0.949,
+5615 substeps). St. Helens' peak (1.5x) was not looked into. hugo_site's DEM has whole-metre elevations (terraces of flat
 cells and 1 m steps); on it our films stall on the flats and water still
 moves where OverlandFlow's is still: smoothed (3 x 3 mean, twice) the same
 storm gives out / rain 0.057 / 0.040 at 600 s, 0.609 / 0.685 at 1200 s,
