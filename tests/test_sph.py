@@ -68,6 +68,17 @@ def periodic_forces(x, y, volume, box, reach, smoothing, model, stiffness, d0, v
     return depth, ax, ay
 
 
+def periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, stiffness, d0, h0):
+    """One symplectic Euler step of a periodic lattice, in place."""
+    lx, ly = box
+    _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model, stiffness,
+                                d0, h0 * d0 * d0)
+    vx += dt * ax
+    vy += dt * ay
+    x += dt * vx
+    y += dt * vy
+
+
 def wave_speed(x0, y0, box, volume, direction, model=SPH, d0=1.0, h0=1.0, support=2.0):
     """Measured speed of a small standing wave along ``direction``."""
     lx, ly = box
@@ -89,12 +100,8 @@ def wave_speed(x0, y0, box, volume, direction, model=SPH, d0=1.0, h0=1.0, suppor
     t = 0.0
     previous = amp
     for _ in range(200000):
-        _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model,
-                                    stiffness, d0, h0 * d0 * d0)
-        vx += dt * ax
-        vy += dt * ay
-        x += dt * vx
-        y += dt * vy
+        periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, stiffness, d0,
+                      h0)
         t += dt
         u = (x - x0) * e[0] + (y - y0) * e[1]
         a = 2.0 * np.mean(u * np.sin(phase))
@@ -188,12 +195,8 @@ def perturbation_growth(x0, y0, box, volume, model, steps, eps=1e-6, d0=1.0, h0=
     stiffness = PAPER_STIFFNESS * G * h0 / d0
     dt = 0.02 * d0 / math.sqrt(G * volume * x.size / (lx * ly))
     for _ in range(steps):
-        _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model,
-                                    stiffness, d0, h0 * d0 * d0)
-        vx += dt * ax
-        vy += dt * ay
-        x += dt * vx
-        y += dt * vy
+        periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, stiffness, d0,
+                      h0)
     return np.hypot(x - x0, y - y0).max() / start
 
 
