@@ -8,9 +8,8 @@ flow at the next call (landlab_debris/rain.py).
 
 import numpy as np
 import pytest
-from landlab import RasterModelGrid
 
-from cases import flat_grid
+from cases import flat_grid, plane
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.events import STILL_WATER_SPEED
 from landlab_debris.particles import ParticleSet
@@ -24,11 +23,7 @@ HOLD_BACK = 0.005
 
 def raining_plane(dx=5.0, shape=(12, 42), gradient=0.1):
     """A plane draining to its open foot (x = 0) under the storm."""
-    grid = RasterModelGrid(shape, xy_spacing=dx)
-    grid.add_field("topographic__elevation", gradient * (grid.x_of_node.max() - grid.x_of_node),
-                   at="node")
-    grid.add_zeros("soil__depth", at="node")
-    grid.set_closed_boundaries_at_grid_edges(False, True, True, True)
+    grid = plane(shape, gradient, dx=dx, open_foot=True)
     flow = DebrisFlowParticles(grid, manning_n=0.05, rainfall_intensity=INTENSITY,
                                rain_particle_depth=HOLD_BACK, diffusion_coefficient=0.0,
                                particle_height=0.05)
