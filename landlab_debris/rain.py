@@ -242,14 +242,15 @@ class Rain:
         data = particles.data
         wet = self._wet_depth
         wet_depth_at_nodes(data[X], data[Y], data[VOLUME], n, *geometry.args(), wet)
-        joined = np.where(wet > 0.0, self._pending, 0.0)
+        covered = wet > 0.0
+        joined = np.where(covered, self._pending, 0.0)
         volume = float(joined.sum() * self._area)
         if volume == 0.0:
             return 0.0
         before = data[VOLUME, :n].copy()
         join_runoff(data[X], data[Y], data[VX], data[VY], data[VOLUME], n, wet, joined,
                     self._area, *geometry.args())
-        self._pending[wet > 0.0] = 0.0
+        self._pending[covered] = 0.0
         self.split_grown(particles, np.flatnonzero(data[VOLUME, :n] > before), geometry,
                          node_code, nominal_volume)
         return volume
