@@ -352,7 +352,7 @@ class Recorder:
                           "standard_name": "time", "calendar": "standard",
                           "long_name": "time", "axis": "T"}
         coords = {"time": ("time", np.array(self._times, dtype=float), time_attrs),
-                  **map_coordinates(grid, self._crs)}
+                  **map_coordinates(grid)}
         n = len(self._times)
         closed = (np.asarray(grid.status_at_node) == NodeStatus.CLOSED).reshape(shape)
         data = {}
@@ -391,20 +391,19 @@ class Recorder:
 
 
 def cf_crs(crs):
-    """A CRS (anything pyproj reads, or None) as the pair that :func:`map_coordinates` takes."""
+    """A CRS (anything pyproj reads, or None) as the pair that :func:`map_variables` takes."""
     return None if crs is None else _cf_crs(crs)
 
 
-def map_coordinates(grid, crs=None):
+def map_coordinates(grid):
     """The ``y`` and ``x`` coordinates (m, the node coordinates) of maps of a raster grid.
+
+    Projection coordinates in metres, whatever the CRS (:func:`map_variables`
+    writes the grid mapping).
 
     Parameters
     ----------
     grid : RasterModelGrid
-    crs : tuple, optional
-        From :func:`cf_crs` (unused: the coordinates are projection
-        coordinates in metres either way; kept for symmetry with
-        :func:`map_variables`).
 
     Returns
     -------

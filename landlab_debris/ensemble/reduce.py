@@ -187,7 +187,7 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
         "quantile": ("quantile", quantiles, {"units": "1", "long_name": "quantile"}),
         "member": ("member", np.array([r.member for r in results], dtype=np.int64),
                    {"long_name": "member number"}),
-        **map_coordinates(grid, crs),
+        **map_coordinates(grid),
     }
     attrs = global_attributes("Debris-flow ensemble reduced by landlab_debris", "reduced")
     attrs.update(members=len(results), members_completed=completed,
