@@ -3,7 +3,7 @@
 What it measures
 ----------------
 An ensemble of landslides in the package's synthetic valley
-(``landlab_debris.synthetic.valley`` and ``landslide``), the members varying
+(``landlab_debris.workflows.synthetic.valley`` and ``landslide``), the members varying
 ``critical_slope``, ``manning_n`` and ``release_factor`` (seed 0), run with
 :func:`landlab_debris.ensemble.run_members` on a ``LocalCluster`` of 1 worker,
 then of 2 workers (by default; see ``--workers``), each worker one process of
@@ -38,7 +38,7 @@ import numpy as np
 
 def build(args):
     from landlab_debris.ensemble import Base, LogUniform, Uniform, sample_members
-    from landlab_debris.synthetic import landslide, valley
+    from landlab_debris.workflows.synthetic import landslide, valley
 
     grid = valley((args.rows, args.columns), 5.0)
     landslide(grid, (0.5 * 5.0 * (args.columns - 1), 0.8 * 5.0 * (args.rows - 1)),

@@ -6,15 +6,15 @@ Run from the repository root (it overwrites the files in ``examples/valley/``)::
 
 It writes ``dem.asc`` (surface elevation), ``soil.asc`` (soil depth) and
 ``release.asc`` (the landslide's thickness) from
-:func:`landlab_debris.synthetic.valley` and :func:`~landlab_debris.synthetic.landslide`;
+:func:`landlab_debris.workflows.synthetic.valley` and :func:`~landlab_debris.workflows.synthetic.landslide`;
 ``examples/valley/case.toml`` runs on them: ``landlab-debris run examples/valley/case.toml``.
 """
 
 import sys
 from pathlib import Path
 
-from landlab_debris.georaster import raster_of_grid, write_raster
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.io.rasters import raster_of_grid, write_raster
+from landlab_debris.workflows.synthetic import landslide, valley
 
 #: Terrain and landslide of the example (a smaller demo valley).
 SHAPE = (80, 40)

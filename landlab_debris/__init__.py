@@ -20,8 +20,12 @@ import os
 if os.environ.get("LANDLAB_DEBRIS_KEEP_OMP", "") != "1":
     os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
+from . import _moved  # noqa: E402
 from .component import DebrisFlowParticles  # noqa: E402
 
-__version__ = "0.1.0"
+# the modules' names of 0.1 (landlab_debris.synthetic, ...) still import
+_moved.install()
+
+from ._version import __version__  # noqa: E402
 
 __all__ = ["DebrisFlowParticles", "__version__"]

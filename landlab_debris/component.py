@@ -8,14 +8,15 @@ the parameter checks :mod:`.config`, the seeding of the source fields
 ``load`` from :mod:`.state`.
 """
 
+import inspect
 import math
 from operator import attrgetter
 
 import numpy as np
 from landlab import Component
 
-from .bed import Bed
-from .budget import Budget, VolumeBudget
+from .solver.bed import Bed
+from .solver.budget import Budget, VolumeBudget
 from .config import (  # noqa: F401  (the two defaults the class docstring names, as before)
     DEFAULT_PARTICLE_HEIGHT,
     PARTICLE_HEIGHT_FRACTION,
@@ -23,15 +24,16 @@ from .config import (  # noqa: F401  (the two defaults the class docstring names
     require_grid,
 )
 from .events import EventsMixIn
-from .fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
-from .particles import X, Y
-from .rain import RAIN_INTERVAL, TIME_TOLERANCE, Rain
-from .raster import flow_at_nodes
-from .solver import GridArrays, ParticleSolver, RasterGeometry
-from .sources import WATER_RELAXATION, seed_layer, take_source  # noqa: F401  (as before)
+from .grid.fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
+from .solver.particles import X, Y
+from .grid.rain import RAIN_INTERVAL, TIME_TOLERANCE, Rain
+from .grid.raster import flow_at_nodes
+from .solver.arrays import GridArrays, RasterGeometry
+from .solver.solver import ParticleSolver
+from .grid.sources import WATER_RELAXATION, seed_layer, take_source  # noqa: F401  (as before)
 from .state import SaveAndLoadMixIn
-from .terrain import node_codes
-from .validate import (
+from .physics.terrain import node_codes
+from .grid.validate import (
     active_nodes,
     require_bed,
     require_number,
@@ -891,7 +893,7 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
         ``TypeError`` the component is as it was. The parameters are the
         constructor's and are not read here.
         """
-        from .validate import require_state
+        from .grid.validate import require_state
 
         if not hasattr(state, "keys"):
             raise TypeError(f"state: expected a mapping, got {type(state).__name__}")
@@ -942,3 +944,19 @@ def random_generator(state):
     except (TypeError, KeyError, ValueError) as error:
         raise ValueError(f"rng state: not a numpy bit generator state ({error!r})") from None
     return np.random.Generator(bit_generator)
+
+
+def keyword_defaults():
+    """The keyword-only parameters of :class:`DebrisFlowParticles` and their defaults.
+
+    Case files and ensembles read it to know which names a ``[flow]`` table
+    or a member may set.
+
+    Examples
+    --------
+    >>> keyword_defaults()["manning_n"]
+    0.1
+    """
+    parameters = inspect.signature(DebrisFlowParticles.__init__).parameters
+    return {name: p.default for name, p in parameters.items()
+            if p.kind is inspect.Parameter.KEYWORD_ONLY}

@@ -13,9 +13,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .particles import SOIL, VX, VY
+from .solver.particles import SOIL, VX, VY
 from .physics.integrate import still_or_moving
-from .validate import require_number
+from .grid.validate import require_number
 
 #: Speed (m/s) below which water counts as still: a pond in a pit, the slack
 #: water behind a deposit. Water has no yield, so it never joins the bed by
@@ -71,7 +71,7 @@ class EventsMixIn:
         Examples
         --------
         >>> from landlab_debris import DebrisFlowParticles
-        >>> from landlab_debris.synthetic import landslide, valley
+        >>> from landlab_debris.workflows.synthetic import landslide, valley
         >>> grid = valley((30, 12), 5.0)
         >>> _ = landslide(grid, (25.0, 110.0), 12.0, 2.0)
         >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)
@@ -119,7 +119,7 @@ class EventsMixIn:
         Examples
         --------
         >>> from landlab_debris import DebrisFlowParticles
-        >>> from landlab_debris.synthetic import landslide, valley
+        >>> from landlab_debris.workflows.synthetic import landslide, valley
         >>> grid = valley((30, 12), 5.0)
         >>> _ = landslide(grid, (25.0, 60.0), 10.0, 1.0)
         >>> flow = DebrisFlowParticles(grid, critical_slope=0.5)

@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 from landlab import RasterModelGrid
 
-from .particles import N_QUANTITIES
+from .solver.particles import N_QUANTITIES
 
 #: Version of the layout below; a file of another version is rejected.
 FORMAT_VERSION = 1
@@ -99,7 +99,7 @@ class SaveAndLoadMixIn:
         --------
         >>> import os, tempfile
         >>> from landlab_debris import DebrisFlowParticles
-        >>> from landlab_debris.synthetic import landslide, valley
+        >>> from landlab_debris.workflows.synthetic import landslide, valley
         >>> grid = valley((20, 8), 5.0)
         >>> _ = landslide(grid, (20.0, 70.0), 8.0, 1.0)
         >>> flow = DebrisFlowParticles(grid, critical_slope=0.3)
@@ -334,7 +334,7 @@ def load(cls, grid, path):
         from a grid of another shape, spacing or origin, or holds a bad
         value; the grid is then unchanged.
     """
-    from .validate import require_raster
+    from .grid.validate import require_raster
 
     require_raster(grid)
     ds = _read(path)

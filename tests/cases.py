@@ -6,7 +6,7 @@ import numpy as np
 from landlab import RasterModelGrid
 
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.workflows.synthetic import landslide, valley
 
 G = 9.81
 #: The component's default courant_number, and half of it: every physical

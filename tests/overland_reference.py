@@ -14,8 +14,8 @@ returns the same record, :class:`RunoffRecord`, so that tests and
   that is on the grid and moves faster than :data:`STILL_SPEED` (0.05 m/s).
 
 Grids: :func:`dem_grid` reads an ESRI ASCII (or GeoTIFF) DEM with the
-project's reader (:func:`landlab_debris.georaster.read_raster` and
-:func:`~landlab_debris.georaster.grid_from_dem`), closes its NODATA nodes and
+project's reader (:func:`landlab_debris.io.rasters.read_raster` and
+:func:`~landlab_debris.io.rasters.grid_from_dem`), closes its NODATA nodes and
 opens the watershed's outlet with Landlab's
 ``set_watershed_boundary_condition`` (the lowest node next to the boundary);
 :func:`tilted_v_grid` builds the tilted V-catchment of the overland-flow
@@ -61,7 +61,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from landlab import LinkStatus, NodeStatus, RasterModelGrid
 
-from landlab_debris.georaster import NODATA, grid_from_dem, read_raster
+from landlab_debris.io.rasters import NODATA, grid_from_dem, read_raster
 
 #: Speed (m/s) below which water counts as still (issue 21).
 STILL_SPEED = 0.05

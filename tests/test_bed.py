@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from landlab_debris.bed import Bed, uptake
+from landlab_debris.solver.bed import Bed, uptake
 
 
 def _grow(volume, soil, c_lim, water_per_soil, rate, dt):
@@ -64,8 +64,8 @@ def _settle_one(volume, soil, c_max):
 
     Returns what the kernel returns and the bed's soil and water columns.
     """
-    from landlab_debris.bed import settle_and_remove
-    from landlab_debris.particles import N_QUANTITIES, REST_TIME, SOIL, VOLUME, X, Y
+    from landlab_debris.solver.bed import settle_and_remove
+    from landlab_debris.solver.particles import N_QUANTITIES, REST_TIME, SOIL, VOLUME, X, Y
     from landlab_debris.physics.integrate import HALTED
 
     data = np.zeros((N_QUANTITIES, 1))
@@ -92,7 +92,7 @@ def test_a_wet_particle_at_rest_lays_saturated_soil_and_its_other_water_runs_on(
     third of a storm's rain into the bed, and the soil the storm delivered
     depended on ``rain_particle_depth`` (11 % between 5 and 2.5 mm).
     """
-    from landlab_debris.particles import SOIL, VOLUME
+    from landlab_debris.solver.particles import SOIL, VOLUME
     from landlab_debris.physics.integrate import MOVING
 
     kept, (out_s, out_w, dep_s, dep_w), left, state, bed_soil, bed_water = _settle_one(

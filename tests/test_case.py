@@ -12,16 +12,16 @@ import rasterio
 import xarray as xr
 
 from landlab_debris import __version__
-from landlab_debris.case import RASTER_NAMES, CaseError, load_case, run_case
-from landlab_debris.cli import main
-from landlab_debris.georaster import (
+from landlab_debris.workflows.case import RASTER_NAMES, CaseError, load_case, run_case
+from landlab_debris.workflows.cli import main
+from landlab_debris.io.rasters import (
     NODATA,
     grid_from_dem,
     raster_of_grid,
     read_raster,
     write_raster,
 )
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.workflows.synthetic import landslide, valley
 
 from cf_check import cf_failures
 

@@ -19,9 +19,9 @@ from affine import Affine
 from pyproj import CRS
 
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.case import load_case, run_case
-from landlab_debris.georaster import NODATA, grid_from_dem, read_raster, write_raster
-from landlab_debris.rain import MM_PER_HR
+from landlab_debris.workflows.case import load_case, run_case
+from landlab_debris.io.rasters import NODATA, grid_from_dem, read_raster, write_raster
+from landlab_debris.grid.rain import MM_PER_HR
 
 from test_case import run_cli
 
@@ -360,7 +360,7 @@ def test_ensemble_refuses_a_rain_schedule_before_writing(tmp_path):
 
 
 def test_the_new_keys_are_documented():
-    from landlab_debris.case import SCHEMA
+    from landlab_debris.workflows.case import SCHEMA
 
     ROOT = Path(__file__).resolve().parent.parent
     guide = (ROOT / "docs" / "case_file.md").read_text()
@@ -382,7 +382,7 @@ def test_a_raster_in_another_crs_is_refused(tmp_path):
 
 def test_recorder_refuses_a_bad_schedule_before_running():
     from landlab_debris.io import Recorder
-    from landlab_debris.synthetic import valley
+    from landlab_debris.workflows.synthetic import valley
 
     flow = DebrisFlowParticles(valley((10, 6), 5.0))
     with pytest.raises(ValueError, match=r"rain\[1\]: must be >= 0"):

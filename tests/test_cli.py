@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from landlab_debris.cli import main
+from landlab_debris.workflows.cli import main
 
 from cf_check import cf_failures
 

@@ -12,9 +12,9 @@ import pytest
 
 from cases import HALF_COURANT, dam_break, flat_grid, release, ritter_errors
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.particles import AX, AY, DEPTH, VOLUME, ParticleSet
+from landlab_debris.solver.particles import AX, AY, DEPTH, VOLUME, ParticleSet
 from landlab_debris.physics.kernel import wendland
-from landlab_debris.raster import flow_at_nodes
+from landlab_debris.grid.raster import flow_at_nodes
 
 H_RES = 2.0
 T = 6.0

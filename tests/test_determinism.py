@@ -14,7 +14,7 @@ CASE = textwrap.dedent("""
     import sys
     import numpy as np
     from landlab_debris import DebrisFlowParticles
-    from landlab_debris.synthetic import landslide, valley
+    from landlab_debris.workflows.synthetic import landslide, valley
 
     def run():
         grid = valley((24, 10), 5.0)

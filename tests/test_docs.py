@@ -199,9 +199,9 @@ def test_fields_tables_hold_the_code_units_and_intents():
 
 
 def test_case_file_tables_hold_the_schema():
-    """Every key of case.SCHEMA in the case-file tables (docs/parameters.md and
+    """Every key of schema.SCHEMA in the case-file tables (docs/parameters.md and
     docs/case_file.md) with the schema's default; no key the schema lacks."""
-    from landlab_debris import case
+    from landlab_debris.workflows import schema as case
 
     rows = (_table("docs/parameters.md", ["key", "kind", "default"], 3)
             + _table("docs/case_file.md", ["key", "values", "default"], 3))
@@ -246,7 +246,7 @@ def test_readme_is_short_and_says_first_what_this_is():
 
 
 def test_readme_gives_the_command_ci_runs_and_a_demo_the_cli_has():
-    from landlab_debris.cli import _parser
+    from landlab_debris.workflows.cli import _parser
 
     commands = re.search(r"```bash\n(.*?)```", README, flags=re.S).group(1).splitlines()
     commands = [line.split("#")[0].strip() for line in commands]

@@ -139,7 +139,7 @@ def test_flow_path_stays_on_the_footprint():
     stopped and leaves out a patch the flow never joined."""
     from landlab import RasterModelGrid
 
-    from landlab_debris.summary import flow_path, runout_length
+    from landlab_debris.io.summary import flow_path, runout_length
 
     grid = RasterModelGrid((12, 12), xy_spacing=10.0)
     grid.add_field("topographic__elevation", grid.y_of_node + grid.x_of_node, at="node")
@@ -162,7 +162,7 @@ def test_flow_path_stays_on_the_footprint():
 
 
 def test_netcdf_and_plot(base, on_cluster, tmp_path):
-    from landlab_debris.plot import plot_probability
+    from landlab_debris.io.plot import plot_probability
 
     ds = reduce(base, on_cluster)
     write_netcdf(ds, tmp_path / "ensemble.nc")
@@ -482,8 +482,8 @@ def test_command_line_refuses_bad_tables_naming_the_key(tmp_path, tables, key):
 
 
 def test_path_from_a_file_is_the_path_given_inline(tmp_path):
-    from landlab_debris.case import load_case
-    from landlab_debris.ensemble.casefile import _base_of
+    from landlab_debris.workflows.case import load_case
+    from landlab_debris.workflows.casefile import _base_of
 
     (tmp_path / "path.csv").write_text("x,y\n27.5,120.0\n27.5,60.0\n30.0,5.0\n")
     inline = write_case(tmp_path, tables="[ensemble]\npath = [[27.5, 120.0], [27.5, 60.0], "

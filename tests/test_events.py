@@ -5,7 +5,7 @@ import pytest
 
 from cases import small_valley
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.workflows.synthetic import landslide, valley
 
 EVENT_MAPS = (
     "debris_flow__max_flow_depth",

@@ -14,7 +14,7 @@ from landlab_debris.io import (
     run_and_record,
     write_netcdf,
 )
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.workflows.synthetic import landslide, valley
 
 DURATION = 12.0
 INTERVAL = 4.0
@@ -305,7 +305,7 @@ def test_crs_round_trip_through_geotiff_and_netcdf(tmp_path, epsg):
     """The CRS written is the CRS read back: GeoTIFF tags, and the NetCDF grid mapping."""
     from pyproj import CRS
 
-    from landlab_debris.georaster import raster_of_grid, read_raster, write_raster
+    from landlab_debris.io.rasters import raster_of_grid, read_raster, write_raster
 
     grid, flow = small_run()
     crs = CRS.from_epsg(epsg)

@@ -67,7 +67,7 @@ def test_the_steep_lake_needs_the_lake_lift():
     same lake is not still after a minute (measured: median 4.7e-2, largest
     0.14 m/s; over 5 % 9.5e-4 and 2.3e-3), with it it is (above).
     """
-    import landlab_debris.solver as solver_module
+    import landlab_debris.solver.solver as solver_module
 
     grid, flow, _ = tilted_lake(0.2, 1)
     physics = flow._solver.physics

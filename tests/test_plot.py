@@ -6,9 +6,9 @@ from PIL import Image
 
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.io import run_and_record
-from landlab_debris.plot import animate, plot_maps, plot_particles, plot_runout, plot_time_series
-from landlab_debris.summary import event_summary, front_distance, runout_length
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.io.plot import animate, plot_maps, plot_particles, plot_runout, plot_time_series
+from landlab_debris.io.summary import event_summary, front_distance, runout_length
+from landlab_debris.workflows.synthetic import landslide, valley
 
 
 @pytest.fixture(scope="module")
@@ -178,7 +178,7 @@ def test_map_ticks_do_not_overlap_on_projected_coordinates(shape, lower_left, tm
 def test_probability_ticks_do_not_overlap(tmp_path):
     import xarray as xr
 
-    from landlab_debris.plot import plot_probability
+    from landlab_debris.io.plot import plot_probability
 
     grid = _projected_maps(*SHAPES[0])
     shape = grid.shape

@@ -6,7 +6,7 @@ from landlab import RasterModelGrid
 
 from cases import COURANT, HALF_COURANT, flat_grid, plane
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.loose_deposit import settle_loose_deposit, steepest_descent
+from landlab_debris.workflows.loose_deposit import settle_loose_deposit, steepest_descent
 
 
 def rain_in(grid, flow):

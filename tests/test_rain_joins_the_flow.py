@@ -12,7 +12,7 @@ import pytest
 from cases import flat_grid, plane
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.events import STILL_WATER_SPEED
-from landlab_debris.particles import ParticleSet
+from landlab_debris.solver.particles import ParticleSet
 
 #: mm/hr for 10 minutes: 8.3 mm, of which the 5 mm hold-back of a dry cell
 #: is 60 % (what a cell held back for ever before rain joined wet cells).

@@ -7,7 +7,7 @@ import pytest
 
 from cases import plane, release
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.particles import VX
+from landlab_debris.solver.particles import VX
 
 
 def _plane():

@@ -153,7 +153,7 @@ def sthelens(call=1.0, **flow):
     """
     import warnings
 
-    from landlab_debris.case import load_case
+    from landlab_debris.workflows.case import load_case
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the DEM carries no CRS
@@ -232,8 +232,8 @@ def two_step(call=300.0, **keywords):
     97 mm/hr; the demo's is 60 x 40 for an hour, 30 times the cost), with
     ``run_one_step`` called every ``call`` s.
     """
-    from landlab_debris.synthetic import catchment
-    from landlab_debris.workflow import two_step_event
+    from landlab_debris.workflows.synthetic import catchment
+    from landlab_debris.workflows.two_step import two_step_event
 
     grid = catchment((36, 24), 10.0, branches=2)
     result = two_step_event(grid, 97.0, 1800.0, interval=call, steeper_than=0.75,
@@ -287,7 +287,7 @@ def test_the_demo_does_not_depend_on_the_step(delivered_over_seeds):
 
 def test_seed_spread_reports_the_spread_over_seeds_in_one_call():
     from landlab_debris.ensemble import Base, seed_spread
-    from landlab_debris.synthetic import landslide, valley
+    from landlab_debris.workflows.synthetic import landslide, valley
 
     grid = valley((30, 12), 5.0)
     landslide(grid, (27.5, 110.0), 12.0, 2.0)

@@ -6,7 +6,7 @@ import xarray as xr
 from landlab import RasterModelGrid
 
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.synthetic import landslide, valley
+from landlab_debris.workflows.synthetic import landslide, valley
 
 SHAPE, SPACING = (16, 8), 5.0
 

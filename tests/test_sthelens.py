@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from landlab_debris.case import load_case
-from landlab_debris.cli import main
-from landlab_debris.georaster import read_raster
+from landlab_debris.workflows.case import load_case
+from landlab_debris.workflows.cli import main
+from landlab_debris.io.rasters import read_raster
 
 ROOT = Path(__file__).resolve().parent.parent
 FOLDER = ROOT / "examples" / "sthelens"

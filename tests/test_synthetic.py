@@ -5,7 +5,7 @@ import pytest
 from landlab import NodeStatus
 
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.synthetic import (BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment,
+from landlab_debris.workflows.synthetic import (BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment,
                                        landslide, valley)
 
 

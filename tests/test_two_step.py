@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from cases import HALF_COURANT
-from landlab_debris.synthetic import BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment
-from landlab_debris.workflow import format_two_step, two_step_event
+from landlab_debris.workflows.synthetic import BRANCH, CHANNEL, FAN, HILLSLOPE, ZONE, catchment
+from landlab_debris.workflows.two_step import format_two_step, two_step_event
 
 #: The small catchment of these tests: 864 nodes at 10 m, two branches.
 SHAPE = (36, 24)
@@ -68,7 +68,7 @@ def test_the_event_does_not_depend_on_the_length_of_the_calls(event):
     """Calls of 100 s instead of 300 s give the same event, bit for bit.
 
     The rain falls in event time (every 5 s of simulated time, whatever the
-    calls: :mod:`landlab_debris.rain`), and the flow's sub-steps do not see
+    calls: :mod:`landlab_debris.grid.rain`), and the flow's sub-steps do not see
     where a call ends that falls on one of those times. (When the rain of a
     call fell at its start, calls of 30 s and 60 s moved the soil the demo
     delivers by 4 %.)

@@ -12,7 +12,7 @@ difference. See docs/ensemble.md.
 Examples
 --------
 >>> from landlab_debris.ensemble import Base, Uniform, run_ensemble, sample_members
->>> from landlab_debris.synthetic import landslide, valley
+>>> from landlab_debris.workflows.synthetic import landslide, valley
 >>> grid = valley((30, 12), 5.0)
 >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
 >>> base = Base.from_grid(grid, duration=2.0, particle_height=1.0, relaxation_steps=30)
@@ -111,7 +111,7 @@ def seed_spread(base, seeds=3, figure="runout_length", *, scheduler=None, worker
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
     >>> base = Base.from_grid(grid, duration=4.0, particle_height=1.0, relaxation_steps=30)

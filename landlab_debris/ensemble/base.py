@@ -99,7 +99,7 @@ def steepest_descent_path(grid, start):
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import valley
+    >>> from landlab_debris.workflows.synthetic import valley
     >>> grid = valley((20, 9), 5.0)
     >>> line = steepest_descent_path(grid, 17 * 9 + 4)
     >>> line[0].tolist(), line[-1].tolist()
@@ -214,7 +214,7 @@ class Base:
         path : array_like of shape (n, 2), optional
             A polyline (x, y) from the source down the valley, along which
             every member's runout is measured; by default each member's own
-            flow path (:func:`landlab_debris.summary.flow_path`), which
+            flow path (:func:`landlab_debris.io.summary.flow_path`), which
             follows the flow where it went rather than a steepest-descent
             line that stops in the first pit.
         path_width : float, optional
@@ -233,7 +233,7 @@ class Base:
 
         Examples
         --------
-        >>> from landlab_debris.synthetic import landslide, valley
+        >>> from landlab_debris.workflows.synthetic import landslide, valley
         >>> grid = valley((30, 12), 5.0)
         >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
         >>> base = Base.from_grid(grid, duration=10.0, critical_slope=0.2)
@@ -246,14 +246,14 @@ class Base:
         """
         from landlab import RasterModelGrid
 
-        from ..case import _flow_keywords
+        from ..component import keyword_defaults
 
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(f"grid: expected a RasterModelGrid, got {type(grid).__name__}")
         for name in ("topographic__elevation", "soil__depth"):
             if name not in grid.at_node:
                 raise ValueError(f"{name}: required node field is missing from the grid")
-        allowed = _flow_keywords()
+        allowed = keyword_defaults()
         for name in keywords:
             if name not in allowed:
                 raise ValueError(f"{name}: not a keyword of DebrisFlowParticles")
@@ -309,11 +309,11 @@ class Base:
 
     @classmethod
     def from_case(cls, case, **overrides):
-        """The base of an ensemble from a loaded case file (:func:`landlab_debris.case.load_case`).
+        """The base of an ensemble from a loaded case file (:func:`landlab_debris.workflows.case.load_case`).
 
         Parameters
         ----------
-        case : landlab_debris.case.Case
+        case : landlab_debris.workflows.case.Case
         **overrides
             Keywords of :meth:`from_grid` that the case does not set
             (``path``, ``path_width``).
@@ -323,12 +323,10 @@ class Base:
         Base
         """
         if getattr(case, "rain_schedule", None) is not None:
-            from ..case import CaseError
-
             key = "rain.duration" if case.tables["rain"]["duration"] else "rain.hyetograph"
-            raise CaseError(key, "a rain schedule is taken by landlab-debris run only, not "
-                                 "yet by ensemble and calibrate (give a steady "
-                                 "rain.intensity)")
+            raise ValueError(f"{key}: a rain schedule is taken by landlab-debris run only, "
+                             "not yet by ensemble and calibrate (give a steady "
+                             "rain.intensity)")
         run = case.tables["run"]
         timing = ({"until_rest": True, "max_time": run["max_time"],
                    "rest_speed": run["rest_speed"]} if run["until_rest"]
@@ -451,18 +449,18 @@ def run_member(base, parameters):
     -------
     dict
         ``maps``: the event maps of :data:`MAPS` (one value per node);
-        ``summary``: the figures of :func:`landlab_debris.summary.event_summary`
+        ``summary``: the figures of :func:`landlab_debris.io.summary.event_summary`
         with ``released_volume`` of this member and ``path_runout_length``
         (m): along the base's ``path`` where it has one (AIMEC-style: the
         farthest reached node within the path's band, projected on the path,
         from the path's start), else along the member's own flow path
-        (:func:`landlab_debris.summary.flow_path`: the shortest line over its
+        (:func:`landlab_debris.io.summary.flow_path`: the shortest line over its
         footprint from the top of the release to the node reached farthest
         along it; left out when nothing was released), and ``wall_time`` (s).
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
     >>> base = Base.from_grid(grid, duration=4.0, interval=2.0, particle_height=1.0,
@@ -474,8 +472,8 @@ def run_member(base, parameters):
     True
     """
     from ..component import DebrisFlowParticles
-    from ..io import Recorder
-    from ..summary import event_summary, flow_path
+    from ..io.netcdf import Recorder
+    from ..io.summary import event_summary, flow_path
 
     start = time.perf_counter()
     grid, keywords, rain = _member_inputs(base, parameters)

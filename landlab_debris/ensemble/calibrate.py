@@ -194,7 +194,7 @@ def score_member(base, observed, maps, *, threshold=0.1, weights=None):
     --------
     >>> import numpy as np
     >>> from landlab_debris.ensemble import Base
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
     >>> base = Base.from_grid(grid, duration=2.0)
@@ -304,7 +304,7 @@ def calibrate(base, observed, members, *, threshold=0.1, weights=None, tolerance
     Examples
     --------
     >>> from landlab_debris.ensemble import Base, grid_members, run_member
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
     >>> base = Base.from_grid(grid, duration=6.0, particle_height=1.0, relaxation_steps=30)

@@ -151,9 +151,9 @@ def varied_names():
     >>> "pressure_model" in names
     False
     """
-    from ..case import _flow_keywords
+    from ..component import keyword_defaults
 
-    numeric = [name for name, default in _flow_keywords().items()
+    numeric = [name for name, default in keyword_defaults().items()
                if default is None or (isinstance(default, numbers.Real)
                                       and not isinstance(default, bool))]
     return tuple(numeric) + FACTORS

@@ -98,7 +98,7 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
     Examples
     --------
     >>> from landlab_debris.ensemble import Base, run_members, table_members
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
     >>> base = Base.from_grid(grid, duration=2.0, particle_height=1.0, relaxation_steps=30)
@@ -112,7 +112,7 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
     >>> str(ds["error"].values[2]).startswith("ValueError: critical_slope")
     True
     """
-    from ..io import cf_crs, global_attributes, map_coordinates, map_variables
+    from ..io.netcdf import cf_crs, global_attributes, map_coordinates, map_variables
 
     depth_thresholds = _thresholds("depth_thresholds", depth_thresholds)
     speed_thresholds = _thresholds("speed_thresholds", speed_thresholds)

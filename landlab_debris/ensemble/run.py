@@ -217,7 +217,7 @@ def run_members(base, members, *, scheduler=None, workers=None, folder=None, ret
     Examples
     --------
     >>> from landlab_debris.ensemble import Base, sample_members, Uniform
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (27.5, 110.0), 12.0, 2.0)
     >>> base = Base.from_grid(grid, duration=2.0, particle_height=1.0, relaxation_steps=30)

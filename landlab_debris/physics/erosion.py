@@ -50,7 +50,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..terrain import INTERIOR, downhill_slope, node_of, surface_gradient
+from .terrain import INTERIOR, downhill_slope, node_of, surface_gradient
 from .friction import concentration_of, critical_slope_of
 from .integrate import HALTED, MOVING, rest_speed_squared
 from .lanes import cube_root
@@ -250,7 +250,7 @@ def take_from_column(node, taken, layer_soil, layer_water, layer_volume, cell_ar
     water, and the bed surface (``surface``, ``thickness``) drops by the same
     share of the layer's thickness (``erosion`` records it). A column eaten
     through to bedrock gives up its round-off too. Both exchange laws (the
-    shear law here, the paper's mixing in :mod:`landlab_debris.bed`) take
+    shear law here, the paper's mixing in :mod:`landlab_debris.solver.bed`) take
     their soil this way.
 
     Returns

@@ -36,13 +36,18 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..terrain import confine, downhill_slope, node_of, surface_gradient
+from .terrain import confine, downhill_slope, node_of, surface_gradient
 from .friction import basal_update, critical_slope_of
 
 #: Particle states written by :func:`advance`.
 MOVING = 0
 HALTED = 1  # held at rest by the yield term, or creeping under it
 LEFT = 2  # crossed an outlet
+
+#: Froude number below which a particle with a yield stress, on a node it
+#: cannot slide away from, counts as at rest: it creeps far slower than its
+#: own waves, as a deposit settling does, not a flow.
+REST_FROUDE = 0.1
 
 
 @njit(cache=True)

@@ -21,7 +21,7 @@ explicit update keeps every c within the range of its neighbours when
 :math:`dt \sum_j k_{ij}/V_i \le 1/2`; longer steps are split.
 
 Between a particle and the bed (entrainment) the same D sets an exchange across
-the flow depth; it lives with the bed columns in :mod:`landlab_debris.bed`.
+the flow depth; it lives with the bed columns in :mod:`landlab_debris.solver.bed`.
 """
 
 import math

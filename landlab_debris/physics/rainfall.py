@@ -29,7 +29,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..terrain import WALL, node_of
+from .terrain import WALL, node_of
 from .kernel import wendland
 
 #: The grid kernel's support, in node spacings: a particle wets the nodes
@@ -122,7 +122,7 @@ def halves_fit(x, y, parents, offset_x, offset_y, node_code, x0, y0, dx, nrows, 
     Examples
     --------
     >>> import numpy as np
-    >>> from landlab_debris.terrain import WALL
+    >>> from landlab_debris.physics.terrain import WALL
     >>> code = np.array([0, 0, WALL], dtype=np.int8)    # the third node a wall
     >>> fits = halves_fit(np.array([0.0, 1.2]), np.zeros(2), np.array([0, 1]),
     ...                   np.full(2, 0.4), np.zeros(2), code, 0.0, 0.0, 1.0, 1, 3)

@@ -78,7 +78,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ..terrain import node_of, surface_gradient, surface_value
+from .terrain import node_of, surface_gradient, surface_value
 from .friction import critical_slope_of
 from .kernel import wendland, wendland_pair
 from .lanes import cube_root, maximum

@@ -30,18 +30,11 @@ import math
 import numpy as np
 from landlab import NodeStatus, RasterModelGrid
 
+# The zones are a field that the summaries read too: defined with the fields.
+from ..grid.fields import BRANCH, CHANNEL, FAN, HILLSLOPE, RELEASE, ZONE, ZONES
+
 __all__ = ["valley", "landslide", "catchment", "HILLSLOPE", "BRANCH", "CHANNEL", "FAN",
            "ZONE", "ZONES"]
-
-_RELEASE = "debris_flow__release_thickness"
-
-#: Name of the node field of :func:`catchment` that holds the zone codes.
-ZONE = "catchment__zone"
-#: Zone codes of :func:`catchment`: slopes and ridges, the floor of an upper
-#: branch, the floor of the lower channel, the fan below the valley mouth.
-HILLSLOPE, BRANCH, CHANNEL, FAN = 0, 1, 2, 3
-#: Names of the zone codes.
-ZONES = {HILLSLOPE: "hillslope", BRANCH: "upper branches", CHANNEL: "lower channel", FAN: "fan"}
 
 
 def _channel_profile(y, channel_gradient, fan_gradient, break_distance, transition):
@@ -117,7 +110,7 @@ def valley(
     Examples
     --------
     >>> from landlab import NodeStatus
-    >>> from landlab_debris.synthetic import valley
+    >>> from landlab_debris.workflows.synthetic import valley
     >>> grid = valley((40, 20), 5.0, soil_depth=1.5)
     >>> z = grid.at_node["topographic__elevation"].reshape(grid.shape)
     >>> bool(z[-1, 10] > z[0, 10])  # the top of the valley is higher
@@ -212,7 +205,7 @@ def landslide(grid, centre, radius, depth):
     Examples
     --------
     >>> import numpy as np
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((40, 20), 5.0, soil_depth=1.0)
     >>> release = landslide(grid, (45.0, 150.0), 20.0, 3.0)
     >>> float(release.max())
@@ -240,11 +233,11 @@ def landslide(grid, centre, radius, depth):
     not_core[grid.core_nodes] = False
     new[not_core] = 0.0
 
-    if _RELEASE in grid.at_node:
-        release = grid.at_node[_RELEASE]
+    if RELEASE in grid.at_node:
+        release = grid.at_node[RELEASE]
         np.maximum(release, new, out=release)
     else:
-        release = grid.add_field(_RELEASE, new, at="node")
+        release = grid.add_field(RELEASE, new, at="node")
 
     soil = grid.at_node["soil__depth"]
     excess = np.maximum(release - soil, 0.0)
@@ -357,7 +350,7 @@ def catchment(
     Examples
     --------
     >>> import numpy as np
-    >>> from landlab_debris.synthetic import BRANCH, CHANNEL, FAN, ZONE, catchment
+    >>> from landlab_debris.workflows.synthetic import BRANCH, CHANNEL, FAN, ZONE, catchment
     >>> grid = catchment((40, 30), 10.0, branches=2)
     >>> zone = grid.at_node[ZONE]
     >>> sorted(set(zone.tolist()))

@@ -18,10 +18,10 @@ import warnings
 import numpy as np
 from numba import njit
 
-from .component import DebrisFlowParticles
-from .terrain import downhill_slope, node_codes
+from ..component import DebrisFlowParticles
+from ..grid.fields import RELEASE
+from ..physics.terrain import downhill_slope, node_codes
 
-_RELEASE = "debris_flow__release_thickness"
 
 
 def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, dt=5.0,
@@ -58,7 +58,7 @@ def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, 
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import valley
+    >>> from landlab_debris.workflows.synthetic import valley
     >>> grid = valley((30, 12), 5.0)
     >>> result = settle_loose_deposit(grid, steeper_than=0.6, critical_slope=0.3,
     ...                               max_time=120.0)
@@ -97,9 +97,9 @@ def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, 
         depth[steep] = soil[steep]
     # the component first: if it refuses a keyword, the grid is untouched
     flow = DebrisFlowParticles(grid, diffusion_coefficient=0.0, **keywords)
-    if _RELEASE not in grid.at_node:
-        grid.add_zeros(_RELEASE, at="node")
-    grid.at_node[_RELEASE][:] = depth
+    if RELEASE not in grid.at_node:
+        grid.add_zeros(RELEASE, at="node")
+    grid.at_node[RELEASE][:] = depth
     released = float(depth.sum() * grid.dx * grid.dy)
     elapsed, at_rest = 0.0, True
     if released > 0.0:

@@ -9,10 +9,21 @@ particles are added; nothing is allocated per time step.
 import numpy as np
 from numba import njit
 
-from .physics.neighbours import fill_cell_list
-
-X, Y, VX, VY, VOLUME, SOIL, DEPTH, AX, AY, REST_TIME, SOIL_GAIN = range(11)
-N_QUANTITIES = 11
+from ..physics.bundles import (  # noqa: F401  (the rows, named where the particles are)
+    AX,
+    AY,
+    DEPTH,
+    N_QUANTITIES,
+    REST_TIME,
+    SOIL,
+    SOIL_GAIN,
+    VOLUME,
+    VX,
+    VY,
+    X,
+    Y,
+)
+from ..physics.neighbours import fill_cell_list
 
 
 class ParticleSet:

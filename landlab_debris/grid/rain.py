@@ -37,8 +37,8 @@ import math
 
 import numpy as np
 
-from .particles import DEPTH, VOLUME, VX, VY, X, Y
-from .physics.rainfall import halves_fit, join_runoff, wet_depth_at_nodes
+from ..solver.particles import DEPTH, VOLUME, VX, VY, X, Y
+from ..physics.rainfall import halves_fit, join_runoff, wet_depth_at_nodes
 from .validate import node_parameter, require_number
 
 #: mm/hr to m/s.
@@ -230,7 +230,7 @@ class Rain:
     def join(self, particles, geometry, node_code, nominal_volume):
         """The pending rain of the wet cells joins the ``particles`` that wet them.
 
-        ``geometry`` is the raster's :class:`.solver.RasterGeometry`. A cell
+        ``geometry`` is the raster's :class:`~landlab_debris.solver.arrays.RasterGeometry`. A cell
         is wet where the flow has depth on the grid's kernel
         (:mod:`.physics.rainfall`). A particle that the rain made larger
         than it can resolve is split in two (:meth:`split_grown`). Returns

@@ -1,6 +1,6 @@
 """Ensembles and calibration of a case file: ``landlab-debris ensemble`` and ``calibrate``.
 
-A case file (:mod:`landlab_debris.case`) describes the base run; two more
+A case file (:mod:`landlab_debris.workflows.case`) describes the base run; two more
 tables describe the members::
 
     [ensemble]
@@ -36,7 +36,7 @@ tables describe the members::
     eroded = 1.0
     runout = 1.0
 
-:func:`check_tables` checks them when the case is loaded;
+:func:`check_ensemble_tables` checks them when the case is loaded;
 :func:`ensemble_case` and :func:`calibrate_case` run them and write the
 outputs.
 """
@@ -48,11 +48,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..case import CaseError, _json_safe, _resolve
-from .calibrate import _weights
-from .members import LogUniform, Normal, Uniform, grid_members, varied_names
+from .schema import CaseError, json_safe, resolve_path
+from ..ensemble.calibrate import _weights
+from ..ensemble.members import LogUniform, Normal, Uniform, grid_members, varied_names
 
-__all__ = ["check_tables", "ensemble_case", "calibrate_case", "raster_names"]
+__all__ = ["check_ensemble_tables", "ensemble_case", "calibrate_case", "raster_names"]
 
 _DISTRIBUTIONS = {"uniform": (Uniform, ("low", "high")),
                   "loguniform": (LogUniform, ("low", "high")),
@@ -127,7 +127,7 @@ def _check_names(prefix, parameters):
                                                 "release_factor or rain_factor)")
 
 
-def check_tables(tables, document):
+def check_ensemble_tables(tables, document):
     """Check the ``[ensemble]`` and ``[calibration]`` tables; parse their subtables in place.
 
     ``ensemble.parameters`` becomes a dict of distributions (or numbers),
@@ -193,11 +193,11 @@ def _members_of(case, members, seed):
     """The member table of a case: from its distributions or its CSV table."""
     import pandas as pd
 
-    from .members import sample_members, table_members
+    from ..ensemble.members import sample_members, table_members
 
     table = case.tables["ensemble"]
     if table["table"] is not None:
-        path = _resolve(case.path.parent, table["table"])
+        path = resolve_path(case.path.parent, table["table"])
         try:
             frame = pd.read_csv(path)
             frame = table_members(frame)
@@ -221,7 +221,7 @@ def _read_path(case, value):
     """
     if not isinstance(value, str):
         return value
-    path = _resolve(case.path.parent, value)
+    path = resolve_path(case.path.parent, value)
     try:
         lines = [line.replace(",", " ").split() for line in path.read_text().splitlines()
                  if line.strip() and not line.lstrip().startswith("#")]
@@ -245,11 +245,18 @@ def _read_path(case, value):
 
 
 def _base_of(case):
-    from .base import Base
+    from ..ensemble.base import Base
 
     table = case.tables["ensemble"]
-    return Base.from_case(case, path=_read_path(case, table["path"]),
-                          path_width=table["path_width"])
+    try:
+        return Base.from_case(case, path=_read_path(case, table["path"]),
+                              path_width=table["path_width"])
+    except ValueError as error:
+        if case.rain_schedule is None:
+            raise
+        # the ensemble refuses a rain schedule: said as the case file's error, on its key
+        key, _, message = str(error).partition(": ")
+        raise CaseError(key, message) from None
 
 
 def _member_folder(folder, fresh):
@@ -276,7 +283,7 @@ def ensemble_case(case, *, members=None, seed=None, scheduler=None, workers=None
 
     Parameters
     ----------
-    case : landlab_debris.case.Case
+    case : landlab_debris.workflows.case.Case
     members, seed : int, optional
         Instead of ``ensemble.members`` and ``ensemble.seed``.
     scheduler, workers : optional
@@ -290,11 +297,11 @@ def ensemble_case(case, *, members=None, seed=None, scheduler=None, workers=None
     -------
     xarray.Dataset
     """
-    from ..georaster import write_raster
-    from ..io import write_netcdf
-    from ..plot import plot_probability
-    from .reduce import reduce_members
-    from .run import run_members
+    from ..io.rasters import write_raster
+    from ..io.netcdf import write_netcdf
+    from ..io.plot import plot_probability
+    from ..ensemble.reduce import reduce_members
+    from ..ensemble.run import run_members
 
     table = case.tables["ensemble"]
     members = _members_of(case, members, seed)
@@ -358,7 +365,7 @@ def calibrate_case(case, *, observed=None, scheduler=None, workers=None, fresh=F
 
     Parameters
     ----------
-    case : landlab_debris.case.Case
+    case : landlab_debris.workflows.case.Case
     observed : str or path-like, optional
         The observed DoD raster, instead of ``calibration.observed``; on the
         DEM's pixels.
@@ -369,8 +376,8 @@ def calibrate_case(case, *, observed=None, scheduler=None, workers=None, fresh=F
     -------
     CalibrationResult
     """
-    from ..georaster import read_raster, values_at_nodes
-    from .calibrate import calibrate
+    from ..io.rasters import read_raster, values_at_nodes
+    from ..ensemble.calibrate import calibrate
 
     table = case.tables["calibration"]
     if table["parameters"] is None:
@@ -378,7 +385,7 @@ def calibrate_case(case, *, observed=None, scheduler=None, workers=None, fresh=F
     if observed is None:
         if table["observed"] is None:
             raise CaseError("calibration.observed", "required (or --observed)")
-        observed = _resolve(case.path.parent, table["observed"])
+        observed = resolve_path(case.path.parent, table["observed"])
     try:
         dod = values_at_nodes(read_raster(observed), case.dem)
     except (FileNotFoundError, ValueError) as error:
@@ -404,7 +411,7 @@ def calibrate_case(case, *, observed=None, scheduler=None, workers=None, fresh=F
               "constrained": {name: bool(found.constraints.loc[name, "constrained"])
                               for name in found.parameters},
               "warnings": found.warnings}
-    (folder / "calibration.json").write_text(json.dumps(_json_safe(record), indent=2) + "\n")
+    (folder / "calibration.json").write_text(json.dumps(json_safe(record), indent=2) + "\n")
     for name in ("calibration.csv", "calibration.json"):
         _say(stream, f"Wrote {folder / name}")
     _say(stream, "Best candidates")

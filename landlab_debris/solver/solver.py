@@ -22,18 +22,22 @@ elevation, the bed thickness and the per-node parameters, all updated in place.
 
 import math
 from contextlib import contextmanager
-from dataclasses import dataclass
 
 import numba
 import numpy as np
 
-from .bed import (
-    deposit_met_by_flow,
-    erode,
-    restart_stirred_clocks,
-    settle_and_remove,
-    take_back_deposit,
+from ..physics.integrate import REST_FROUDE, advance, carry_depth, stable_time_step
+from ..physics.mixing import MIXING_STABILITY, mix_particles
+from ..physics.neighbours import fill_cell_list
+from ..physics.sph import (
+    PAPER_STIFFNESS,
+    cell_reach,
+    depth_and_pressure,
+    pair_work,
+    variable_smoothing_lengths,
 )
+from ..physics.terrain import count_ghosts, fill_ghosts, image_offsets, near_wall_mask
+from .bed_exchange import BedExchange
 from .particles import (
     AX,
     AY,
@@ -48,127 +52,10 @@ from .particles import (
     Y,
     ParticleSet,
 )
-from .physics import erosion
-from .physics.friction import LINEAR, TAKAHASHI
-from .physics.integrate import (
-    HALTED,
-    advance,
-    carry_depth,
-    fire_turn,
-    stable_time_step,
-    subtract_layer_pressure,
-)
-from .physics.mixing import MIXING_STABILITY, mix_particles
-from .physics.neighbours import fill_cell_list
-from .physics.sph import (
-    MAX_SMOOTHING,
-    PAPER,
-    PAPER_CUTOFF,
-    PAPER_STIFFNESS,
-    SPH,
-    cell_reach,
-    depth_and_pressure,
-    pair_work,
-    variable_smoothing_lengths,
-)
-from .terrain import count_ghosts, fill_ghosts, image_offsets, near_wall_mask
+from .relax import Relaxation
 
 
-@dataclass(frozen=True)
-class RasterGeometry:
-    """What the kernels need to know of the raster."""
-
-    x0: float
-    y0: float
-    dx: float
-    nrows: int
-    ncols: int
-
-    @property
-    def cell_area(self):
-        return self.dx * self.dx
-
-    def args(self):
-        return self.x0, self.y0, self.dx, self.nrows, self.ncols
-
-
-@dataclass
-class GridArrays:
-    """The node arrays a sub-step reads and updates in place."""
-
-    surface: np.ndarray
-    thickness: np.ndarray
-    deposit: np.ndarray
-    erosion: np.ndarray
-    max_depth: np.ndarray
-    max_speed: np.ndarray
-    max_flux: np.ndarray
-    arrival: np.ndarray
-    node_code: np.ndarray
-    manning: np.ndarray
-    icr_max: np.ndarray
-    icr_bed: np.ndarray
-    arrival_depth: float = 0.0
-    clock: np.ndarray = None  # [event time (s) at the start of the next sub-step]
-    bed_strength: np.ndarray = None  # tau_0 / rho_w of the in-situ bed (m2/s2), shear law
-
-
-@dataclass(frozen=True)
-class Physics:
-    """Model constants, validated by the component."""
-
-    grav_accel: float
-    particle_spacing: float
-    particle_height: float
-    max_concentration: float
-    density_ratio: float  # rho_s / rho_w - 1
-    relation: int
-    yield_exponent: float
-    pressure_model: int
-    hydraulic_radius_is_depth: bool
-    project_on_slope: bool
-    kernel_support: float  # in units of d0
-    courant_number: float
-    settle_time: float
-    diffusion: float  # D (m2/s)
-    bed_layer_thickness: float  # top layer a flow must dilute to erode (m)
-    variable_smoothing: bool = False  # H_i from the local spacing (SPH only)
-    well_balanced: bool = False  # SPH: the free-surface pressure of docs/model.md Section 3
-    erosion_law: int = erosion.MIXING  # bed exchange: .physics.erosion.SHEAR or MIXING
-    erosion_coefficient: float = 0.0  # epsilon of the shear law
-    bed_saturation: float = 0.0  # pore-pressure ratio of the in-situ bed (shear law)
-
-    @property
-    def surface_pressure(self):
-        """Whether the pair pass returns the well-balanced free-surface gradient."""
-        return self.well_balanced and self.pressure_model == SPH
-
-    @property
-    def particle_volume(self):
-        return self.particle_height * self.particle_spacing**2
-
-    @property
-    def smoothing_length(self):
-        """The fixed smoothing length (m), and the smallest variable one."""
-        return 0.5 * self.kernel_support * self.particle_spacing
-
-    @property
-    def max_smoothing_length(self):
-        """The largest smoothing length (m) a particle can have."""
-        if self.variable_smoothing:
-            return max(MAX_SMOOTHING * self.particle_spacing, self.smoothing_length)
-        return self.smoothing_length
-
-    @property
-    def reach(self):
-        """Largest interaction distance (m): the cell size and the ghost reach."""
-        r = 2.0 * self.smoothing_length
-        if self.pressure_model == PAPER:
-            r = max(r, PAPER_CUTOFF * self.particle_spacing)
-        return r
-
-
-class ParticleSolver:
+class ParticleSolver(BedExchange, Relaxation):
     """Particles moving over a raster whose bed they may join.
 
     Parameters
@@ -450,7 +337,6 @@ class ParticleSolver:
     def _step(self, dt_max, arrays, bed):
         p = self.particles
         ph = self.physics
-        geo = self.geometry
         mixing = ph.diffusion > 0.0
         if self.substeps % SORT_INTERVAL == 0:
             p.sort_by_cell(ph.reach, self.scratch_row(p.n), self.cell_work_rows(p.n))
@@ -492,89 +378,6 @@ class ParticleSolver:
         with self.kernel_threads(self.particles.n, heavy=False):
             return int(_first_non_finite(self.particles.data, self.particles.n))
 
-    def settle(self, arrays, bed, settle_time, time, deposit_concentration=None):
-        """Tally the particles that left and let those at rest ``settle_time`` join the bed.
-
-        ``time`` is the event time at the end of the sub-step (for arrival times).
-        Deposits are laid at ``deposit_concentration`` (by default c_max: the
-        water beyond the pores stays a particle; 0: particles join whole),
-        see :func:`.bed.settle_and_remove`.
-        """
-        p = self.particles
-        ph = self.physics
-        geo = self.geometry
-        if deposit_concentration is None:
-            deposit_concentration = ph.max_concentration
-        restart_stirred_clocks(p.data, p.state, p.n, *geo.args(), self.body_reach,
-                               ph.grav_accel, REST_FROUDE, BODY_MOVING_FRACTION,
-                               DEBRIS_FRACTION * ph.max_concentration)
-        kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
-            p.data, p.state, p.n, settle_time, arrays.thickness, arrays.surface, bed.soil,
-            bed.water, bed.loose, bed.loose_soil, bed.loose_water, arrays.deposit,
-            arrays.max_depth, arrays.max_speed, arrays.node_code,
-            max(ph.smoothing_length, geo.dx), arrays.max_flux, arrays.arrival,
-            arrays.arrival_depth, time, *geo.args(), deposit_concentration,
-        )
-        p.n = kept
-        self.outflow_soil += out_s
-        self.outflow_water += out_w
-        self.deposited_soil += dep_s
-        self.deposited_water += dep_w
-
-    @property
-    def body_reach(self):
-        """Nodes (in rows and in columns) within which two soil particles belong to
-        one body of flow (:func:`.bed.restart_stirred_clocks`): the pair forces' reach."""
-        return max(1, int(math.ceil(self.physics.reach / self.geometry.dx - 1e-9)))
-
-    def take_back(self, arrays, bed):
-        """The deposit a dense moving flow runs into rejoins the flow as particles.
-
-        :func:`.bed.deposit_met_by_flow` marks the nodes, and
-        :func:`.bed.take_back_deposit` turns their deposit of this event
-        into particles at rest, so that a deposit is not a wall: the flow
-        pushes it through the pressure field, or it holds by its own yield
-        and joins the bed again once the flow around it is still.
-        """
-        p = self.particles
-        ph = self.physics
-        geo = self.geometry
-        if p.n == 0:
-            return
-        if self._met is None or self._met.size != geo.nrows * geo.ncols:
-            self._met = np.zeros(geo.nrows * geo.ncols, dtype=np.int8)
-        met = self._met
-        marked = deposit_met_by_flow(
-            p.data, p.state, p.n, arrays.deposit, bed.loose, arrays.surface, arrays.node_code,
-            arrays.icr_max, ph.max_concentration, ph.relation, ph.density_ratio, geo.dx,
-            geo.x0, geo.y0, geo.nrows, geo.ncols, ph.grav_accel, REST_FROUDE, met)
-        if marked == 0:
-            return
-        nodes = np.flatnonzero(met)
-        met[nodes] = 0
-        x, y, volume, soil, depth, soil_taken, water_taken = take_back_deposit(
-            nodes, arrays.thickness, arrays.surface, bed.soil, bed.water, bed.loose,
-            bed.loose_soil, bed.loose_water, arrays.deposit, geo.x0, geo.y0, geo.dx,
-            geo.ncols, ph.particle_volume, shift=int(round(1e3 * arrays.clock[0])))
-        if x.size == 0:
-            return
-        first = p.n
-        p.append(x, y, volume, soil)
-        p.data[DEPTH, first:p.n] = depth
-        # the bed gives back what the flow laid in it: deposition undone, not erosion
-        self.deposited_soil -= soil_taken
-        self.deposited_water -= water_taken
-        self.taken_back_soil += soil_taken
-
-    def deposit_all(self, arrays, bed):
-        """Let every particle join the bed where it is, now (a run whose time is up).
-
-        Whole: the water of a wet particle joins the bed with its soil.
-        """
-        p = self.particles
-        p.state[: p.n] = HALTED
-        self.settle(arrays, bed, 0.0, arrays.clock[0], deposit_concentration=0.0)
-
     def mix(self, particles, cells, dt, rate):
         """Soil-water exchange between particles over ``dt``, in shorter steps.
 
@@ -601,133 +404,12 @@ class ParticleSolver:
             soil[:n] = out
         self.mixing_substeps += parts
 
-    def exchange_with_bed(self, particles, dt, arrays, bed):
-        """Moving particles take up soil from the bed beneath them, or lay it down.
-
-        By the flow's basal shear (:func:`.physics.erosion.exchange`,
-        ``erosion_law="shear"``) or by the paper's mixing across the flow
-        depth (:func:`.bed.erode`, ``"mixing"``).
-        """
-        ph = self.physics
-        if ph.erosion_law == erosion.SHEAR:
-            self._exchange_by_shear(particles, dt, arrays, bed)
-            return
-        ent_s, ent_w = erode(
-            particles.data, particles.state, particles.n, dt, ph.diffusion,
-            ph.bed_layer_thickness, arrays.thickness,
-            arrays.surface, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
-            arrays.erosion, self.geometry.cell_area, arrays.icr_max, arrays.icr_bed,
-            ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
-            *self.geometry.args(), ph.grav_accel, REST_FROUDE,
-        )
-        self.entrained_soil += ent_s
-        self.entrained_water += ent_w
-
-    def _exchange_by_shear(self, particles, dt, arrays, bed):
-        """:func:`.physics.erosion.exchange` over ``dt``; tallies both ways."""
-        ph = self.physics
-        data = particles.data
-        ent_s, ent_w, dep_s, dep_w = erosion.exchange(
-            data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH],
-            data[REST_TIME], particles.state, particles.n, dt, arrays.surface,
-            arrays.thickness, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
-            arrays.erosion, arrays.deposit, self.geometry.cell_area, arrays.manning,
-            arrays.icr_max, arrays.icr_bed, arrays.bed_strength, ph.bed_saturation,
-            ph.bed_layer_thickness, ph.erosion_coefficient, ph.max_concentration, ph.relation,
-            ph.density_ratio, ph.yield_exponent, ph.hydraulic_radius_is_depth,
-            ph.particle_spacing, ph.project_on_slope, arrays.node_code, *self.geometry.args(), ph.grav_accel,
-            REST_FROUDE, self._exchange_work(), self.cell_work_rows(particles.n)[0],
-        )
-        self.entrained_soil += ent_s
-        self.entrained_water += ent_w
-        self.deposited_soil += dep_s
-        self.deposited_water += dep_w
-
-    def _exchange_work(self):
-        """The per-node work array of :func:`.physics.erosion.exchange`, made once."""
-        if getattr(self, "_erosion_work", None) is None:
-            geo = self.geometry
-            self._erosion_work = erosion.node_work(geo.nrows * geo.ncols)
-        return self._erosion_work
-
     def add_particles(self, batch):
         """Let a (relaxed) batch join the flow; it becomes the flow if there is none."""
         if self.particles.n == 0:
             self.particles = batch
         else:
             self.particles.extend(batch)
-
-    def relax(self, batch, node_code, max_steps, surface, manning, icr_max, layer,
-              tolerance=3e-6):
-        """Let a freshly seeded batch settle into a packing at rest.
-
-        The batch moves alone under what its pressure has beyond that of the
-        layer it was seeded from (``layer``, the thickness per node: its own
-        slope is physics for the flow to keep, the rest is seeding noise),
-        inside the cells it was seeded in (all other cells act as walls, so
-        the free edges of the layer do not spread before the flow starts),
-        and is driven to a minimum of that residual with FIRE (Bitzek et al.
-        2006, Phys. Rev. Lett. 97, 170201): inertial steps whose velocity is
-        turned towards the force and reset whenever it points uphill. It
-        stops once every particle's residual acceleration is below
-        ``tolerance * g`` (the component asks 3e-6 for water, 1 % of the
-        weakest yield for soil), once the largest residual has not fallen by
-        5 % in ``FIRE_PATIENCE`` steps, or after ``max_steps``; velocities are then
-        zero (docs/model.md Section 3: the seeding noise must not slosh
-        through the flow).
-
-        Returns the number of steps taken.
-        """
-        if max_steps <= 0 or batch.n == 0:
-            return 0
-        with self.caller_threads(batch.n):
-            return self._relax(batch, node_code, max_steps, surface, manning, icr_max, layer,
-                               tolerance)
-
-    def _relax(self, batch, node_code, max_steps, surface, manning, icr_max, layer, tolerance):
-        """The FIRE loop of :meth:`relax`."""
-        ph = self.physics
-        geo = self.geometry
-        alpha = FIRE_ALPHA_START
-        since_uphill = 0
-
-        def residual_forces():
-            self.compute_forces(batch, node_code, surface=surface)
-            data = batch.data
-            subtract_layer_pressure(data[X], data[Y], data[AX], data[AY], batch.n, layer,
-                                    node_code, *geo.args(), ph.grav_accel)
-
-        residual_forces()
-        dt = self.time_step(batch, RELAX_COURANT)  # FIRE's own, whatever the flow's
-        dt_max = FIRE_DT_GROWTH_LIMIT * dt
-        best, best_step = np.inf, 0
-        for step in range(max_steps):
-            uphill, a_max = fire_turn(batch.data[VX], batch.data[VY], batch.data[AX],
-                                      batch.data[AY], batch.n, alpha)
-            if a_max < tolerance * ph.grav_accel:
-                break
-            if a_max < FIRE_PROGRESS * best:
-                best, best_step = a_max, step
-            elif step - best_step > FIRE_PATIENCE:
-                # no progress: what is left is not noise (the mirror images at
-                # the inner corners of a ragged release are approximate)
-                break
-            if uphill:
-                dt *= 0.5
-                alpha = FIRE_ALPHA_START
-                since_uphill = 0
-            else:
-                since_uphill += 1
-                if since_uphill > 5:
-                    dt = min(1.1 * dt, dt_max)
-                    alpha *= 0.99
-            self.move(batch, dt, surface, node_code, manning, icr_max, gravity_on=False)
-            residual_forces()
-        batch.row(VX)[:] = 0.0
-        batch.row(VY)[:] = 0.0
-        batch.row(REST_TIME)[:] = 0.0
-        batch.state[: batch.n] = 0
-        return step + 1
 
     # -- saved state (landlab_debris.state) -----------------------------------
     #: The budget counters that make up the solver's state, with their types.
@@ -758,7 +440,7 @@ class ParticleSolver:
         state code per particle, every counter) before anything is written:
         on ``ValueError`` the solver is unchanged.
         """
-        from .validate import require_state
+        from .checks import require_state
 
         quantities = self.particles.data.shape[0]
         checked = require_state(state, "solver",
@@ -798,17 +480,6 @@ def _first_non_finite(data, n):
 #: the dam 10 % low at every d0, 1.5 and 2 smear the front (contour +6 to
 #: +23 % at d0 = 1 m).
 SMOOTHING_FACTOR = math.sqrt(2.0)
-#: Fraction of a body of flow's volume that moving keeps the whole body in
-#: the flow (:func:`.bed.restart_stirred_clocks`). Measured on St. Helens
-#: (runout 743-750 m, at rest after 340-410 s, three seeds): 0.25 froze a
-#: pausing front in one seed of three (595 m), 0.5 in all (576-597 m); 0.05
-#: and 0.1 agree.
-BODY_MOVING_FRACTION = 0.1
-#: Particles at least this fraction of max_concentration count as debris,
-#: which forms bodies of flow (:func:`.bed.restart_stirred_clocks`); muddier
-#: water runs past a deposit without pushing it, and in a rain event it links
-#: the deposits on a fan to the runoff in the channel for the whole storm.
-DEBRIS_FRACTION = 0.5
 #: Particles per chunk of the parallel loops' dynamic schedule.
 PARALLEL_CHUNK = 512
 #: Work vectors of a sub-step (:meth:`ParticleSolver.scratch_row`).
@@ -822,33 +493,6 @@ LIGHT_PARALLEL_MIN = 50_000
 #: than 0.2 d0 a step, so the order stays local for many steps; the reordering
 #: is serial).
 SORT_INTERVAL = 40
-#: Froude number below which a particle with a yield stress, on a node it
-#: cannot slide away from, counts as at rest: it creeps far slower than its
-#: own waves, as a deposit settling does, not a flow.
-REST_FROUDE = 0.1
-FIRE_ALPHA_START = 0.1
-#: Relaxation steps without progress (the largest residual falling below
-#: FIRE_PROGRESS of its best) after which it stops. A lake's relaxation stalls
-#: for up to about 500 steps before it goes on converging.
-FIRE_PATIENCE = 600
-FIRE_PROGRESS = 0.95
-FIRE_DT_GROWTH_LIMIT = 4.0
-#: Courant number of the relaxation's first step, whatever the flow's own: a
-#: FIRE started at the flow's step of 0.3-0.4 stalled short of its tolerance
-#: at 2-3 particles per cell, and the lake then moved at 1e-2 m/s.
-RELAX_COURANT = 0.2
 
 
-def relation_code(name):
-    return {"linear": LINEAR, "takahashi": TAKAHASHI}[name]
-
-
-def pressure_code(name):
-    return {"sph": SPH, "balanced": SPH, "paper": PAPER}[name]
-
-
-def erosion_law_code(name):
-    return {"shear": erosion.SHEAR, "mixing": erosion.MIXING}[name]
-
-
-__all__ = ["GridArrays", "ParticleSolver", "Physics", "RasterGeometry"]
+__all__ = ["ParticleSolver"]

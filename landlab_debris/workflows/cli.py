@@ -12,7 +12,7 @@
     landlab-debris --version
     python -m landlab_debris ...
 
-``run`` runs a case file (:mod:`landlab_debris.case`): a DEM of one's own,
+``run`` runs a case file (:mod:`landlab_debris.workflows.case`): a DEM of one's own,
 soil, release and water as rasters or constants, the component's
 parameters, and the outputs to write. A case file that does not check out
 (unknown key, missing raster, wrong shape, bad value) makes the command exit
@@ -24,18 +24,18 @@ and rain vary (its ``[ensemble]`` table) on a Dask cluster (a LocalCluster,
 or the scheduler at ``--scheduler``) and writes the probability maps as
 NetCDF and as rasters in the DEM's format; ``calibrate`` searches the
 parameters (``[calibration]``) whose run best matches an observed DEM of
-difference (:mod:`landlab_debris.ensemble.casefile`, docs/ensemble.md).
+difference (:mod:`landlab_debris.workflows.casefile`, docs/ensemble.md).
 
 ``demo`` runs the paper's two-step method on a synthetic catchment
-(:func:`landlab_debris.synthetic.catchment`,
-:func:`landlab_debris.workflow.two_step_event`): step 1 builds the valley's
+(:func:`landlab_debris.workflows.synthetic.catchment`,
+:func:`landlab_debris.workflows.two_step.two_step_event`): step 1 builds the valley's
 loose deposit from the soil of the steepest slopes, step 2 rains on it (an
 hour of 97 mm/hr by default) until a debris flow leaves the valley; it writes
 the maps and the soil past the valley mouth against time (``two_step.png``)
 and the figures (``two_step.json``) into the output folder, and prints them
 beside the Zhouqu figures of docs/model.md Section 11. ``demo --landslide``
 instead releases a landslide in a synthetic valley
-(:func:`landlab_debris.synthetic.valley`) and writes a map of the runout
+(:func:`landlab_debris.workflows.synthetic.valley`) and writes a map of the runout
 (``runout.png``) and the recorded time series (``runout.nc``).
 """
 
@@ -46,7 +46,7 @@ import sys
 import time
 from pathlib import Path
 
-from .summary import RUNOUT_DEPTH, runout_length
+from ..io.summary import RUNOUT_DEPTH, runout_length
 
 __all__ = ["main", "demo", "rain_demo", "runout_length"]
 
@@ -86,9 +86,9 @@ def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_heigh
     dict
         The summary: paths written and the figures printed.
     """
-    from . import DebrisFlowParticles
-    from .io import run_and_record, write_netcdf
-    from .plot import plot_runout
+    from ..component import DebrisFlowParticles
+    from ..io.netcdf import run_and_record, write_netcdf
+    from ..io.plot import plot_runout
     from .synthetic import landslide, valley
 
     def say(text=""):
@@ -186,14 +186,14 @@ def rain_demo(output="debris_flow_demo", duration=RAIN_DEMO["duration"],
     Returns
     -------
     dict
-        What :func:`~landlab_debris.workflow.two_step_event` returned, with
+        What :func:`~landlab_debris.workflows.two_step.two_step_event` returned, with
         the paths written (``png``, ``json``).
     """
     import json
 
-    from .plot import plot_two_step
+    from ..io.plot import plot_two_step
     from .synthetic import catchment
-    from .workflow import format_two_step, two_step_event
+    from .two_step import format_two_step, two_step_event
 
     def say(text=""):
         if stream is not None:
@@ -284,7 +284,7 @@ def _warnings_as_lines():
 def _ensemble_command(args):
     """``ensemble`` and ``calibrate``: the exit status."""
     from .case import CaseError, load_case
-    from .ensemble.casefile import calibrate_case, ensemble_case
+    from .casefile import calibrate_case, ensemble_case
 
     stream = None if args.quiet else sys.stdout
     if args.scheduler is not None and args.workers is not None:
@@ -331,7 +331,7 @@ def _load_quietly(load_case, args, stream):
 
 
 def _parser():
-    from . import __version__
+    from .._version import __version__
 
     parser = argparse.ArgumentParser(
         prog="landlab-debris",

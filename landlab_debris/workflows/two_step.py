@@ -1,7 +1,7 @@
 r"""The two-step method end to end: loose deposit, then rain (docs/model.md Section 8).
 
 :func:`two_step_event` runs the paper's workflow on a catchment: step 1
-(:func:`~landlab_debris.loose_deposit.settle_loose_deposit`) lets the soil of
+(:func:`~landlab_debris.workflows.loose_deposit.settle_loose_deposit`) lets the soil of
 the steep slopes run down without water and settle as the valley's loose
 deposit; step 2 rains on the catchment at a constant intensity, with mixing
 on, so that the runoff takes up that deposit and grows into a debris flow
@@ -13,8 +13,8 @@ runout beyond it, deposit volume and area. :func:`format_two_step` prints
 them beside the Zhouqu figures.
 
 The *valley mouth* is given as the region past it (``fan``: a node mask, or
-the :data:`~landlab_debris.synthetic.FAN` zone of a grid made by
-:func:`~landlab_debris.synthetic.catchment`). The soil *delivered past the
+the :data:`~landlab_debris.workflows.synthetic.FAN` zone of a grid made by
+:func:`~landlab_debris.workflows.synthetic.catchment`). The soil *delivered past the
 mouth* at a time is the soil (solids, m3) of the particles in that region,
 plus the soil that left the grid through its open boundaries (all of which
 lie past the mouth on a catchment), plus the net gain of soil of the bed in
@@ -29,9 +29,9 @@ import time
 
 import numpy as np
 
-from .component import DebrisFlowParticles
+from ..component import DebrisFlowParticles
 from .loose_deposit import settle_loose_deposit
-from .summary import RUNOUT_DEPTH
+from ..io.summary import RUNOUT_DEPTH
 from .synthetic import CHANNEL, FAN, ZONE, ZONES
 
 __all__ = ["two_step_event", "format_two_step", "ZHOUQU", "valley_mouth"]
@@ -94,12 +94,12 @@ def valley_mouth(grid, fan):
         Open nodes outside ``fan`` with a neighbour (D4) in it.
     apex : int
         Where the channel leaves the valley: the lowest of them on the
-        :data:`~landlab_debris.synthetic.CHANNEL` zone when the grid has the
+        :data:`~landlab_debris.workflows.synthetic.CHANNEL` zone when the grid has the
         field ``catchment__zone``, else the lowest of them.
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import CHANNEL, FAN, ZONE, catchment
+    >>> from landlab_debris.workflows.synthetic import CHANNEL, FAN, ZONE, catchment
     >>> grid = catchment((40, 30), 10.0)
     >>> mouth, apex = valley_mouth(grid, grid.at_node[ZONE] == FAN)
     >>> bool(grid.at_node[ZONE][apex] == CHANNEL), bool(apex in mouth)
@@ -162,13 +162,13 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
         Length of step 2 (s): the rain lasts as long.
     fan : array_like of bool or str, optional
         The region past the valley mouth (node mask or field name); defaults
-        to the :data:`~landlab_debris.synthetic.FAN` zone of the field
+        to the :data:`~landlab_debris.workflows.synthetic.FAN` zone of the field
         ``catchment__zone``.
     steeper_than, sources : optional
         Step 1's sources: all the soil of core nodes steeper than
         ``steeper_than`` (default), or ``sources`` (depths per node, or a
         field name), which wins when given. See
-        :func:`~landlab_debris.loose_deposit.settle_loose_deposit`.
+        :func:`~landlab_debris.workflows.loose_deposit.settle_loose_deposit`.
     interval : float, optional
         Time (s) between the records of step 2 (and between calls of
         ``run_one_step``).
@@ -213,7 +213,7 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import catchment
+    >>> from landlab_debris.workflows.synthetic import catchment
     >>> grid = catchment((24, 16), 10.0, branches=2)
     >>> result = two_step_event(grid, 97.0, 60.0, interval=30.0, settle_max_time=60.0)
     >>> result["times"].tolist()

@@ -27,7 +27,7 @@ no high- or medium-priority failure; the tests check it.
 
 Budget variables are named ``<material>_<term>``, e.g. ``soil_moving``,
 ``soil_bed``, ``soil_outflow``, ``water_relative_error``; the terms are those
-of :class:`~landlab_debris.budget.VolumeBudget`.
+of :class:`~landlab_debris.solver.budget.VolumeBudget`.
 """
 
 import dataclasses
@@ -41,9 +41,9 @@ import xarray as xr
 from landlab import Component, NodeStatus
 from tqdm import tqdm
 
-from .budget import VolumeBudget
-from .component import DebrisFlowParticles
-from .validate import node_parameter
+from ..solver.budget import VolumeBudget
+from ..component import DebrisFlowParticles
+from ..grid.validate import node_parameter
 
 __all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING",
            "cf_crs", "map_coordinates", "map_variables", "global_attributes"]
@@ -175,7 +175,7 @@ class Recorder:
     --------
     >>> import numpy as np
     >>> from landlab_debris import DebrisFlowParticles
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (25.0, 110.0), 12.0, 2.0)
     >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)
@@ -485,7 +485,7 @@ def _require_positive(name, value):
 
 
 def _version():
-    from . import __version__
+    from .._version import __version__
 
     return __version__
 
@@ -543,7 +543,7 @@ def run_and_record(flow, duration, interval, fields=None, progress=None, *, unti
     Examples
     --------
     >>> from landlab_debris import DebrisFlowParticles
-    >>> from landlab_debris.synthetic import landslide, valley
+    >>> from landlab_debris.workflows.synthetic import landslide, valley
     >>> grid = valley((30, 12), 5.0)
     >>> _ = landslide(grid, (25.0, 110.0), 12.0, 2.0)
     >>> flow = DebrisFlowParticles(grid, critical_slope=0.15)

@@ -11,7 +11,7 @@ released or entrained (``debris_flow__erosion_depth > 0``) is drawn on both.
 :func:`plot_particles` draws the particles coloured by their soil
 concentration, :func:`plot_time_series` the volumes and the front of a
 recorded run against time, :func:`plot_two_step` the two steps of a rainfall
-event (:mod:`landlab_debris.workflow`), and :func:`animate` writes a recorded run as an
+event (:mod:`landlab_debris.workflows.two_step`), and :func:`animate` writes a recorded run as an
 animated GIF (through Pillow) or MP4 (when ffmpeg is installed).
 
 Every function that is given a ``path`` draws with matplotlib's Agg renderer
@@ -31,7 +31,7 @@ _PANELS = (
 
 
 def _units(name):
-    from .component import DebrisFlowParticles
+    from ..component import DebrisFlowParticles
 
     return DebrisFlowParticles.var_units(name)
 
@@ -64,7 +64,7 @@ def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=No
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import valley
+    >>> from landlab_debris.workflows.synthetic import valley
     >>> grid = valley((30, 12), 5.0)
     >>> for name in ("debris_flow__max_flow_depth", "debris_flow__deposit_thickness"):
     ...     _ = grid.add_zeros(name, at="node")
@@ -284,7 +284,7 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120, tit
 
     Examples
     --------
-    >>> from landlab_debris.synthetic import valley
+    >>> from landlab_debris.workflows.synthetic import valley
     >>> grid = valley((30, 12), 5.0)
     >>> speed = grid.add_zeros("debris_flow__max_speed", at="node")
     >>> speed[100:110] = 3.0
@@ -380,7 +380,7 @@ def plot_probability(dataset, path=None, *, thresholds=None, speed=False, dpi=12
     Examples
     --------
     >>> import numpy as np, xarray as xr
-    >>> from landlab_debris.synthetic import valley
+    >>> from landlab_debris.workflows.synthetic import valley
     >>> grid = valley((30, 12), 5.0)
     >>> p = np.zeros((2, 30, 12))
     >>> p[:, 10:20, 4:8] = [[[0.5]], [[0.25]]]
@@ -423,7 +423,7 @@ def plot_probability(dataset, path=None, *, thresholds=None, speed=False, dpi=12
 
 
 def _field_units(grid, name):
-    from .component import DebrisFlowParticles
+    from ..component import DebrisFlowParticles
 
     if name in DebrisFlowParticles._info:
         return DebrisFlowParticles.var_units(name)
@@ -480,10 +480,10 @@ def plot_time_series(dataset, path=None, *, front=None, hydrograph=False, dpi=12
         Save the figure there as PNG.
     front : array_like, optional
         Distance of the front at each snapshot (m), e.g. from
-        :func:`landlab_debris.summary.front_distance`: drawn on a second axis.
+        :func:`landlab_debris.io.summary.front_distance`: drawn on a second axis.
     hydrograph : bool, optional
         Add a panel of the discharge of water and of soil through the open
-        boundaries against time (:func:`landlab_debris.summary.outlet_hydrograph`),
+        boundaries against time (:func:`landlab_debris.io.summary.outlet_hydrograph`),
         with its peak marked: the figure of a rain event.
     dpi : int, optional
         Resolution of the saved PNG.
@@ -632,7 +632,7 @@ def animate(dataset, path, *, field="debris_flow__flow_depth", threshold=0.01, f
 
 
 def plot_two_step(result, path=None, *, threshold=0.05, dpi=120):
-    """Four panels of a two-step run (:func:`landlab_debris.workflow.two_step_event`).
+    """Four panels of a two-step run (:func:`landlab_debris.workflows.two_step.two_step_event`).
 
     Step 1's loose deposit (the change of ``soil__depth`` it made), step 2's
     largest flow depth and net bed change, each over a hillshade with the

@@ -16,6 +16,16 @@ RAIN = "rainfall__flux"
 #: Loose deposit (left by flows) at the top of ``soil__depth``.
 LOOSE = "debris_flow__loose_deposit_thickness"
 
+#: Name of the node field of :func:`.workflows.synthetic.catchment` that
+#: holds the zone codes (:func:`.io.summary.by_zone` reads it).
+ZONE = "catchment__zone"
+#: Zone codes of :func:`.workflows.synthetic.catchment`: slopes and ridges,
+#: the floor of an upper branch, the floor of the lower channel, the fan
+#: below the valley mouth.
+HILLSLOPE, BRANCH, CHANNEL, FAN = 0, 1, 2, 3
+#: Names of the zone codes.
+ZONES = {HILLSLOPE: "hillslope", BRANCH: "upper branches", CHANNEL: "lower channel", FAN: "fan"}
+
 FIELDS = {
     "topographic__elevation": {
         "dtype": float,

@@ -15,9 +15,9 @@ from typing import NamedTuple
 import numpy as np
 
 from .fields import RELEASE
-from .physics.sph import PAPER
+from ..physics.sph import PAPER
 from .seeding import layer_particles
-from .terrain import INTERIOR, WALL
+from ..physics.terrain import INTERIOR, WALL
 
 #: Largest pressure imbalance (in g) left in a relaxed batch of water.
 WATER_RELAXATION = 3e-6

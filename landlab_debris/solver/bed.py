@@ -53,11 +53,11 @@ import numpy as np
 from numba import njit
 
 from .particles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
-from .physics.erosion import take_from_column
-from .physics.friction import concentration_of
-from .physics.integrate import HALTED, LEFT, MOVING, rest_speed_squared
-from .physics.kernel import wendland
-from .terrain import INTERIOR, downhill_slope, node_of
+from ..physics.erosion import take_from_column
+from ..physics.friction import concentration_of
+from ..physics.integrate import HALTED, LEFT, MOVING, rest_speed_squared
+from ..physics.kernel import wendland
+from ..physics.terrain import INTERIOR, downhill_slope, node_of
 
 
 class Bed:
@@ -176,7 +176,7 @@ class Bed:
         Every array is checked (present, one finite value per node) before
         any is written: on ``ValueError`` the bed is unchanged.
         """
-        from .validate import require_state
+        from .checks import require_state
 
         shape = self.soil.shape
         checked = require_state(state, "bed", {name: shape for name in self.STATE_ARRAYS})

@@ -26,9 +26,9 @@ import math
 
 import numpy as np
 
-from .particles import SOIL, SOIL_GAIN, VOLUME, VX, VY, X, Y
-from .physics.sph import kernel_sums_at_points
-from .terrain import WALL
+from ..solver.particles import SOIL, SOIL_GAIN, VOLUME, VX, VY, X, Y
+from ..physics.sph import kernel_sums_at_points
+from ..physics.terrain import WALL
 
 
 def flow_at_nodes(solver, node_code, depth, speed, concentration):

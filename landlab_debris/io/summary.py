@@ -26,6 +26,8 @@ import math
 
 import numpy as np
 
+from ..grid.fields import ZONE, ZONES
+
 __all__ = ["RUNOUT_DEPTH", "SHORT_RUNOUT_CELLS", "SLOPE_ZONES", "runout_length",
            "flow_path", "front_distance", "outlet_hydrograph", "by_zone", "event_summary",
            "short_runout_warning", "format_summary"]
@@ -269,7 +271,7 @@ def by_zone(grid):
     """Erosion and deposition (m3) in each zone of the terrain.
 
     The zones are those of the field ``catchment__zone`` where the grid has
-    it (:data:`landlab_debris.synthetic.ZONES`), else the slope zones of
+    it (:data:`landlab_debris.workflows.synthetic.ZONES`), else the slope zones of
     :data:`SLOPE_ZONES`, from the terrain before the event
     (``topographic__elevation`` less ``debris_flow__net_bed_change``).
 
@@ -297,8 +299,6 @@ def by_zone(grid):
     >>> zones["steeper than 15 deg (erosion)"]
     {'eroded': 100.0, 'deposited': 0.0}
     """
-    from .synthetic import ZONE, ZONES
-
     f = grid.at_node
     area = grid.dx * grid.dy
     open_nodes = grid.status_at_node != 4

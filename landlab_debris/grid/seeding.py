@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from .particles import ParticleSet
+from ..solver.particles import ParticleSet
 
 #: Lattice sites seeded at once: bounds the seeding's temporary arrays.
 CHUNK_SITES = 1 << 17

@@ -1,0 +1,66 @@
+"""The named bundles the kernels take, instead of dozens of positional arrays.
+
+numba passes a namedtuple of arrays and numbers to a jitted function as one
+argument, and a kernel reads ``raster.dx`` or ``bed.loose`` from it at no
+cost, so that a kernel's signature says what it touches: the particles'
+arrays (``data``, ``state``, ``n``: one row of ``data`` per quantity below),
+the raster (:class:`Raster`), the bed columns (:class:`BedColumns`), the
+per-node parameters (:class:`NodeParameters`), the cell list
+(:class:`CellList`) and the model's constants (:class:`Constants`). Kernels
+unpack what they use at their top, so that the loops are the ones they were.
+
+The solver builds the bundles (:mod:`landlab_debris.solver.arrays`); a
+bundle of arrays holds views, so a kernel that writes ``bed.thickness``
+writes the solver's own array.
+"""
+
+from collections import namedtuple
+
+#: Rows of the particles' (quantity, particle) array: position (m), velocity
+#: (m/s), volume of mixture and of soil (m3), kernel depth (m), pressure
+#: acceleration (m/s2), time held at rest (s) and soil gain rate (m3/s).
+X, Y, VX, VY, VOLUME, SOIL, DEPTH, AX, AY, REST_TIME, SOIL_GAIN = range(11)
+N_QUANTITIES = 11
+
+#: The raster: the x and y of node 0 (m), the node spacing (m), the rows and
+#: the columns of nodes.
+Raster = namedtuple("Raster", "x0 y0 dx nrows ncols")
+
+#: A cell list (:func:`.neighbours.fill_cell_list`): the origin (m), the cells
+#: across and up, the cell size (m), the start of each cell's items in
+#: ``items`` (ncx * ncy + 1) and the items, point indices sorted by cell.
+CellList = namedtuple("CellList", "origin_x origin_y ncx ncy cell_size start items")
+
+#: The bed columns, one value per node, updated in place: the thickness of
+#: soil above bedrock and the surface elevation (m); the in-situ bed's soil
+#: and water (m3); the loose deposit's thickness (m), soil and water (m3);
+#: this event's erosion depth and deposit thickness (m); and the cell area (m2).
+BedColumns = namedtuple("BedColumns", "thickness surface soil water loose loose_soil "
+                                      "loose_water erosion deposit cell_area")
+
+#: Per-node parameters: the node codes (:mod:`.terrain`: interior, outlet,
+#: wall), Manning's n (s/m^(1/3)), the critical slope at c_max of the flow
+#: and the loose deposit, and of the in-situ bed, and the in-situ bed's
+#: critical shear stress over the water density (m2/s2; the shear law).
+NodeParameters = namedtuple("NodeParameters", "node_code manning icr_max icr_bed strength")
+
+#: The model's constants (the solver's ``Physics``, as numbers): gravity
+#: (m/s2), the particle spacing d0 and height h0 (m), a particle's volume
+#: (m3), the fixed smoothing length H (m), c_max, the submerged density
+#: ratio rho_s / rho_w - 1, the yield relation's code and exponent, whether
+#: the hydraulic radius is the depth, whether forces are projected on the
+#: slope, the pressure model's code, whether the well-balanced pressure is
+#: on, the mixing diffusion D (m2/s), the bed's top layer (m), the erosion
+#: law's code, its coefficient and the bed's pore-pressure ratio, and the
+#: Froude number below which a yielding particle is at rest.
+Constants = namedtuple(
+    "Constants",
+    "grav_accel particle_spacing particle_height particle_volume smoothing_length "
+    "c_max density_ratio relation yield_exponent hydraulic_radius_is_depth project_on_slope "
+    "pressure_model surface_pressure diffusion bed_layer_thickness erosion_law "
+    "erosion_coefficient bed_saturation rest_froude",
+)
+
+__all__ = ["Raster", "CellList", "BedColumns", "NodeParameters", "Constants",
+           "N_QUANTITIES", "X", "Y", "VX", "VY", "VOLUME", "SOIL", "DEPTH", "AX", "AY",
+           "REST_TIME", "SOIL_GAIN"]
