@@ -67,7 +67,7 @@ def timed(name, function):
 
 def instrument():
     """Wrap the stages of a sub-step in timers (module globals and methods)."""
-    from landlab_debris import particles, solver
+    from landlab_debris.solver import bed_exchange, particles, solver
 
     solver_globals = {
         "variable_smoothing_lengths": "smoothing",
@@ -84,9 +84,10 @@ def instrument():
         "image_offsets": "ghosts",
         "_first_non_finite": "checks",
     }
-    for attribute, name in solver_globals.items():
-        if hasattr(solver, attribute):
-            setattr(solver, attribute, timed(name, getattr(solver, attribute)))
+    for module in (solver, bed_exchange):  # the modules whose globals a sub-step calls
+        for attribute, name in solver_globals.items():
+            if hasattr(module, attribute):
+                setattr(module, attribute, timed(name, getattr(module, attribute)))
     particles.ParticleSet.sort_by_cell = timed("sort", particles.ParticleSet.sort_by_cell)
     solver.ParticleSolver.smoothing_with_ghosts = timed(
         "ghosts", solver.ParticleSolver.smoothing_with_ghosts)
