@@ -12,7 +12,9 @@ released or entrained (``debris_flow__erosion_depth > 0``) is drawn on both.
 concentration, :func:`plot_time_series` the volumes and the front of a
 recorded run against time, :func:`plot_two_step` the two steps of a rainfall
 event (:mod:`landlab_debris.workflows.two_step`), and :func:`animate` writes a recorded run as an
-animated GIF (through Pillow) or MP4 (when ffmpeg is installed).
+animated GIF (through Pillow) or MP4 (when ffmpeg is installed). The two
+pictures against time live in :mod:`.time_series` and the pieces every
+picture shares (figure, hillshade, ticks) in :mod:`.figures`; all are here.
 
 Every function that is given a ``path`` draws with matplotlib's Agg renderer
 and needs no display.
@@ -21,6 +23,10 @@ and needs no display.
 import numpy as np
 from landlab import NodeStatus
 
+from .figures import (STYLE, coordinate_ticks, extent_of, field_units, figure_size, fill_closed,
+                      hillshade, new_figure, nice_interval)
+from .time_series import animate, plot_time_series
+
 __all__ = ["plot_runout", "plot_maps", "plot_particles", "plot_time_series", "animate",
            "plot_two_step", "plot_probability"]
 
@@ -28,12 +34,6 @@ _PANELS = (
     ("debris_flow__max_flow_depth", "Largest flow depth", "viridis"),
     ("debris_flow__deposit_thickness", "Deposit thickness", "magma_r"),
 )
-
-
-def _units(name):
-    from ..component import DebrisFlowParticles
-
-    return DebrisFlowParticles.var_units(name)
 
 
 def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=None, dpi=150):
@@ -85,16 +85,7 @@ def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=No
             raise ValueError(f"{name}: required node field is missing from the grid")
 
     if ax is None:
-        if path is not None:
-            from matplotlib.backends.backend_agg import FigureCanvasAgg
-            from matplotlib.figure import Figure
-
-            fig = Figure(figsize=_figure_size(grid), layout="constrained")
-            FigureCanvasAgg(fig)
-        else:
-            import matplotlib.pyplot as plt
-
-            fig = plt.figure(figsize=_figure_size(grid), layout="constrained")
+        fig = new_figure(path, figure_size(grid))
         axes = fig.subplots(1, 2, sharex=True, sharey=True)
     else:
         axes = list(ax)
@@ -104,17 +95,15 @@ def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=No
 
     closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
     z = np.asarray(grid.at_node["topographic__elevation"], dtype=float).reshape(grid.shape)
-    z_fill = _fill_closed(z, closed)
+    z_fill = fill_closed(z, closed)
     shade = LightSource(azdeg=315, altdeg=50).hillshade(z_fill, vert_exag=1.0,
                                                         dx=grid.dx, dy=grid.dy)
-    half = 0.5 * grid.dx
-    extent = (grid.x_of_node.min() - half, grid.x_of_node.max() + half,
-              grid.y_of_node.min() - half, grid.y_of_node.max() + half)
+    extent = extent_of(grid)
     xs = grid.x_of_node.reshape(grid.shape)[0]
     ys = grid.y_of_node.reshape(grid.shape)[:, 0]
     relief = np.nanmax(z_fill) - np.nanmin(z_fill)
     if contour_interval is None:
-        contour_interval = _nice_interval(relief / 10.0) if relief > 0 else 1.0
+        contour_interval = nice_interval(relief / 10.0) if relief > 0 else 1.0
     levels = np.arange(np.floor(np.nanmin(z_fill) / contour_interval) * contour_interval,
                        np.nanmax(z_fill) + contour_interval, contour_interval)
     eroded = None
@@ -138,114 +127,16 @@ def plot_runout(grid, path=None, ax=None, *, threshold=0.01, contour_interval=No
             axis.legend(handles=[Line2D([], [], color="tab:red", linewidth=1.0,
                                         label="released or eroded ground")],
                         loc="lower right", fontsize="small", framealpha=0.8)
-        fig.colorbar(mappable, ax=axis, label=f"{title.lower()} ({_units(name)})",
-                     shrink=0.85)
+        fig.colorbar(mappable, ax=axis,
+                     label=f"{title.lower()} ({field_units(grid, name)})", shrink=0.85)
         axis.set_title(title)
         axis.set_aspect("equal")
-        _coordinate_ticks(axis, fig, len(axes))
+        coordinate_ticks(axis, fig, len(axes))
     axes[0].set_ylabel("y (m)")
 
     if path is not None:
         fig.savefig(path, dpi=dpi, format="png")
     return fig
-
-
-def _coordinate_ticks(axis, fig, columns, *, ylabel=False):
-    """Map coordinates that stay readable: few x ticks, plain numbers, turned when long.
-
-    Projected coordinates have six or seven digits; on a panel a few inches
-    wide, more than about three of them run into each other, so the number
-    of x ticks follows the panel's width and long labels are turned.
-    """
-    from matplotlib.ticker import MaxNLocator
-
-    width = fig.get_size_inches()[0] / max(1, columns)
-    axis.xaxis.set_major_locator(MaxNLocator(nbins=max(2, int(width // 1.6)), prune=None))
-    axis.yaxis.set_major_locator(MaxNLocator(nbins=5))
-    axis.ticklabel_format(useOffset=False, style="plain")
-    axis.tick_params(axis="x", labelrotation=30)
-    for label in axis.get_xticklabels():
-        label.set_horizontalalignment("right")
-    axis.set_xlabel("x (m)")
-    if ylabel:
-        axis.set_ylabel("y (m)")
-
-
-def _figure_size(grid, width=10.0):
-    """Width and height (inches) that fit two panels of the grid's aspect."""
-    aspect = (grid.shape[0] * grid.dy) / (grid.shape[1] * grid.dx)
-    height = 0.5 * width * 0.75 * aspect + 1.0
-    return width, float(np.clip(height, 3.0, 10.0))
-
-
-def _fill_closed(z, closed, passes=3):
-    """Elevations with closed nodes filled from their open neighbours, for shading.
-
-    A few passes of neighbour means fill the margin that the hillshade's
-    gradient sees; what remains is set to the mean of the open nodes.
-    """
-    z = np.where(closed, np.nan, np.asarray(z, dtype=float))
-    if not np.any(~np.isnan(z)):
-        return np.zeros_like(z)
-    for _ in range(passes):
-        missing = np.isnan(z)
-        if not np.any(missing):
-            break
-        padded = np.pad(z, 1, constant_values=np.nan)
-        neighbours = np.stack([padded[:-2, 1:-1], padded[2:, 1:-1],
-                               padded[1:-1, :-2], padded[1:-1, 2:]])
-        count = np.sum(~np.isnan(neighbours), axis=0)
-        total = np.nansum(neighbours, axis=0)
-        fill = missing & (count > 0)
-        z[fill] = total[fill] / count[fill]
-    return np.where(np.isnan(z), np.nanmean(z), z)
-
-
-def _nice_interval(step):
-    """Round a positive step to 1, 2 or 5 times a power of ten."""
-    power = 10.0 ** np.floor(np.log10(step))
-    for factor in (1.0, 2.0, 5.0, 10.0):
-        if step <= factor * power:
-            return factor * power
-    return 10.0 * power
-
-
-_STYLE = {
-    "debris_flow__max_speed": ("Largest speed", "plasma", False),
-    "debris_flow__max_momentum_flux": ("Largest momentum flux", "inferno_r", False),
-    "debris_flow__arrival_time": ("Arrival time", "viridis_r", False),
-    "debris_flow__net_bed_change": ("Net bed change", "RdBu", True),
-    "debris_flow__flow_depth": ("Flow depth", "viridis", False),
-}
-
-
-def _new_figure(path, size):
-    if path is not None:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=size, layout="constrained")
-        FigureCanvasAgg(fig)
-        return fig
-    import matplotlib.pyplot as plt
-
-    return plt.figure(figsize=size, layout="constrained")
-
-
-def _hillshade(axis, grid, closed, extent):
-    from matplotlib.colors import LightSource
-
-    z = np.asarray(grid.at_node["topographic__elevation"], dtype=float).reshape(grid.shape)
-    shade = LightSource(azdeg=315, altdeg=50).hillshade(_fill_closed(z, closed),
-                                                        vert_exag=1.0, dx=grid.dx, dy=grid.dy)
-    axis.imshow(np.ma.masked_array(shade, mask=closed), cmap="gray", origin="lower",
-                extent=extent, vmin=-0.5, vmax=1.3, interpolation="nearest")
-
-
-def _extent(grid):
-    half = 0.5 * grid.dx
-    return (grid.x_of_node.min() - half, grid.x_of_node.max() + half,
-            grid.y_of_node.min() - half, grid.y_of_node.max() + half)
 
 
 def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120, titles=None,
@@ -300,20 +191,20 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120, tit
             raise ValueError(f"{name}: required node field is missing from the grid")
     rows = -(-len(names) // columns)
     cols = min(columns, len(names))
-    width, height = _figure_size(grid, width=5.0 * cols)
-    fig = _new_figure(path, (width, height * rows))
+    width, height = figure_size(grid, width=5.0 * cols)
+    fig = new_figure(path, (width, height * rows))
     axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, sharey=True, squeeze=False)
                          ).ravel()
     closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
-    extent = _extent(grid)
+    extent = extent_of(grid)
     if titles is not None and len(titles) != len(names):
         raise ValueError(f"titles: expected {len(names)}, got {len(titles)}")
     for k, (axis, name) in enumerate(zip(axes, names)):
-        title, colours, diverging = _STYLE.get(name, (name.split("__")[-1].replace("_", " ")
+        title, colours, diverging = STYLE.get(name, (name.split("__")[-1].replace("_", " ")
                                                       .capitalize(), "viridis", False))
         title = title if titles is None else titles[k]
         colours = colours if cmap is None else cmap
-        _hillshade(axis, grid, closed, extent)
+        hillshade(axis, grid, closed, extent)
         values = np.asarray(grid.at_node[name], dtype=float).reshape(grid.shape)
         hidden = closed | ~np.isfinite(values) | (np.abs(np.nan_to_num(values)) < threshold)
         shown = values[~hidden]
@@ -329,11 +220,11 @@ def plot_maps(grid, names, path=None, *, threshold=1e-3, columns=2, dpi=120, tit
         image = axis.imshow(np.ma.masked_array(values, mask=hidden), cmap=colours,
                             origin="lower", extent=extent, vmin=low, vmax=high,
                             interpolation="nearest")
-        units = _field_units(grid, name)
+        units = field_units(grid, name)
         fig.colorbar(image, ax=axis, label=f"{title.lower()} ({units})", shrink=0.85)
         axis.set_title(title)
         axis.set_aspect("equal")
-        _coordinate_ticks(axis, fig, cols, ylabel=k % cols == 0)
+        coordinate_ticks(axis, fig, cols, ylabel=k % cols == 0)
     for axis in axes[len(names):]:
         axis.set_visible(False)
     if path is not None:
@@ -422,15 +313,6 @@ def plot_probability(dataset, path=None, *, thresholds=None, speed=False, dpi=12
                      limits=(0.0, 1.0), cmap="YlOrRd")
 
 
-def _field_units(grid, name):
-    from ..component import DebrisFlowParticles
-
-    if name in DebrisFlowParticles._info:
-        return DebrisFlowParticles.var_units(name)
-    units = grid.at_node.units.get(name) if hasattr(grid.at_node, "units") else None
-    return units if units and units != "?" else "-"
-
-
 def plot_particles(flow, path=None, *, size=4.0, dpi=120):
     """Draw the moving particles over a hillshade, coloured by soil concentration.
 
@@ -450,11 +332,11 @@ def plot_particles(flow, path=None, *, size=4.0, dpi=120):
     matplotlib.figure.Figure
     """
     grid = flow.grid
-    fig = _new_figure(path, _figure_size(grid, width=6.0))
+    fig = new_figure(path, figure_size(grid, width=6.0))
     axis = fig.subplots()
     closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
-    extent = _extent(grid)
-    _hillshade(axis, grid, closed, extent)
+    extent = extent_of(grid)
+    hillshade(axis, grid, closed, extent)
     p = flow.particles
     points = axis.scatter(p["x"], p["y"], c=p["c"], s=size, cmap="copper_r", vmin=0.0,
                           vmax=flow.max_concentration, linewidths=0)
@@ -467,168 +349,6 @@ def plot_particles(flow, path=None, *, size=4.0, dpi=120):
     if path is not None:
         fig.savefig(path, dpi=dpi, format="png")
     return fig
-
-
-def plot_time_series(dataset, path=None, *, front=None, hydrograph=False, dpi=120):
-    """Volumes of a recorded run against time, with the front of a slide or the outlet hydrograph.
-
-    Parameters
-    ----------
-    dataset : xarray.Dataset
-        From :func:`landlab_debris.io.run_and_record` (budget variables).
-    path : str or path-like, optional
-        Save the figure there as PNG.
-    front : array_like, optional
-        Distance of the front at each snapshot (m), e.g. from
-        :func:`landlab_debris.io.summary.front_distance`: drawn on a second axis.
-    hydrograph : bool, optional
-        Add a panel of the discharge of water and of soil through the open
-        boundaries against time (:func:`landlab_debris.io.summary.outlet_hydrograph`),
-        with its peak marked: the figure of a rain event.
-    dpi : int, optional
-        Resolution of the saved PNG.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        Its axes: the volumes, then the front's (if given), then the
-        hydrograph's (if asked).
-
-    Examples
-    --------
-    >>> import xarray as xr
-    >>> zero = ("time", [0.0, 0.0, 0.0])
-    >>> ds = xr.Dataset({f"{m}_{t}": zero for m in ("soil", "water")
-    ...                  for t in ("moving", "deposited", "outflow", "entrained")},
-    ...                 coords={"time": [0.0, 5.0, 10.0]})
-    >>> ds["water_outflow"] = ("time", [0.0, 10.0, 15.0])
-    >>> fig = plot_time_series(ds, hydrograph=True)
-    >>> fig.axes[1].get_ylabel(), fig.axes[1].get_legend() is not None
-    ('discharge (m3/s)', True)
-    >>> import matplotlib.pyplot as plt
-    >>> plt.close(fig)
-    """
-    from .summary import _seconds, outlet_hydrograph
-
-    fig = _new_figure(path, (7.0, 6.5 if hydrograph else 4.0))
-    axes = np.atleast_1d(fig.subplots(2 if hydrograph else 1, 1, sharex=bool(hydrograph)))
-    axis = axes[0]
-    t = _seconds(dataset["time"].values)
-    for label, terms in (("moving", ("moving",)), ("deposited", ("deposited",)),
-                         ("out of the grid", ("outflow",)), ("entrained", ("entrained",))):
-        volume = sum(dataset[f"{m}_{term}"].values for m in ("soil", "water") for term in terms)
-        axis.plot(t, volume, label=label)
-    if not hydrograph:  # else the hydrograph below carries the shared time axis
-        axis.set_xlabel("time (s)")
-    axis.set_ylabel("volume of mixture (m3)")
-    lines = axis.get_legend_handles_labels()
-    if front is not None:
-        other = axis.twinx()
-        other.plot(t, np.asarray(front, dtype=float), "k--", label="front (runout so far)")
-        other.set_ylabel("distance from the top of the source (m)")
-        more = other.get_legend_handles_labels()
-        lines = (lines[0] + more[0], lines[1] + more[1])
-    axis.legend(*lines, loc="best", fontsize="small")
-    axis.set_title("Volumes and front" if front is not None else "Volumes")
-    if hydrograph:
-        q = outlet_hydrograph(dataset)
-        lower = axes[1]
-        # a step per interval between snapshots: the mean discharge over it
-        edges = np.concatenate([[t[0]], q["time"]]) if q["time"].size else t[:1]
-        for key, label, colour in (("water_discharge", "water", "tab:blue"),
-                                   ("soil_discharge", "soil", "tab:brown")):
-            values = q[key]
-            lower.stairs(values, edges, color=colour, label=label) if values.size else (
-                lower.plot([], [], color=colour, label=label))
-        if q["time"].size and np.max(q["water_discharge"]) > 0.0:
-            k = int(np.argmax(q["water_discharge"]))
-            lower.plot(q["time"][k], q["water_discharge"][k], "v", color="tab:blue",
-                       label=f"water peak {q['water_discharge'][k]:.3g} m3/s at "
-                             f"{q['time'][k]:g} s")
-        lower.set_xlabel("time (s)")
-        lower.set_ylabel("discharge (m3/s)")
-        lower.set_title("Outlet hydrograph (through the open boundaries)")
-        lower.legend(loc="best", fontsize="small")
-    if path is not None:
-        fig.savefig(path, dpi=dpi, format="png")
-    return fig
-
-
-def animate(dataset, path, *, field="debris_flow__flow_depth", threshold=0.01, fps=5, dpi=80):
-    """Write a recorded run as an animation: one frame per snapshot of ``field``.
-
-    Parameters
-    ----------
-    dataset : xarray.Dataset
-        From :func:`landlab_debris.io.run_and_record`, with
-        ``topographic__elevation`` and ``field``.
-    path : str or path-like
-        ``.gif`` (Pillow) or ``.mp4`` (needs ffmpeg; a GIF beside it is
-        written instead when ffmpeg is missing).
-    field : str, optional
-        The field drawn over the hillshade.
-    threshold : float, optional
-        Values below this are left transparent.
-    fps : int, optional
-        Frames per second.
-    dpi : int, optional
-        Resolution.
-
-    Returns
-    -------
-    pathlib.Path
-        The file written.
-    """
-    from pathlib import Path
-
-    from matplotlib import animation
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.colors import LightSource
-    from matplotlib.figure import Figure
-
-    path = Path(path)
-    values = np.asarray(dataset[field].values, dtype=float)
-    z = np.asarray(dataset["topographic__elevation"].values[0], dtype=float)
-    closed = ~np.isfinite(z)
-    x = dataset["x"].values
-    y = dataset["y"].values
-    dx = float(x[1] - x[0]) if x.size > 1 else 1.0
-    extent = (x[0] - dx / 2, x[-1] + dx / 2, y[0] - dx / 2, y[-1] + dx / 2)
-    shade = LightSource(azdeg=315, altdeg=50).hillshade(_fill_closed(z, closed),
-                                                        vert_exag=1.0, dx=dx, dy=dx)
-    aspect = (y[-1] - y[0] + dx) / (x[-1] - x[0] + dx)
-    fig = Figure(figsize=(5.0, float(np.clip(5.0 * aspect, 3.0, 9.0)) + 0.6),
-                 layout="constrained")
-    FigureCanvasAgg(fig)
-    axis = fig.subplots()
-    axis.imshow(np.ma.masked_array(shade, mask=closed), cmap="gray", origin="lower",
-                extent=extent, vmin=-0.5, vmax=1.3, interpolation="nearest")
-    top = float(np.nanmax(values)) if np.any(np.isfinite(values)) else 1.0
-    image = axis.imshow(np.ma.masked_less(np.nan_to_num(values[0]), threshold),
-                        cmap=_STYLE.get(field, (None, "viridis"))[1], origin="lower",
-                        extent=extent, vmin=0.0, vmax=max(top, threshold),
-                        interpolation="nearest")
-    units = dataset[field].attrs.get("units", "")
-    fig.colorbar(image, ax=axis, label=f"{field} ({units})", shrink=0.85)
-    axis.set_aspect("equal")
-    title = axis.set_title("")
-    times = dataset["time"].values
-
-    def draw(k):
-        image.set_data(np.ma.masked_less(np.nan_to_num(values[k]), threshold))
-        title.set_text(f"t = {float(np.asarray(times[k], dtype=float)):g} s"
-                       if np.issubdtype(np.asarray(times).dtype, np.number)
-                       else f"{times[k]}")
-        return image, title
-
-    movie = animation.FuncAnimation(fig, draw, frames=len(times), blit=False)
-    if path.suffix.lower() == ".mp4":
-        if animation.writers.is_available("ffmpeg"):
-            movie.save(path, writer=animation.FFMpegWriter(fps=fps), dpi=dpi)
-            return path
-        path = path.with_suffix(".gif")
-    movie.save(path, writer=animation.PillowWriter(fps=fps), dpi=dpi)
-    return path
 
 
 def plot_two_step(result, path=None, *, threshold=0.05, dpi=120):
@@ -654,11 +374,11 @@ def plot_two_step(result, path=None, *, threshold=0.05, dpi=120):
     matplotlib.figure.Figure
     """
     grid = result["component"].grid
-    width, height = _figure_size(grid, width=10.0)
-    fig = _new_figure(path, (width, 2.0 * height))
+    width, height = figure_size(grid, width=10.0)
+    fig = new_figure(path, (width, 2.0 * height))
     axes = fig.subplots(2, 2).ravel()
     closed = (grid.status_at_node == NodeStatus.CLOSED).reshape(grid.shape)
-    extent = _extent(grid)
+    extent = extent_of(grid)
     mouth = result["mouth"]
     panels = (
         (result["step1_bed_change"], "Step 1: loose deposit and scars", "RdBu", True),
@@ -667,7 +387,7 @@ def plot_two_step(result, path=None, *, threshold=0.05, dpi=120):
         (grid.at_node["debris_flow__net_bed_change"], "Step 2: net bed change", "RdBu", True),
     )
     for axis, (values, title, cmap, diverging) in zip(axes, panels):
-        _hillshade(axis, grid, closed, extent)
+        hillshade(axis, grid, closed, extent)
         values = np.asarray(values, dtype=float).reshape(grid.shape)
         hidden = closed | ~np.isfinite(values) | (np.abs(np.nan_to_num(values)) < threshold)
         shown = values[~hidden]
