@@ -112,7 +112,7 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
     >>> str(ds["error"].values[2]).startswith("ValueError: critical_slope")
     True
     """
-    from ..io.netcdf import cf_crs, global_attributes, map_coordinates, map_variables
+    from ..io.cf import cf_crs, global_attributes, map_coordinates, map_variables
 
     depth_thresholds = _thresholds("depth_thresholds", depth_thresholds)
     speed_thresholds = _thresholds("speed_thresholds", speed_thresholds)
@@ -121,62 +121,11 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
     if not results:
         raise ValueError("results: no members")
     grid = base.grid()
-    shape = grid.shape
-    n = grid.number_of_nodes
     good = [r for r in results if r.ok]
-    depth_count = np.zeros((depth_thresholds.size, n))
-    speed_count = np.zeros((speed_thresholds.size, n))
-    reached = np.zeros(n)
-    erosion = np.zeros(n)
-    deposits = np.empty((len(good), n))
-    for k, result in enumerate(good):  # counts as they come: one member's maps at a time
-        maps = result.maps
-        depth_count += maps["max_flow_depth"][None, :] > depth_thresholds[:, None]
-        speed_count += maps["max_speed"][None, :] > speed_thresholds[:, None]
-        reached += maps["max_flow_depth"] >= base.runout_depth
-        erosion += maps["erosion_depth"]
-        deposits[k] = maps["deposit_thickness"]
-    closed = base.closed
+    counts = _count_maps(base, good, depth_thresholds, speed_thresholds)
     completed = len(good)
-
-    def as_map(values):
-        values = np.where(closed, np.nan, values)
-        return values.reshape(values.shape[:-1] + shape)
-
-    def share(count):
-        return as_map(count / completed if completed else np.full(count.shape, np.nan))
-
-    if completed:
-        deposit_quantiles = np.quantile(deposits, quantiles, axis=0)
-        deposit_mean = deposits.mean(axis=0)
-    else:
-        deposit_quantiles = np.full((quantiles.size, n), np.nan)
-        deposit_mean = np.full(n, np.nan)
-
     crs = cf_crs(base.crs)
-    mapping = {"grid_mapping": "spatial_ref"} if crs is not None else {}
-    yx = ("y", "x")
-    data = {
-        "probability_of_depth_exceedance": (("depth_threshold",) + yx, share(depth_count), {
-            "units": "1", "long_name": "probability that the largest flow depth exceeds the "
-                                       "threshold", **mapping}),
-        "probability_of_speed_exceedance": (("speed_threshold",) + yx, share(speed_count), {
-            "units": "1", "long_name": "probability that the largest speed exceeds the "
-                                       "threshold", **mapping}),
-        "probability_reached": (yx, share(reached), {
-            "units": "1", "long_name": f"probability that the largest flow depth reaches "
-                                       f"{base.runout_depth:g} m", **mapping}),
-        "deposit_thickness_mean": (yx, as_map(deposit_mean), {
-            "units": "m", "long_name": "mean deposit thickness over the members", **mapping}),
-        "deposit_thickness_quantile": (("quantile",) + yx, as_map(deposit_quantiles),
-                                       {"units": "m", "long_name": "quantile of the deposit "
-                                                                   "thickness", **mapping}),
-        "erosion_depth_mean": (yx, share(erosion), {
-            "units": "m", "long_name": "mean erosion depth over the members", **mapping}),
-        "topographic__elevation": (yx, as_map(base.fields["topographic__elevation"]), {
-            "units": "m", "standard_name": "surface_altitude",
-            "long_name": "land surface elevation of the base", **mapping}),
-    }
+    data = _probability_maps(base, grid, counts, completed, quantiles, crs)
     data.update(map_variables(grid, crs))
     data.update(_table(results))
     coords = {
@@ -194,6 +143,69 @@ def reduce_members(base, results, *, depth_thresholds=DEPTH_THRESHOLDS,
                  members_failed=len(results) - completed, runout_depth=base.runout_depth,
                  node_spacing=base.spacing, base_fingerprint=base.fingerprint)
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _count_maps(base, good, depth_thresholds, speed_thresholds):
+    """Per node, over the completed members: exceedance counts, reached, erosion, deposits."""
+    n = base.status.size
+    depth_count = np.zeros((depth_thresholds.size, n))
+    speed_count = np.zeros((speed_thresholds.size, n))
+    reached = np.zeros(n)
+    erosion = np.zeros(n)
+    deposits = np.empty((len(good), n))
+    for k, result in enumerate(good):  # counts as they come: one member's maps at a time
+        maps = result.maps
+        depth_count += maps["max_flow_depth"][None, :] > depth_thresholds[:, None]
+        speed_count += maps["max_speed"][None, :] > speed_thresholds[:, None]
+        reached += maps["max_flow_depth"] >= base.runout_depth
+        erosion += maps["erosion_depth"]
+        deposits[k] = maps["deposit_thickness"]
+    return {"depth": depth_count, "speed": speed_count, "reached": reached,
+            "erosion": erosion, "deposits": deposits}
+
+
+def _probability_maps(base, grid, counts, completed, quantiles, crs):
+    """The maps of the dataset: probabilities, deposit statistics, mean erosion, terrain."""
+    shape = grid.shape
+    n = grid.number_of_nodes
+    closed = base.closed
+
+    def as_map(values):
+        values = np.where(closed, np.nan, values)
+        return values.reshape(values.shape[:-1] + shape)
+
+    def share(count):
+        return as_map(count / completed if completed else np.full(count.shape, np.nan))
+
+    if completed:
+        deposit_quantiles = np.quantile(counts["deposits"], quantiles, axis=0)
+        deposit_mean = counts["deposits"].mean(axis=0)
+    else:
+        deposit_quantiles = np.full((quantiles.size, n), np.nan)
+        deposit_mean = np.full(n, np.nan)
+    mapping = {"grid_mapping": "spatial_ref"} if crs is not None else {}
+    yx = ("y", "x")
+    return {
+        "probability_of_depth_exceedance": (("depth_threshold",) + yx, share(counts["depth"]), {
+            "units": "1", "long_name": "probability that the largest flow depth exceeds the "
+                                       "threshold", **mapping}),
+        "probability_of_speed_exceedance": (("speed_threshold",) + yx, share(counts["speed"]), {
+            "units": "1", "long_name": "probability that the largest speed exceeds the "
+                                       "threshold", **mapping}),
+        "probability_reached": (yx, share(counts["reached"]), {
+            "units": "1", "long_name": f"probability that the largest flow depth reaches "
+                                       f"{base.runout_depth:g} m", **mapping}),
+        "deposit_thickness_mean": (yx, as_map(deposit_mean), {
+            "units": "m", "long_name": "mean deposit thickness over the members", **mapping}),
+        "deposit_thickness_quantile": (("quantile",) + yx, as_map(deposit_quantiles),
+                                       {"units": "m", "long_name": "quantile of the deposit "
+                                                                   "thickness", **mapping}),
+        "erosion_depth_mean": (yx, share(counts["erosion"]), {
+            "units": "m", "long_name": "mean erosion depth over the members", **mapping}),
+        "topographic__elevation": (yx, as_map(base.fields["topographic__elevation"]), {
+            "units": "m", "standard_name": "surface_altitude",
+            "long_name": "land surface elevation of the base", **mapping}),
+    }
 
 
 def _table(results):

@@ -23,7 +23,8 @@ nominal date :data:`NOMINAL_REFERENCE_TIME` (the component's creation; open
 the file with ``decode_times=False`` to read plain seconds);
 ``debris_flow__arrival_time`` is in seconds since the event began. The files
 pass the IOOS compliance checker (``compliance-checker --test cf:1.8``) with
-no high- or medium-priority failure; the tests check it.
+no high- or medium-priority failure; the tests check it. The CF attributes
+themselves are made in :mod:`.cf` (the ensembles' datasets share them).
 
 Budget variables are named ``<material>_<term>``, e.g. ``soil_moving``,
 ``soil_bed``, ``soil_outflow``, ``water_relative_error``; the terms are those
@@ -31,7 +32,6 @@ of :class:`~landlab_debris.solver.budget.VolumeBudget`.
 """
 
 import dataclasses
-import datetime
 import math
 import numbers
 import sys
@@ -44,22 +44,12 @@ from tqdm import tqdm
 from ..solver.budget import VolumeBudget
 from ..component import DebrisFlowParticles
 from ..grid.validate import node_parameter
+from .cf import (GRID_MAPPING, NOMINAL_REFERENCE_TIME, STANDARD_NAMES,  # noqa: F401
+                 attribute_value, cf_crs, field_attributes, global_attributes, map_coordinates,
+                 map_variables, reference_time_text, time_attributes)
 
 __all__ = ["Recorder", "run_and_record", "write_netcdf", "DEFAULT_FIELDS", "GRID_MAPPING",
            "cf_crs", "map_coordinates", "map_variables", "global_attributes"]
-
-#: Name of the CF grid-mapping variable written when a CRS is known.
-GRID_MAPPING = "spatial_ref"
-
-#: The date of time zero written when a run has no ``reference_time`` (CF
-#: time units need one): read the times as seconds since the start.
-NOMINAL_REFERENCE_TIME = "1970-01-01 00:00:00"
-
-#: CF standard names of the node fields that have one.
-STANDARD_NAMES = {"topographic__elevation": "surface_altitude"}
-
-#: Landlab-style units that CF (UDUNITS) spells otherwise.
-_CF_UNITS = {"-": "1", "": "1"}
 
 #: The node fields recorded by default (those present on the grid).
 DEFAULT_FIELDS = (
@@ -88,65 +78,6 @@ _BUDGET_DOC = {
     "imbalance": "moving + bed + outflow - (initial_bed + added + external)",
     "relative_error": "|imbalance| relative to everything that entered the stores",
 }
-
-
-def _field_attrs(grid, name):
-    """Units and long name of a node field: from the component's _info, else the grid."""
-    if name in DebrisFlowParticles._info:
-        units = DebrisFlowParticles.var_units(name)
-        attrs = {
-            "units": _CF_UNITS.get(units, units),
-            "long_name": DebrisFlowParticles.var_definition(name),
-        }
-    else:
-        attrs = {}
-        units = grid.at_node.units.get(name) if hasattr(grid.at_node, "units") else None
-        if units and units != "?":
-            attrs["units"] = _CF_UNITS.get(str(units), str(units))
-        attrs["long_name"] = name.replace("__", " ").replace("_", " ")
-    if name in STANDARD_NAMES:
-        attrs["standard_name"] = STANDARD_NAMES[name]
-    if name == "debris_flow__arrival_time":
-        attrs["comment"] = ("seconds since the event began (the creation of the component "
-                            "or its last start_event); NaN where the flow never arrived")
-    return attrs
-
-
-def _cf_crs(crs):
-    """The CF grid-mapping attributes of a CRS (anything pyproj understands)."""
-    from pyproj import CRS
-
-    if hasattr(crs, "to_wkt") and not isinstance(crs, CRS):
-        crs = crs.to_wkt()
-    crs = CRS.from_user_input(crs)
-    attrs = {key: value for key, value in crs.to_cf().items()
-             if isinstance(value, (str, int, float))}
-    attrs["spatial_ref"] = crs.to_wkt()  # what GDAL reads
-    return crs, attrs
-
-
-def _reference_time(value):
-    """An ISO 8601 string of a reference time, from a string or a datetime."""
-    if isinstance(value, str):
-        value = datetime.datetime.fromisoformat(value)
-    if not isinstance(value, datetime.datetime):
-        raise TypeError(f"reference_time: expected an ISO 8601 string or a datetime, got "
-                        f"{type(value).__name__}")
-    return value.isoformat(sep=" ")
-
-
-def _attr_value(value):
-    """A parameter as a NetCDF-safe attribute, or None to leave it out."""
-    if isinstance(value, (bool, np.bool_)):
-        return int(value)
-    if isinstance(value, str):
-        return value
-    if isinstance(value, (int, float, np.integer, np.floating)):
-        return value
-    array = np.asarray(value)
-    if array.size and np.issubdtype(array.dtype, np.number) and np.all(array == array.flat[0]):
-        return array.flat[0].item()
-    return None
 
 
 class Recorder:
@@ -209,8 +140,8 @@ class Recorder:
         if interval is not None:
             _require_positive("interval", interval)
         self._interval = interval
-        self._crs = None if crs is None else _cf_crs(crs)
-        self._reference_time = None if reference_time is None else _reference_time(
+        self._crs = cf_crs(crs)
+        self._reference_time = None if reference_time is None else reference_time_text(
             reference_time)
         self._times = []
         self._snapshots = {name: [] for name in self._fields}
@@ -340,18 +271,8 @@ class Recorder:
         flow = self._flow
         grid = flow.grid
         shape = grid.shape
-        if self._reference_time is None:
-            # CF wants a date: a nominal one, said so, rather than plain "s"
-            time_attrs = {"units": f"seconds since {NOMINAL_REFERENCE_TIME}",
-                          "standard_name": "time", "calendar": "standard",
-                          "long_name": "time since the component was created", "axis": "T",
-                          "comment": f"no reference_time was given: the component's time "
-                                     f"zero is the nominal date {NOMINAL_REFERENCE_TIME}"}
-        else:
-            time_attrs = {"units": f"seconds since {self._reference_time}",
-                          "standard_name": "time", "calendar": "standard",
-                          "long_name": "time", "axis": "T"}
-        coords = {"time": ("time", np.array(self._times, dtype=float), time_attrs),
+        coords = {"time": ("time", np.array(self._times, dtype=float),
+                           time_attributes(self._reference_time)),
                   **map_coordinates(grid)}
         n = len(self._times)
         closed = (np.asarray(grid.status_at_node) == NodeStatus.CLOSED).reshape(shape)
@@ -361,7 +282,7 @@ class Recorder:
                       else np.empty((0,) + tuple(shape)))
             if values.dtype.kind == "f":
                 values = np.where(closed, np.nan, values)  # missing, not -9999 elevations
-            attrs = _field_attrs(grid, name)
+            attrs = field_attributes(grid, name)
             if self._crs is not None:
                 attrs["grid_mapping"] = GRID_MAPPING
             data[name] = (("time", "y", "x"), values, attrs)
@@ -384,97 +305,10 @@ class Recorder:
                      "pressure_model", "hydraulic_radius", "gravity_model",
                      "critical_slope_relation", "arrival_depth"):
             if hasattr(flow, name):
-                value = _attr_value(getattr(flow, name))
+                value = attribute_value(getattr(flow, name))
                 if value is not None:
                     attrs[name] = value
         return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
-def cf_crs(crs):
-    """A CRS (anything pyproj reads, or None) as the pair that :func:`map_variables` takes."""
-    return None if crs is None else _cf_crs(crs)
-
-
-def map_coordinates(grid):
-    """The ``y`` and ``x`` coordinates (m, the node coordinates) of maps of a raster grid.
-
-    Projection coordinates in metres, whatever the CRS (:func:`map_variables`
-    writes the grid mapping).
-
-    Parameters
-    ----------
-    grid : RasterModelGrid
-
-    Returns
-    -------
-    dict
-        ``{"y": (dims, values, attrs), "x": ...}`` for :class:`xarray.Dataset`.
-    """
-    shape = grid.shape
-    # projected coordinates in metres whether or not a CRS is known (a
-    # geographic or non-metric CRS is refused where it is read:
-    # georaster.metric_crs); without the standard names, CF checkers take
-    # the Y axis for latitude
-    x_attrs = {"units": "m", "long_name": "x of node", "axis": "X",
-               "standard_name": "projection_x_coordinate"}
-    y_attrs = {"units": "m", "long_name": "y of node", "axis": "Y",
-               "standard_name": "projection_y_coordinate"}
-    return {"y": ("y", grid.y_of_node.reshape(shape)[:, 0].copy(), y_attrs),
-            "x": ("x", grid.x_of_node.reshape(shape)[0, :].copy(), x_attrs)}
-
-
-def map_variables(grid, crs=None):
-    """``status_at_node`` as a CF flag variable and, with a CRS, the grid-mapping variable.
-
-    Parameters
-    ----------
-    grid : RasterModelGrid
-    crs : tuple, optional
-        From :func:`cf_crs`.
-
-    Returns
-    -------
-    dict
-        Variables for :class:`xarray.Dataset`.
-    """
-    status_attrs = {
-        "long_name": "Landlab node status",
-        "flag_values": np.array([0, 1, 2, 3, 4], dtype=np.int8),
-        "flag_meanings": "core fixed_value fixed_gradient looped closed",
-    }
-    if crs is not None:
-        status_attrs["grid_mapping"] = GRID_MAPPING
-    data = {"status_at_node": (("y", "x"), np.asarray(grid.status_at_node, dtype=np.int8)
-                               .reshape(grid.shape), status_attrs)}
-    if crs is not None:
-        data[GRID_MAPPING] = ((), np.int32(0), crs[1])
-    return data
-
-
-def global_attributes(title, verb):
-    """The CF global attributes of a dataset written by landlab_debris.
-
-    Parameters
-    ----------
-    title : str
-    verb : str
-        What was done, for ``history`` (``"recorded"``, ``"reduced"``).
-
-    Returns
-    -------
-    dict
-    """
-    return {
-        "Conventions": "CF-1.8",
-        "title": title,
-        "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} "
-                   f"{verb} by landlab_debris {_version()}",
-        "references": "Zhang and Matsushima (2016), Simulation of rainfall-induced debris "
-                      "flow considering material entrainment, Engineering Geology 214, "
-                      "107-115, doi:10.1016/j.enggeo.2016.10.005; the model: "
-                      "docs/model.md of landlab-debris",
-        "source": f"landlab_debris {_version()}",
-    }
 
 
 def _require_positive(name, value):
@@ -482,12 +316,6 @@ def _require_positive(name, value):
         raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
     if not (math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
-
-
-def _version():
-    from .._version import __version__
-
-    return __version__
 
 
 def _moving_volume(flow):
