@@ -23,10 +23,11 @@ Examples
 True
 """
 
-from .base import MAPS, Base, run_member, steepest_descent_path
+from .base import MAPS, Base, run_member
 from .calibrate import CalibrationResult, calibrate, score_member
 from .members import (FACTORS, LogUniform, Normal, Uniform, grid_members, sample_members,
                       table_members, varied_names)
+from .paths import steepest_descent_path
 from .reduce import DEPTH_THRESHOLDS, QUANTILES, SPEED_THRESHOLDS, reduce_members
 from .run import MemberResult, run_members
 
