@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = ["calibrate", "score_member", "observed_warnings", "constraints",
-           "CalibrationResult", "WEIGHTS"]
+           "CalibrationResult", "WEIGHTS", "checked_weights"]
 
 #: Parameters with more distinct values than this are profiled over as many bins.
 PROFILE_BINS = 5
@@ -204,7 +204,7 @@ def score_member(base, observed, maps, *, threshold=0.1, weights=None):
     >>> score_member(base, dod, maps)["score"]
     1.0
     """
-    weights = _weights(weights)
+    weights = checked_weights(weights)
     observed_changed, obs_dep, obs_ero, obs_runout = _footprint(base, observed, threshold)
     modelled = np.asarray(maps["deposit_thickness"]) - np.asarray(maps["erosion_depth"])
     changed, dep, ero, runout = _footprint(base, modelled, threshold)
@@ -222,7 +222,21 @@ def score_member(base, observed, maps, *, threshold=0.1, weights=None):
     return scores
 
 
-def _weights(weights):
+def checked_weights(weights):
+    """The weights of the score's parts, checked: every part of :data:`WEIGHTS`, 0 if not given.
+
+    None gives :data:`WEIGHTS`; an unknown part, a weight not a number >= 0,
+    or weights that are all 0 raise (TypeError or ValueError naming the part).
+
+    Examples
+    --------
+    >>> checked_weights({"runout": 2.0})
+    {'f1': 0.0, 'deposited': 0.0, 'eroded': 0.0, 'runout': 2.0}
+    >>> checked_weights({"volume": 1.0})
+    Traceback (most recent call last):
+    ...
+    ValueError: weights: unknown part 'volume' (expected one of f1, deposited, eroded, runout)
+    """
     if weights is None:
         return dict(WEIGHTS)
     if not isinstance(weights, dict):
@@ -331,7 +345,7 @@ def calibrate(base, observed, members, *, threshold=0.1, weights=None, tolerance
     if isinstance(threshold, bool) or not isinstance(threshold, numbers.Real) or not (
             math.isfinite(threshold) and threshold > 0.0):
         raise ValueError(f"threshold: must be a number > 0, got {threshold!r}")
-    weights = _weights(weights)
+    weights = checked_weights(weights)
     if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
             tolerance >= 0.0):
         raise ValueError(f"tolerance: must be a number >= 0, got {tolerance!r}")

@@ -49,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from .schema import CaseError, json_safe, resolve_path
-from ..ensemble.calibrate import _weights
+from ..ensemble.calibrate import checked_weights
 from ..ensemble.members import LogUniform, Normal, Uniform, grid_members, varied_names
 
 __all__ = ["check_ensemble_tables", "ensemble_case", "calibrate_case", "raster_names"]
@@ -159,7 +159,7 @@ def check_ensemble_tables(tables, document):
             name: _values(f"calibration.parameters.{name}", spec)
             for name, spec in calibration["parameters"].items()}
     try:
-        calibration["weights"] = _weights(calibration["weights"])
+        calibration["weights"] = checked_weights(calibration["weights"])
     except (TypeError, ValueError) as error:
         raise CaseError("calibration.weights", str(error).partition(": ")[2]) from None
 
