@@ -138,94 +138,139 @@ def _type_name(value):
             list: "an array", dict: "a table"}.get(type(value), type(value).__name__)
 
 
+def _check_number(key, kind, value):
+    """A number: ``number`` (finite), ``positive`` (> 0) or ``nonnegative`` (>= 0)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise CaseError(key, f"expected a number, got {_type_name(value)}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise CaseError(key, f"must be finite, got {value}")
+    if kind == "positive" and not value > 0.0:
+        raise CaseError(key, f"must be > 0, got {value:g}")
+    if kind == "nonnegative" and value < 0.0:
+        raise CaseError(key, f"must be >= 0, got {value:g}")
+    return value
+
+
+def _check_bool(key, kind, value):
+    if not isinstance(value, bool):
+        raise CaseError(key, f"expected true or false, got {_type_name(value)}")
+    return value
+
+
+def _check_text(key, kind, value):
+    """A ``path`` or a ``text``: a non-empty string."""
+    if not isinstance(value, str) or not value:
+        raise CaseError(key, f"expected a non-empty string, got {_type_name(value)}")
+    return value
+
+
+def _check_time(key, kind, value):
+    """A date and time (TOML's, or an ISO 8601 string), as an ISO 8601 string."""
+    import datetime
+
+    if isinstance(value, datetime.datetime):
+        return value.isoformat(sep=" ")
+    if isinstance(value, str):
+        try:
+            return datetime.datetime.fromisoformat(value).isoformat(sep=" ")
+        except ValueError:
+            pass
+    raise CaseError(key, f"expected an ISO 8601 date and time, got {value!r}")
+
+
+def _check_choice(key, kind, value):
+    """One of the choices of ``choice:a|b|c``."""
+    choices = kind.split(":", 1)[1].split("|")
+    if value not in choices:
+        raise CaseError(key, f"must be one of {', '.join(map(repr, choices))}, "
+                             f"got {value!r}")
+    return value
+
+
+def _check_raster(key, kind, value):
+    """A raster: its path, a table ``{path, nodata, kind}``, or a number for every node."""
+    if isinstance(value, str) and value:
+        return value
+    if isinstance(value, dict):
+        unknown = set(value) - {"path", "nodata", "kind"}
+        if unknown:
+            raise CaseError(f"{key}.{sorted(unknown)[0]}",
+                            "unknown key (expected path, nodata or kind)")
+        if "path" not in value:
+            raise CaseError(f"{key}.path", "required in a raster's table")
+        return {"path": _check_value(f"{key}.path", "path", value["path"]),
+                "nodata": _check_value(f"{key}.nodata", "choice:zero|error|wall",
+                                       value.get("nodata", NODATA_DEFAULTS.get(key,
+                                                                               "error"))),
+                "kind": _check_value(f"{key}.kind", "choice:" + "|".join(RASTER_KINDS),
+                                     value.get("kind", "value"))}
+    return _check_value(key, "number", value)
+
+
+def _check_hyetograph(key, kind, value):
+    """Rows of [time, mm/hr], or a CSV file (read by load_case)."""
+    if isinstance(value, str) and value:
+        return value
+    if not isinstance(value, list) or not value or not all(
+            isinstance(row, list) and len(row) == 2 for row in value):
+        raise CaseError(key, "expected an array of [time, mm/hr] rows, or a CSV file")
+    return [[_check_value(f"{key}[{k}]", "nonnegative", v) for v in row]
+            for k, row in enumerate(value)]
+
+
+def _check_count(key, kind, value):
+    """An integer: ``count`` (>= 1) or ``count0`` (>= 0)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise CaseError(key, f"expected an integer, got {_type_name(value)}")
+    if value < (1 if kind == "count" else 0):
+        raise CaseError(key, f"must be >= {1 if kind == 'count' else 0}, got {value}")
+    return value
+
+
+def _check_numbers(key, kind, value):
+    """A non-empty array of numbers >= 0."""
+    if not isinstance(value, list) or not value:
+        raise CaseError(key, f"expected a non-empty array of numbers, got "
+                             f"{_type_name(value)}")
+    return [_check_value(f"{key}[{k}]", "nonnegative", v) for k, v in enumerate(value)]
+
+
+def _check_points(key, kind, value):
+    """At least two [x, y] points, or a file of them (read where it is used)."""
+    if isinstance(value, str) and value:
+        return value
+    if (not isinstance(value, list) or len(value) < 2
+            or not all(isinstance(p, list) and len(p) == 2 for p in value)):
+        raise CaseError(key, "expected an array of at least two [x, y] points, or the "
+                             "path of a file of them")
+    return [[_check_value(f"{key}[{k}]", "number", c) for c in p]
+            for k, p in enumerate(value)]
+
+
+def _check_table(key, kind, value):
+    if not isinstance(value, dict):
+        raise CaseError(key, f"expected a table, got {_type_name(value)}")
+    return value
+
+
+#: The check of each kind of value of the schema (``choice:...`` apart).
+_CHECKS = {
+    "number": _check_number, "positive": _check_number, "nonnegative": _check_number,
+    "bool": _check_bool, "path": _check_text, "text": _check_text, "time": _check_time,
+    "raster": _check_raster, "hyetograph": _check_hyetograph, "count": _check_count,
+    "count0": _check_count, "numbers": _check_numbers, "points": _check_points,
+    "table": _check_table,
+}
+
+
 def _check_value(key, kind, value):
     """One value of the schema, checked; returned as used."""
-    if kind in ("number", "positive", "nonnegative"):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise CaseError(key, f"expected a number, got {_type_name(value)}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise CaseError(key, f"must be finite, got {value}")
-        if kind == "positive" and not value > 0.0:
-            raise CaseError(key, f"must be > 0, got {value:g}")
-        if kind == "nonnegative" and value < 0.0:
-            raise CaseError(key, f"must be >= 0, got {value:g}")
-        return value
-    if kind == "bool":
-        if not isinstance(value, bool):
-            raise CaseError(key, f"expected true or false, got {_type_name(value)}")
-        return value
-    if kind in ("path", "text"):
-        if not isinstance(value, str) or not value:
-            raise CaseError(key, f"expected a non-empty string, got {_type_name(value)}")
-        return value
-    if kind == "time":
-        import datetime
-
-        if isinstance(value, datetime.datetime):
-            return value.isoformat(sep=" ")
-        if isinstance(value, str):
-            try:
-                return datetime.datetime.fromisoformat(value).isoformat(sep=" ")
-            except ValueError:
-                pass
-        raise CaseError(key, f"expected an ISO 8601 date and time, got {value!r}")
     if kind.startswith("choice:"):
-        choices = kind.split(":", 1)[1].split("|")
-        if value not in choices:
-            raise CaseError(key, f"must be one of {', '.join(map(repr, choices))}, "
-                                 f"got {value!r}")
-        return value
-    if kind == "raster":
-        if isinstance(value, str) and value:
-            return value
-        if isinstance(value, dict):
-            unknown = set(value) - {"path", "nodata", "kind"}
-            if unknown:
-                raise CaseError(f"{key}.{sorted(unknown)[0]}",
-                                "unknown key (expected path, nodata or kind)")
-            if "path" not in value:
-                raise CaseError(f"{key}.path", "required in a raster's table")
-            return {"path": _check_value(f"{key}.path", "path", value["path"]),
-                    "nodata": _check_value(f"{key}.nodata", "choice:zero|error|wall",
-                                           value.get("nodata", NODATA_DEFAULTS.get(key,
-                                                                                   "error"))),
-                    "kind": _check_value(f"{key}.kind", "choice:" + "|".join(RASTER_KINDS),
-                                         value.get("kind", "value"))}
-        return _check_value(key, "number", value)
-    if kind == "hyetograph":
-        if isinstance(value, str) and value:
-            return value  # a CSV file, read by load_case
-        if not isinstance(value, list) or not value or not all(
-                isinstance(row, list) and len(row) == 2 for row in value):
-            raise CaseError(key, "expected an array of [time, mm/hr] rows, or a CSV file")
-        return [[_check_value(f"{key}[{k}]", "nonnegative", v) for v in row]
-                for k, row in enumerate(value)]
-    if kind in ("count", "count0"):
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise CaseError(key, f"expected an integer, got {_type_name(value)}")
-        if value < (1 if kind == "count" else 0):
-            raise CaseError(key, f"must be >= {1 if kind == 'count' else 0}, got {value}")
-        return value
-    if kind == "numbers":
-        if not isinstance(value, list) or not value:
-            raise CaseError(key, f"expected a non-empty array of numbers, got "
-                                 f"{_type_name(value)}")
-        return [_check_value(f"{key}[{k}]", "nonnegative", v) for k, v in enumerate(value)]
-    if kind == "points":
-        if isinstance(value, str) and value:  # a file of points, read where it is used
-            return value
-        if (not isinstance(value, list) or len(value) < 2
-                or not all(isinstance(p, list) and len(p) == 2 for p in value)):
-            raise CaseError(key, "expected an array of at least two [x, y] points, or the "
-                                 "path of a file of them")
-        return [[_check_value(f"{key}[{k}]", "number", c) for c in p]
-                for k, p in enumerate(value)]
-    if kind == "table":
-        if not isinstance(value, dict):
-            raise CaseError(key, f"expected a table, got {_type_name(value)}")
-        return value
-    raise AssertionError(kind)  # pragma: no cover
+        return _check_choice(key, kind, value)
+    if kind not in _CHECKS:
+        raise AssertionError(kind)  # pragma: no cover
+    return _CHECKS[kind](key, kind, value)
 
 
 def check_document(document):
