@@ -67,7 +67,6 @@ setting ``rainfall_intensity`` between calls of ``run_one_step`` at its times.
 """
 
 import json
-import math
 import time
 import tomllib
 from dataclasses import dataclass, field
@@ -90,6 +89,7 @@ from .schema import (  # noqa: F401  (CaseError, NoCRSWarning, SCHEMA and RASTER
     resolve_path,
 )
 from ..component import keyword_defaults
+from .case_inputs import case_crs, component_error, node_values, rain_schedule
 from .casefile import check_ensemble_tables
 
 __all__ = ["CaseError", "NoCRSWarning", "Case", "load_case", "run_case", "SCHEMA",
@@ -150,166 +150,6 @@ class Case:
     started: float = field(default_factory=time.perf_counter)
 
 
-def _raster_spec(key, value):
-    """A raster key's value as ``{"path", "nodata", "kind"}``, or a number as it is."""
-    if isinstance(value, str):
-        return {"path": value, "nodata": NODATA_DEFAULTS.get(key, "error"), "kind": "value"}
-    return value
-
-
-def _node_values(key, value, dem, base, grid):
-    """A number or a raster as one value per node, and the nodes its NODATA makes walls.
-
-    A number fills every node (the core nodes only for a release or water).
-    A raster's NODATA pixels where the DEM has data follow its ``nodata``
-    rule: ``"zero"``, ``"wall"`` (closed nodes) or ``"error"``. A NaN the
-    raster does not declare NODATA stays NaN, for the component to refuse.
-    Values at the DEM's own NODATA nodes are 0 except for a release or water,
-    kept so that the component refuses material put there.
-    """
-    from landlab import NodeStatus
-
-    from ..io.rasters import read_raster, values_at_nodes
-
-    closed = grid.status_at_node == NodeStatus.CLOSED
-    walls = np.zeros(grid.number_of_nodes, dtype=bool)
-    spec = _raster_spec(key, value)
-    if not isinstance(spec, dict):
-        values = np.zeros(grid.number_of_nodes)
-        values[grid.core_nodes if key in CORE_SOURCES else ~closed] = float(spec)
-        return values, walls
-    path = resolve_path(base, spec["path"])
-    try:
-        raster = read_raster(path)
-        values = values_at_nodes(raster, dem)
-    except (FileNotFoundError, ValueError) as error:
-        raise CaseError(key, str(error)) from None
-    missing = raster.missing.ravel()
-    if spec["kind"] == "negative_change":  # the lowering; a rise is no thickness
-        values = np.clip(-values, 0.0, None) + 0.0  # (NaN stays NaN; + 0.0: no -0.0)
-    if raster.crs is not None and dem.crs is not None and not _same_crs(raster.crs, dem.crs):
-        raise CaseError(key, f"{path.name}: its CRS differs from the DEM's")
-    inside = missing & ~closed
-    if np.any(inside):
-        if spec["nodata"] == "error":
-            first = int(np.flatnonzero(inside)[0])
-            raise CaseError(key, f"{path.name}: NODATA at {int(inside.sum())} node(s) where "
-                                 f"the DEM has data (first node {first}); say what it means "
-                                 f"with {key} = {{ path = ..., nodata = \"zero\" or "
-                                 f"\"wall\" }}")
-        walls = inside if spec["nodata"] == "wall" else walls
-    values[missing] = 0.0
-    if key not in CORE_SOURCES:
-        values[closed] = 0.0  # never read there
-    return values, walls
-
-
-def _same_crs(a, b):
-    from pyproj import CRS
-
-    return CRS.from_wkt(a.to_wkt()).equals(CRS.from_wkt(b.to_wkt()), ignore_axis_order=True)
-
-
-def _is_number(text):
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _raster_name(tables, key):
-    """The file name of a key's raster, or None for a number."""
-    table, _, name = key.partition(".")
-    value = tables.get(table, {}).get(name)
-    if key == "dem.path":
-        return Path(value).name
-    if table == "flow" and not is_raster_keyword(name, keyword_defaults()):
-        return None  # a choice such as pressure_model = "sph", not a raster
-    spec = _raster_spec(key, value)
-    return Path(spec["path"]).name if isinstance(spec, dict) else None
-
-
-def _component_error(error, tables, defaults):
-    """What the component refused, as a CaseError on the key (and raster) that set it."""
-    from ..grid.validate import BadNodes
-
-    message = str(error).splitlines()[0] if str(error) else type(error).__name__
-    name, _, rest = message.partition(": ")
-    key = FIELD_KEYS.get(name, f"flow.{name}" if name in defaults else "flow")
-    if not rest or key == "flow":
-        return CaseError(key, message)
-    raster = _raster_name(tables, key)
-    if raster is not None:
-        rest = f"{raster}: {rest}"
-    if isinstance(error, BadNodes) and "node(s)" not in rest:
-        rest = f"{rest}; {error.nodes.size} node(s) in all"
-    if name == "topographic__elevation":
-        rest += "; declare them NODATA to make them walls"
-    return CaseError(key, rest)
-
-
-def _case_crs(tables, dem):
-    """The CRS of the case (the DEM's, or dem.crs), checked to be in metres; or None."""
-    from pyproj import CRS as ProjCRS
-
-    from ..io.rasters import metric_crs
-
-    try:
-        own = metric_crs(dem.crs, dem.path.name)
-    except ValueError as error:
-        raise CaseError("dem.path", str(error)) from None
-    given = tables["dem"]["crs"]
-    if given is None:
-        return own
-    try:
-        crs = metric_crs(given, f"dem.crs = {given!r}")
-    except ValueError as error:
-        raise CaseError("dem.crs", str(error).partition(": ")[2]) from None
-    if own is not None and not _same_crs(own, crs):
-        raise CaseError("dem.crs", f"{given} differs from the CRS of {dem.path.name} "
-                                   f"({ProjCRS.from_wkt(own.to_wkt()).name})")
-    return crs
-
-
-def _rain_schedule(tables, base, intensity):
-    """The rain's changes as ``[(time s, intensity), ...]``, or None for a steady rain.
-
-    ``rain.duration``: the intensity (a number or a raster) until then, then
-    none. ``rain.hyetograph``: each row's intensity (mm/hr, the same on every
-    node) from its time to the next row's; none before the first row; the last
-    row's holds to the end of the run (end with a 0 to stop it).
-    """
-    rain = tables["rain"]
-    if rain["duration"] is not None:
-        return [(0.0, intensity), (rain["duration"], 0.0)]
-    rows = rain["hyetograph"]
-    if rows is None:
-        return None
-    if isinstance(rows, str):
-        path = resolve_path(base, rows)
-        try:
-            with open(path) as stream:
-                lines = [line.strip() for line in stream if line.strip()]
-            if lines and not _is_number(lines[0].replace(",", " ").split()[0]):
-                lines = lines[1:]  # a header
-            rows = [[float(v) for v in line.replace(",", " ").split()] for line in lines]
-        except FileNotFoundError:
-            raise CaseError("rain.hyetograph", f"no such file: {path}") from None
-        except ValueError as error:
-            raise CaseError("rain.hyetograph", f"{path.name}: not rows of two numbers "
-                                               f"({error})") from None
-        if not rows or any(len(row) != 2 or not all(map(math.isfinite, row)) or min(row) < 0
-                           for row in rows):
-            raise CaseError("rain.hyetograph", f"{path.name}: expected rows of time, mm/hr "
-                                               f"(two finite numbers >= 0)")
-    scale = 60.0 if rain["time_unit"] == "min" else 1.0
-    times = [row[0] * scale for row in rows]
-    if any(b <= a for a, b in zip(times, times[1:])):
-        raise CaseError("rain.hyetograph", "the times must increase from row to row")
-    return [(0.0, 0.0)] * (times[0] > 0.0) + [(t, row[1]) for t, row in zip(times, rows)]
-
-
 def load_case(path, output=None):
     """Read and check a case file; build its grid and component.
 
@@ -341,16 +181,28 @@ def load_case(path, output=None):
     NoCRSWarning
         A UserWarning, when no CRS is known (no GeoTIFF tags, no ``.prj``, no ``dem.crs``).
     """
-    import dataclasses
-    import warnings
-
-    from landlab import NodeStatus
-
-    from ..component import DebrisFlowParticles
-    from ..io.rasters import grid_from_dem, read_raster
-
     started = time.perf_counter()
     path = Path(path)
+    base = path.parent
+    tables = _read_tables(path)
+    dem, grid, crs_warning = _read_dem(tables, base)
+    values = _read_node_values(tables, dem, base, grid)
+    grid.add_field("soil__depth", values["soil.depth"], at="node")
+    grid.add_field("debris_flow__release_thickness", values["release.thickness"], at="node")
+    grid.add_field("surface_water__depth", values["water.depth"], at="node")
+    flow, keywords, schedule, cumulative = _build_component(tables, base, grid, values)
+    output = _output_folder(tables, path, output)
+    release = grid.at_node["debris_flow__release_thickness"]
+    source = release > 0.0
+    released = float(release.sum() * grid.dx * grid.dy)
+    return Case(path=path, tables=tables, dem=dem, grid=grid, flow=flow, source=source,
+                released=released, output=output, keywords=keywords,
+                cumulative_rain=cumulative, rain_schedule=schedule, crs_warning=crs_warning,
+                started=started)
+
+
+def _read_tables(path):
+    """The case file's tables, checked, with their defaults filled in."""
     try:
         with open(path, "rb") as stream:
             document = tomllib.load(stream)
@@ -360,7 +212,15 @@ def load_case(path, output=None):
         raise CaseError("case", f"not valid TOML: {error}") from None
     tables = check_document(document)
     check_ensemble_tables(tables, document)
-    base = path.parent
+    return tables
+
+
+def _read_dem(tables, base):
+    """The DEM (with the case's CRS), its grid, and the warning when no CRS is known."""
+    import dataclasses
+    import warnings
+
+    from ..io.rasters import grid_from_dem, read_raster
 
     try:
         dem = read_raster(resolve_path(base, tables["dem"]["path"]))
@@ -372,13 +232,24 @@ def load_case(path, output=None):
         raise CaseError("dem.path", f"{dem.path.name}: NODATA at {int(holes.sum())} node(s) "
                                     f"(first node {int(np.flatnonzero(holes)[0])}) and "
                                     f"dem.nodata = \"error\"")
-    crs = _case_crs(tables, dem)
+    crs = case_crs(tables, dem)
     dem = dataclasses.replace(dem, crs=crs)
     crs_warning = None
     if crs is None:
         crs_warning = (f"{dem.path.name} has no CRS (no GeoTIFF tags, no .prj beside it, no "
                        f"dem.crs in the case): the outputs carry none")
-        warnings.warn(crs_warning, NoCRSWarning, stacklevel=2)
+        # stacklevel 3: the warning points at the caller of load_case
+        warnings.warn(crs_warning, NoCRSWarning, stacklevel=3)
+    return dem, grid, crs_warning
+
+
+def _read_node_values(tables, dem, base, grid):
+    """Every number or raster of the case as one value per node, keyed ``table.key``.
+
+    The nodes that a raster's NODATA makes walls are closed on the grid, and
+    every value there is 0.
+    """
+    from landlab import NodeStatus
 
     keys = {"soil.depth": tables["soil"]["depth"],
             "release.thickness": tables["release"]["thickness"],
@@ -388,23 +259,26 @@ def load_case(path, output=None):
     defaults = keyword_defaults()
     for key in ("rainfall_intensity", "runoff_coefficient"):
         if key in tables["flow"]:
-            raise CaseError(f"flow.{key}", f"set it in [rain], not in [flow]")
+            raise CaseError(f"flow.{key}", "set it in [rain], not in [flow]")
     for key, value in tables["flow"].items():
         if isinstance(value, (str, dict)) and is_raster_keyword(key, defaults):
             keys[f"flow.{key}"] = value
     values, walls = {}, np.zeros(grid.number_of_nodes, dtype=bool)
     for key, value in keys.items():
-        values[key], wall = _node_values(key, value, dem, base, grid)
+        values[key], wall = node_values(key, value, dem, base, grid)
         walls |= wall
     if np.any(walls):  # a raster's NODATA read as walls: closed, and nothing on them
         grid.status_at_node[walls] = NodeStatus.CLOSED
         for key in values:
             values[key][walls] = 0.0
+    return values
 
-    grid.add_field("soil__depth", values["soil.depth"], at="node")
-    grid.add_field("debris_flow__release_thickness", values["release.thickness"], at="node")
-    grid.add_field("surface_water__depth", values["water.depth"], at="node")
-    schedule = _rain_schedule(tables, base, values["rain.intensity"])
+
+def _build_component(tables, base, grid, values):
+    """The component of the case, its keywords, the rain schedule and the cumulative rain."""
+    from ..component import DebrisFlowParticles
+
+    schedule = rain_schedule(tables, base, values["rain.intensity"])
     keywords = {"rainfall_intensity": (values["rain.intensity"] if schedule is None
                                        else schedule[0][1]),
                 "runoff_coefficient": values["rain.runoff_coefficient"]}
@@ -413,7 +287,7 @@ def load_case(path, output=None):
     try:  # the component's own checks: the case refuses what the API refuses
         flow = DebrisFlowParticles(grid, **keywords)
     except (TypeError, ValueError) as error:
-        raise _component_error(error, tables, defaults) from None
+        raise component_error(error, tables, keyword_defaults()) from None
     cumulative = values["rain.cumulative"]
     cumulative = cumulative if np.any(cumulative > 0.0) else None
     if cumulative is not None:
@@ -421,20 +295,19 @@ def load_case(path, output=None):
             flow.add_rainfall(cumulative)
         except ValueError as error:
             raise CaseError("rain.cumulative", str(error).partition(": ")[2]) from None
+    return flow, keywords, schedule, cumulative
 
+
+def _output_folder(tables, path, output):
+    """The folder the outputs go to: ``output``, else ``output.folder``, else ``<case>_output``."""
     if output is None:
         folder = tables["output"]["folder"]
-        output = resolve_path(base, folder) if folder else base / f"{path.stem}_output"
+        output = resolve_path(path.parent, folder) if folder else (
+            path.parent / f"{path.stem}_output")
     output = Path(output)
     if output.exists() and not output.is_dir():
         raise CaseError("output.folder", f"exists and is not a folder: {output}")
-    release = grid.at_node["debris_flow__release_thickness"]
-    source = release > 0.0
-    released = float(release.sum() * grid.dx * grid.dy)
-    return Case(path=path, tables=tables, dem=dem, grid=grid, flow=flow, source=source,
-                released=released, output=output, keywords=keywords,
-                cumulative_rain=cumulative, rain_schedule=schedule, crs_warning=crs_warning,
-                started=started)
+    return output
 
 
 def run_case(case, progress=None, stream=None):
@@ -462,24 +335,44 @@ def run_case(case, progress=None, stream=None):
         The summary (:func:`landlab_debris.io.summary.event_summary`) with the
         paths written under ``"files"``.
     """
-    from ..io.rasters import write_raster
-    from ..io.netcdf import run_and_record, write_netcdf
-    from ..io.summary import event_summary, format_summary, front_distance
+    from ..io.summary import format_summary
 
     def say(text=""):
         if stream is not None:
             print(text, file=stream, flush=True)
 
-    start = time.perf_counter()
-    run = case.tables["run"]
-    out = case.tables["output"]
-    grid, flow = case.grid, case.flow
-    duration = run["max_time"] if run["until_rest"] else run["duration"]
-    interval = min(run["interval"] or DEFAULT_INTERVAL, duration)
+    grid = case.grid
     say(f"{case.path.name}: {grid.shape[0]} x {grid.shape[1]} nodes at {grid.dx:g} m; "
         f"{case.released:,.0f} m3 released on {int(case.source.sum())} nodes.")
     if case.crs_warning is not None:
         say(f"Warning: {case.crs_warning}")
+    dataset, summary, rained = _run_and_summarize(case, progress)
+    case.output.mkdir(parents=True, exist_ok=True)
+    files = _write_maps_and_series(case, dataset, summary, rained)
+    # the whole command but the two summary files: reading, running, writing
+    summary["wall_time"] = time.perf_counter() - case.started
+    text = format_summary(summary)
+    files += _write_summary_files(case, summary, text, files)
+    for path in files:
+        say(f"Wrote {path}")
+    say("Summary")
+    say(text)
+    summary["files"] = files
+    return summary
+
+
+def _run_and_summarize(case, progress):
+    """Run the case, recording it; its summary (warnings said), and whether rain fell."""
+    import warnings
+
+    from ..io.netcdf import run_and_record
+    from ..io.summary import event_summary
+
+    start = time.perf_counter()
+    run = case.tables["run"]
+    flow = case.flow
+    duration = run["max_time"] if run["until_rest"] else run["duration"]
+    interval = min(run["interval"] or DEFAULT_INTERVAL, duration)
     dataset = run_and_record(flow, duration, interval, progress=progress,
                              until_rest=run["until_rest"], speed=run["rest_speed"],
                              crs=case.dem.crs, reference_time=run["reference_time"],
@@ -488,8 +381,8 @@ def run_case(case, progress=None, stream=None):
     scheduled = any(np.any(np.asarray(value) > 0.0) for _, value in case.rain_schedule or [])
     rained = bool(np.any(np.asarray(flow.rainfall_intensity) > 0.0) or scheduled
                   or case.cumulative_rain is not None)
-    summary = event_summary(flow, case.source, case.released, out["runout_depth"],
-                            dataset=dataset, rain=rained)
+    summary = event_summary(flow, case.source, case.released,
+                            case.tables["output"]["runout_depth"], dataset=dataset, rain=rained)
     summary["simulation_wall_time"] = simulation_wall
     if run["until_rest"]:
         summary["at_rest"] = bool(flow.at_rest(run["rest_speed"]))
@@ -500,12 +393,19 @@ def run_case(case, progress=None, stream=None):
                 "raise run.max_time, or give run.rest_speed")
     for key in ("short_runout_warning", "rest_warning"):
         if summary.get(key):
-            import warnings
+            # stacklevel 3: the warning points at the caller of run_case
+            warnings.warn(f"{case.path.name}: {summary[key]}", UserWarning, stacklevel=3)
+    return dataset, summary, rained
 
-            warnings.warn(f"{case.path.name}: {summary[key]}", UserWarning, stacklevel=2)
 
-    folder = case.output
-    folder.mkdir(parents=True, exist_ok=True)
+def _write_maps_and_series(case, dataset, summary, rained):
+    """Write the NetCDF, the peak rasters, the maps and the animation that ``[output]`` asks."""
+    from ..io.netcdf import write_netcdf
+    from ..io.rasters import write_raster
+    from ..io.summary import front_distance
+
+    out = case.tables["output"]
+    grid, folder = case.grid, case.output
     files = []
     if out["netcdf"]:
         files.append(write_netcdf(dataset, folder / "run.nc"))
@@ -532,18 +432,14 @@ def run_case(case, progress=None, stream=None):
         files.append(folder / "timeseries.png")
     if out["animation"]:
         files.append(animate(dataset, folder / "animation.gif"))
-    # the whole command but the two summary files: reading, running, writing
-    summary["wall_time"] = time.perf_counter() - case.started
-    text = format_summary(summary)
+    return files
+
+
+def _write_summary_files(case, summary, text, files):
+    """Write ``summary.txt`` and ``summary.json`` (which lists every file written)."""
+    folder = case.output
     (folder / "summary.txt").write_text(f"{case.path.name}\n{text}\n")
-    files.append(folder / "summary.txt")
     record = dict(summary, case=str(case.path.name), files=[f.name for f in files]
-                  + ["summary.json"])
+                  + ["summary.txt", "summary.json"])
     (folder / "summary.json").write_text(json.dumps(json_safe(record), indent=2) + "\n")
-    files.append(folder / "summary.json")
-    for path in files:
-        say(f"Wrote {path}")
-    say("Summary")
-    say(text)
-    summary["files"] = files
-    return summary
+    return [folder / "summary.txt", folder / "summary.json"]
