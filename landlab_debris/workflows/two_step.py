@@ -222,6 +222,55 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
     True
     """
     start = time.perf_counter()
+    fan = _checked_fan(grid, fan, duration, interval)
+    params = {**DEFAULTS, **params}
+    mouth, apex = valley_mouth(grid, fan)
+    soil_before = grid.at_node["soil__depth"].copy()
+    step1, released_soil = _settle(grid, params, sources, steeper_than, settle_max_time,
+                                   settle_dt)
+    # step 2: rain with mixing on
+    flow = DebrisFlowParticles(grid, rainfall_intensity=rain_mm_per_hr, **params)
+    flow.start_event()
+    loose = grid.at_node["soil__depth"] - soil_before
+    records = _rain(flow, fan, mouth, duration, interval, progress)
+    runout, mean_speed = _front(grid, fan, mouth, apex)
+    deposit = _deposit(grid, deposit_threshold)
+    delivered = records["delivered"]
+    moving_at_start = records["soil_moving_at_start"]
+    budget = flow.budget
+    return {
+        "step1": step1,
+        "released_soil": released_soil,
+        **{key: records[key] for key in ("times", "soil_past_mouth", "moving_volume",
+                                          "particles", "mouth_concentration")},
+        "step1_bed_change": loose,
+        "fan": fan,
+        "mouth": mouth,
+        "apex": apex,
+        "delivered_soil": delivered,
+        "soil_moving_at_start": moving_at_start,
+        "growth_factor": delivered / released_soil if released_soil > 0.0 else float("nan"),
+        "growth_over_start": (delivered / moving_at_start if moving_at_start > 0.0
+                              else float("inf") if delivered > 0.0 else float("nan")),
+        "entrained_soil": float(budget.soil.entrained),
+        "rain_water": float(budget.water.added),
+        "peak_mouth_speed": float(grid.at_node["debris_flow__max_speed"][mouth].max()),
+        "front_mean_speed": mean_speed,
+        "runout_beyond_mouth": runout,
+        **deposit,
+        "deposit_threshold": float(deposit_threshold),
+        "nodes": int(grid.number_of_nodes),
+        "peak_particles": int(max(records["peak"], max(records["particles"]))),
+        "duration": float(duration),
+        "wall_time": time.perf_counter() - start,
+        "wall_per_minute": records["wall"] / (duration / 60.0),
+        "relative_error": float(budget.relative_error),
+        "component": flow,
+    }
+
+
+def _checked_fan(grid, fan, duration, interval):
+    """The region past the mouth as a node mask; the times checked."""
     if fan is None:
         if ZONE not in grid.at_node:
             raise ValueError(f"fan: not given, and the grid has no {ZONE} field")
@@ -231,29 +280,32 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
         raise ValueError(f"duration: must be > 0, got {duration}")
     if not (math.isfinite(interval) and interval > 0.0):
         raise ValueError(f"interval: must be > 0, got {interval}")
-    params = {**DEFAULTS, **params}
-    mouth, apex = valley_mouth(grid, fan)
+    return fan
 
-    # step 1: the loose deposit (no water, so no mixing)
-    soil_before = grid.at_node["soil__depth"].copy()
+
+def _settle(grid, params, sources, steeper_than, max_time, dt):
+    """Step 1, the loose deposit (no water, so no mixing): its figures and the soil released."""
     dry = {key: value for key, value in params.items() if key != "diffusion_coefficient"}
     if sources is not None:
-        step1 = settle_loose_deposit(grid, sources=sources, max_time=settle_max_time,
-                                     dt=settle_dt, **dry)
+        step1 = settle_loose_deposit(grid, sources=sources, max_time=max_time, dt=dt, **dry)
     else:
-        step1 = settle_loose_deposit(grid, steeper_than=steeper_than,
-                                     max_time=settle_max_time, dt=settle_dt, **dry)
+        step1 = settle_loose_deposit(grid, steeper_than=steeper_than, max_time=max_time,
+                                     dt=dt, **dry)
     released_soil = float(step1["component"].budget.soil.released)
-    step1 = {key: value for key, value in step1.items() if key != "component"}
+    return {key: value for key, value in step1.items() if key != "component"}, released_soil
 
-    # step 2: rain with mixing on
-    flow = DebrisFlowParticles(grid, rainfall_intensity=rain_mm_per_hr, **params)
-    flow.start_event()
+
+def _rain(flow, fan, mouth, duration, interval, progress):
+    """Step 2's run, recorded every ``interval``: the arrays of :func:`two_step_event`.
+
+    Also ``delivered`` (the last soil past the mouth, m3), ``soil_moving_at_start``,
+    ``peak`` (the most particles seen) and ``wall`` (s of wall time of the run).
+    """
+    grid = flow.grid
     bed_soil_start = _bed_soil(flow).copy()
     moving_at_start = float(flow.budget.soil.moving)
     times, past, moving, particles = [0.0], [0.0], [flow.moving_volume], [0]
     concentration = [0.0]
-    loose = grid.at_node["soil__depth"] - soil_before
     peak = 0
     rain_start = time.perf_counter()
     steps = max(1, math.ceil(duration / interval - 1e-9))
@@ -270,10 +322,21 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
         peak = max(peak, flow.number_of_particles)
         if progress is not None:
             progress(done, flow)
-    rain_wall = time.perf_counter() - rain_start
+    return {"times": np.array(times), "soil_past_mouth": np.array(past),
+            "moving_volume": np.array(moving), "particles": np.array(particles),
+            "mouth_concentration": np.array(concentration),
+            "delivered": past[-1], "soil_moving_at_start": moving_at_start, "peak": peak,
+            "wall": time.perf_counter() - rain_start}
 
+
+def _front(grid, fan, mouth, apex):
+    """The runout beyond the mouth (m) and the front's mean speed (m/s; NaN if unknown).
+
+    The runout is the distance from the apex to the furthest node reached
+    past the mouth; the speed, the runout over the time from the arrival at
+    the apex (else the first arrival at the mouth) to the arrival there.
+    """
     f = grid.at_node
-    area = grid.dx * grid.dy
     reached = f["debris_flow__max_flow_depth"] >= RUNOUT_DEPTH
     far = np.flatnonzero(reached & fan)
     runout = 0.0
@@ -291,48 +354,22 @@ def two_step_event(grid, rain_mm_per_hr=97.0, duration=3600.0, *, fan=None,
         lag = arrival[furthest] - first
         if np.isfinite(lag) and lag > 0.0:
             mean_speed = runout / float(lag)
+    return runout, mean_speed
+
+
+def _deposit(grid, threshold):
+    """Volume and area of net bed rise of at least ``threshold`` m, and the volume by zone."""
+    f = grid.at_node
+    area = grid.dx * grid.dy
     rise = f["debris_flow__net_bed_change"]
-    counted = rise >= deposit_threshold
+    counted = rise >= threshold
     deposit_by_zone = None
     if ZONE in f:
         deposit_by_zone = {name: float(np.sum(rise[counted & (f[ZONE] == code)]) * area)
                            for code, name in ZONES.items()}
-    delivered = past[-1]
-    budget = flow.budget
-    return {
-        "step1": step1,
-        "released_soil": released_soil,
-        "times": np.array(times),
-        "soil_past_mouth": np.array(past),
-        "moving_volume": np.array(moving),
-        "particles": np.array(particles),
-        "mouth_concentration": np.array(concentration),
-        "step1_bed_change": loose,
-        "fan": fan,
-        "mouth": mouth,
-        "apex": apex,
-        "delivered_soil": delivered,
-        "soil_moving_at_start": moving_at_start,
-        "growth_factor": delivered / released_soil if released_soil > 0.0 else float("nan"),
-        "growth_over_start": (delivered / moving_at_start if moving_at_start > 0.0
-                              else float("inf") if delivered > 0.0 else float("nan")),
-        "entrained_soil": float(budget.soil.entrained),
-        "rain_water": float(budget.water.added),
-        "peak_mouth_speed": float(f["debris_flow__max_speed"][mouth].max()),
-        "front_mean_speed": mean_speed,
-        "runout_beyond_mouth": runout,
-        "deposit_volume": float(np.sum(rise[counted]) * area),
-        "deposit_area": float(np.count_nonzero(counted) * area),
-        "deposit_volume_by_zone": deposit_by_zone,
-        "deposit_threshold": float(deposit_threshold),
-        "nodes": int(grid.number_of_nodes),
-        "peak_particles": int(max(peak, max(particles))),
-        "duration": float(duration),
-        "wall_time": time.perf_counter() - start,
-        "wall_per_minute": rain_wall / (duration / 60.0),
-        "relative_error": float(budget.relative_error),
-        "component": flow,
-    }
+    return {"deposit_volume": float(np.sum(rise[counted]) * area),
+            "deposit_area": float(np.count_nonzero(counted) * area),
+            "deposit_volume_by_zone": deposit_by_zone}
 
 
 def format_two_step(result):
