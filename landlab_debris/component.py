@@ -4,19 +4,20 @@ It orchestrates and holds no physics: the kernels are in :mod:`.physics`, the
 particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`. The
 class is thin over its parts: the field table (``_info``) is :mod:`.fields`,
 the parameter checks :mod:`.config`, the seeding of the source fields
-:mod:`.sources`; the event methods come from :mod:`.events`, ``save`` and
-``load`` from :mod:`.state`.
+:mod:`.sources`. Its methods and properties come from mix-ins, one job each,
+as Landlab's grids take theirs: the parameters from :mod:`.parameters`, the
+inputs and the budget from :mod:`.inputs`, the rain from :mod:`.rainfall`, the
+clock and the sub-stepping from :mod:`.stepping`, the output fields from
+:mod:`.outputs`, the events from :mod:`.events`, ``save_state`` and
+``restore_state`` from :mod:`.snapshot`, ``save`` and ``load`` from
+:mod:`.state`.
 """
 
 import inspect
-import math
-from operator import attrgetter
 
 import numpy as np
 from landlab import Component
 
-from .solver.bed import Bed
-from .solver.budget import Budget, VolumeBudget
 from .config import (  # noqa: F401  (the two defaults the class docstring names, as before)
     DEFAULT_PARTICLE_HEIGHT,
     PARTICLE_HEIGHT_FRACTION,
@@ -24,48 +25,25 @@ from .config import (  # noqa: F401  (the two defaults the class docstring names
     require_grid,
 )
 from .events import EventsMixIn
-from .grid.fields import FIELDS, LOOSE, RAIN, RELEASE, WATER
-from .solver.particles import X, Y
-from .grid.rain import RAIN_INTERVAL, TIME_TOLERANCE, Rain
-from .grid.raster import flow_at_nodes
-from .solver.arrays import GridArrays, RasterGeometry
-from .solver.solver import ParticleSolver
-from .grid.sources import WATER_RELAXATION, seed_layer, take_source  # noqa: F401  (as before)
-from .state import SaveAndLoadMixIn
+from .grid.fields import FIELDS, LOOSE, RAIN
+from .grid.sources import WATER_RELAXATION  # noqa: F401  (as before)
+from .grid.validate import require_number
+from .inputs import InputsMixIn
+from .outputs import OutputsMixIn
+from .parameters import ParametersMixIn
 from .physics.terrain import node_codes
-from .grid.validate import (
-    active_nodes,
-    require_bed,
-    require_number,
-    require_source,
-    require_supported_boundaries,
-)
+from .rainfall import RainfallMixIn
+from .snapshot import SnapshotMixIn, random_generator  # noqa: F401  (where it was)
+from .solver.arrays import RasterGeometry
+from .solver.bed import Bed
+from .solver.solver import ParticleSolver
+from .state import SaveAndLoadMixIn
+from .stepping import SteppingMixIn
 
 
-def _read_only(array):
-    view = array.view()
-    view.flags.writeable = False
-    return view
-
-
-# The read-only properties below are one line each: what they return, and their docstring.
-def _value(path, doc):
-    """A property that returns the attribute at ``path`` (dotted: ``"_physics.grav_accel"``)."""
-    return property(attrgetter(path), doc=doc)
-
-
-def _node_array(path, doc):
-    """A property that returns a read-only view of the node array at ``path``."""
-    get = attrgetter(path)
-    return property(lambda self: _read_only(get(self)), doc=doc)
-
-
-def _option(name, doc):
-    """A property that returns the option ``name`` (a choice or a density) as it was given."""
-    return property(lambda self: self._options[name], doc=doc)
-
-
-class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
+class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingMixIn,
+                          OutputsMixIn, EventsMixIn, SnapshotMixIn, SaveAndLoadMixIn,
+                          Component):
     r"""Debris-flow runout, entrainment and deposition with depth-integrated particles.
 
     The flow is a set of particles, each a column of soil-water mixture of
@@ -430,17 +408,7 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
             erosion_coefficient=erosion_coefficient,
             bed_critical_shear_stress=bed_critical_shear_stress,
         )
-        self._physics = config.physics
-        self._options = config.options
-        self._manning_n = config.manning_n
-        self._critical_slope = config.critical_slope
-        self._bed_critical_slope = config.bed_critical_slope
-        self._diffusion_coefficient = config.diffusion_coefficient
-        self._bed_critical_shear_stress = config.bed_critical_shear_stress
-        self._jitter = config.seed_jitter
-        self._relaxation_steps = config.relaxation_steps
-        self._arrival_depth = config.arrival_depth
-        self._rng = np.random.default_rng(config.seed)
+        self._keep_parameters(config)
         geometry = RasterGeometry(float(grid.x_of_node[0]), float(grid.y_of_node[0]),
                                   float(grid.dx), grid.shape[0], grid.shape[1])
         self._solver = ParticleSolver(geometry, self._physics, self._critical_slope)
@@ -457,114 +425,11 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
                         self._physics.max_concentration, config.bed_saturation,
                         loose=grid.at_node[LOOSE].copy())
         self._rain = config.rain
-        self._initial_bed_soil = self._bed.soil_volume()
-        self._initial_bed_water = self._bed.water_volume()
-        self._added_water = 0.0
-        self._external_soil = 0.0
-        self._external_water = 0.0
-        self._released_soil = 0.0
-        self._released_water = 0.0
+        self._start_budget()
         self._time = 0.0
         self._event_start = 0.0
         self._clock = np.zeros(1)
         self._stopped = None  # why the state could not go on, once it could not
-
-    # -- parameters (read-only, as checked and normalised at construction) -----
-    manning_n = _node_array("_manning_n", "Manning coefficient at each node (s m^-1/3), read-only.")
-    critical_slope = _node_array(
-        "_critical_slope",
-        "Critical deposition gradient at max_concentration, at each node, read-only.")
-    bed_critical_slope = _node_array(
-        "_bed_critical_slope",
-        "Strength of the in-situ bed as a critical slope, at each node, read-only.")
-    bed_saturation = _value("_bed.saturation",
-                            "Fraction of the in-situ pore space that holds free water.")
-    bed_layer_thickness = _value("_physics.bed_layer_thickness",
-                                 "Top layer of the bed (m) that a flow must dilute to erode it.")
-    diffusion_coefficient = _value("_diffusion_coefficient",
-                                   "Soil-water mixing coefficient D (m2/s).")
-    max_concentration = _value("_physics.max_concentration",
-                               "Soil concentration of the loose deposit, c_max.")
-    particle_spacing = _value("_physics.particle_spacing", "Particle spacing d0 (m).")
-    particle_height = _value("_physics.particle_height", "Nominal particle height h0 (m).")
-    grav_accel = _value("_physics.grav_accel", "Gravitational acceleration (m/s2).")
-    courant_number = _value("_physics.courant_number", "Courant number of the time step.")
-    water_density = _option("water_density", "Water density (kg/m3).")
-    sediment_density = _option("sediment_density", "Sediment density (kg/m3).")
-    pressure_model = _option("pressure_model", '"sph", "balanced" or "paper".')
-    smoothing_length = _option("smoothing_length", '"variable" or "fixed".')
-    hydraulic_radius = _option("hydraulic_radius", '"depth" or "spacing".')
-    gravity_model = _option("gravity_model", '"projected" or "small_slope".')
-    arrival_depth = _value(
-        "_arrival_depth",
-        "Flow depth (m) at which a node counts as reached, for the arrival time.")
-    critical_slope_relation = _option("critical_slope_relation", '"linear" or "takahashi".')
-    erosion_law = _option("erosion_law", '"shear" or "mixing".')
-    erosion_coefficient = _value("_physics.erosion_coefficient",
-                                 "Erosion coefficient of the shear law (1).")
-    bed_critical_shear_stress = _node_array(
-        "_bed_critical_shear_stress",
-        "Critical shear stress of the in-situ bed under no load (Pa), at each node, read-only.")
-
-    # -- state -------------------------------------------------------------------
-    time = _value("_time", "Simulated time since the component was created (s).")
-
-    @property
-    def flow_time(self):
-        """Time of the particles' state (s since the component was created).
-
-        The flow keeps its own clock (:meth:`run_one_step`): its last
-        sub-step ends at or after the end of a call, so this is :attr:`time`
-        or up to one sub-step (hundredths of a second) later.
-        """
-        return float(self._event_start + self._clock[0])
-    number_of_particles = _value("_solver.particles.n", "Number of moving particles.")
-    number_of_substeps = _value("_solver.substeps", "Internal time steps taken so far.")
-    particle_steps = _value("_solver.particle_steps",
-                            "Sum over the internal time steps of the number of particles moved.")
-    bed_soil = _node_array("_bed.soil", "Soil volume (m3) in each node's bed column, read-only.")
-
-    @property
-    def loose_deposit_thickness(self):
-        """Thickness of loose deposit (left by flows) at the top of each column (m)."""
-        return self._bed.loose_thickness()
-
-    @property
-    def particles(self):
-        """Read-only views of the particles: x, y, vx, vy, volume, depth, c, moving."""
-        return self._solver.particles.views()
-
-    @property
-    def budget(self):
-        """Soil and water volumes (m3): moving, bed, outflow, inputs and transfers.
-
-        ``flow.budget.relative_error`` is zero to round-off in every run.
-        """
-        s = self._solver
-        soil = VolumeBudget(
-            moving=s.particles.soil_volume,
-            bed=self._bed.soil_volume(),
-            outflow=s.outflow_soil,
-            initial_bed=self._initial_bed_soil,
-            added=0.0,
-            external=self._external_soil,
-            released=self._released_soil,
-            entrained=s.entrained_soil,
-            deposited=s.deposited_soil,
-        )
-        water = VolumeBudget(
-            moving=s.particles.water_volume,
-            bed=self._bed.water_volume(),
-            outflow=s.outflow_water,
-            initial_bed=self._initial_bed_water,
-            added=self._added_water,
-            external=self._external_water,
-            released=self._released_water,
-            entrained=s.entrained_water,
-            deposited=s.deposited_water,
-            pending=self._rain.pending_volume,
-        )
-        return Budget(soil=soil, water=water)
 
     # -- running -----------------------------------------------------------------
     def run_one_step(self, dt):
@@ -594,356 +459,22 @@ class DebrisFlowParticles(EventsMixIn, SaveAndLoadMixIn, Component):
             the call, and every later call raises again.
         """
         dt = require_number("dt", dt, low=0.0, low_open=True)
-        if self._stopped is not None:
-            raise FloatingPointError(f"{self._stopped}; the component cannot go on: build a "
-                                     "new one, or load a saved state")
-        grid = self._grid
-        if grid.bc_set_code != self._bc_code:
-            require_supported_boundaries(grid)
-        require_bed(grid)
-        sources = [name for name in (RELEASE, WATER) if name in grid.at_node]
-        # (the loose-deposit field is read once, at construction: between calls
-        # the bed's own record holds, whatever another component did to the soil)
-        for name in sources + ([RAIN] if RAIN in grid.at_node else []):
-            require_source(grid, name)
+        self._check_call()
         # Every check has passed: from here on the fields change. A copy of
         # them (a few node arrays: far less than one sub-step) is put back if
         # the state turns non-finite.
+        grid = self._grid
         last_good = {name: grid.at_node[name].copy() for name in self._info
                      if name in grid.at_node}
         if grid.bc_set_code != self._bc_code:
             self._node_code = node_codes(grid.status_at_node)
             self._bc_code = grid.bc_set_code
-        thickness = grid.at_node["soil__depth"]
-        soil_change, water_change = self._bed.absorb_external_change(thickness)
-        self._external_soil += soil_change
-        self._external_water += water_change
-        for name in sources:
-            self._seed(name)
         flux = grid.at_node[RAIN] if RAIN in grid.at_node else None
-        if self._rain.take_poured() or (self._rain.holds_back and not self._rain.falls(flux)):
-            # a cumulative rainfall (add_rainfall) fell before this call, or
-            # the rain has stopped: what the cells hold back enters now
-            self._seed_rain(release=not self._rain.falls(flux))
-
-        fields = grid.at_node
-        arrays = self._grid_arrays()
-        self._run_flow_until(self._time + dt, flux, arrays, last_good)
-        active = active_nodes(grid)
-        for name in ("soil__depth", "topographic__elevation"):
-            values = fields[name][active]
-            if not np.all(np.isfinite(values)):
-                self._stop(last_good, self._time + dt, None, name,
-                           int(np.flatnonzero(active)[np.flatnonzero(~np.isfinite(values))[0]]))
+        self._take_inputs(flux)
+        self._run_flow_until(self._time + dt, flux, self._grid_arrays(), last_good)
+        self._check_finite_bed(last_good, self._time + dt)
         self._time += dt
         self._write_fields()
-
-    def _write_fields(self):
-        """Bring the bed's record and the node fields up to date with the particles."""
-        fields = self._grid.at_node
-        self._bed.remember(fields["soil__depth"])
-        fields[LOOSE][:] = self._bed.loose
-        flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
-                      fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
-        # The event maps (maxima, arrival) are raised at every sub-step from
-        # the particles (.bed.settle_and_remove), and only there: folding in
-        # the node map above at the end of each call made them depend on how
-        # often a user calls (a node's peak 0.07 m with calls of 300 s, 0.12 m
-        # with calls of 100 s).
-        np.subtract(fields["debris_flow__deposit_thickness"],
-                    fields["debris_flow__erosion_depth"],
-                    out=fields["debris_flow__net_bed_change"])
-
-    def _run_flow_until(self, end, flux, arrays, last_good):
-        """Sub-step the flow on its own clock until it has passed the time ``end`` (s).
-
-        The flow keeps its own clock (``self._clock``: the event time at the
-        end of its last sub-step), apart from the calls: each sub-step is as
-        long as the flow's stability allows, cut only at the rain's times
-        (every :data:`.rain.RAIN_INTERVAL` of simulated time, when the rain
-        gathered on the cells joins the flow), never at the end of a call.
-        The last sub-step of a call ends at or after ``end`` (by less than one
-        sub-step, hundredths of a second), and the next call goes on from
-        there, so that a run in calls of 1 s and in calls of 300 s takes the
-        same sub-steps and gives the same answer (issue 22: cutting the
-        last sub-step at each call's end moved St. Helens' runout by 10 %
-        between calls of 1 s and 30 s). Without particles the clock jumps to
-        ``end``. A non-finite state stops the component (:meth:`_stop`)
-        with the fields of ``last_good``.
-        """
-        raining = self._rain.falls(flux)
-        tolerance = TIME_TOLERANCE * max(1.0, abs(end))
-        now = self._event_start + self._clock[0]
-        # Rain falls in the calls' time, at each call's intensity: what has
-        # fallen on the cells is the rain until ``fallen_until``, never past
-        # the end of this call; it joins the flow at each rain time the flow
-        # reaches, once it has fallen until then.
-        fallen_until = self._time
-
-        def rain_until(t):
-            nonlocal fallen_until
-            if t > fallen_until:
-                self._added_water += self._rain.fall(t - fallen_until, flux)
-                fallen_until = t
-
-        # A rain time that the last call's flow reached after that call's
-        # end: its rain has fallen now, until then.
-        due = math.floor((now + tolerance) / RAIN_INTERVAL) * RAIN_INTERVAL
-        if raining and self._time + tolerance < due <= end + tolerance:
-            rain_until(due)
-            self._seed_rain()
-        while now < end - tolerance:
-            tick = math.inf
-            if raining:
-                tick = (math.floor((now + tolerance) / RAIN_INTERVAL) + 1) * RAIN_INTERVAL
-            if self._solver.particles.n == 0:
-                self._clock[0] += min(end, tick) - now
-            else:
-                step = self._solver.step(tick - now, arrays, self._bed)
-                bad = self._solver.first_non_finite()
-                if bad >= 0:
-                    self._stop(last_good, now + step, bad)
-            now = self._event_start + self._clock[0]
-            if raining and now >= tick - tolerance and tick <= end + tolerance:
-                rain_until(tick)
-                self._seed_rain()
-            # (a rain time after ``end`` that the flow has reached: the next call's)
-        if self._solver.particles.n == 0:
-            # nothing left to run on: the clock waits at the end of the call
-            self._clock[0] = end - self._event_start
-        rain_until(end)
-
-    def _stop(self, last_good, time, particle, field=None, node=None):
-        """Put the fields back as they were at the start of the call and raise.
-
-        ``particle`` is the index of a particle whose state is not finite
-        (:meth:`.ParticleSolver.first_non_finite`), or None with the ``field``
-        and ``node`` that are not finite.
-        """
-        grid = self._grid
-        if particle is None:
-            place = f"{field} at node {node} (x = {grid.x_of_node[node]!r}, " \
-                    f"y = {grid.y_of_node[node]!r})"
-        elif particle >= self._solver.particles.n:
-            place = "a particle that left the flow (a budget counter)"
-        else:
-            p = self._solver.particles.data
-            x, y = float(p[X, particle]), float(p[Y, particle])
-            place = f"particle {particle} at x = {x!r}, y = {y!r}"
-            if np.isfinite(x) and np.isfinite(y):
-                col = int(round((x - grid.x_of_node[0]) / grid.dx))
-                row = int(round((y - grid.y_of_node[0]) / grid.dx))
-                if 0 <= row < grid.shape[0] and 0 <= col < grid.shape[1]:
-                    place += f" (node {row * grid.shape[1] + col})"
-        for name, values in last_good.items():
-            grid.at_node[name][:] = values
-        self._stopped = f"non-finite state at t = {float(time)!r} s: {place}"
-        raise FloatingPointError(f"{self._stopped}; the grid fields are those of the start "
-                                 "of this call")
-
-    # -- rain --------------------------------------------------------------------
-    @property
-    def rainfall_intensity(self):
-        """Rain (mm/hr) at each node, read-only; assign a scalar or node array to change it."""
-        return self._rain.intensity
-
-    @rainfall_intensity.setter
-    def rainfall_intensity(self, value):
-        self._rain.intensity = value
-
-    runoff_coefficient = _value("_rain.runoff_coefficient",
-                                "Fraction of the rain that runs off, at each node, read-only.")
-    rain_particle_depth = _value(
-        "_rain.particle_depth",
-        "Depth of runoff (m) a cell gathers before it becomes water particles.")
-
-    def add_rainfall(self, depth):
-        """A cumulative rainfall of ``depth`` mm (scalar or per node) at once.
-
-        It runs off (times the runoff coefficient) onto the core nodes and
-        enters the flow at the next :meth:`run_one_step`, as the paper's
-        follow-up study started its flows from 38 mm of cumulative rain.
-
-        Examples
-        --------
-        >>> from landlab import RasterModelGrid
-        >>> grid = RasterModelGrid((5, 5))
-        >>> _ = grid.add_zeros("topographic__elevation", at="node")
-        >>> _ = grid.add_zeros("soil__depth", at="node")
-        >>> flow = DebrisFlowParticles(grid, runoff_coefficient=0.5)
-        >>> flow.add_rainfall(38.0)
-        >>> round(flow.budget.water.pending, 6)    # 19 mm on each of 9 core cells
-        0.171
-        """
-        self._added_water += self._rain.add(depth)
-
-    def _grid_arrays(self):
-        """The node arrays a sub-step reads and updates in place."""
-        fields = self._grid.at_node
-        return GridArrays(
-            surface=fields["topographic__elevation"],
-            thickness=fields["soil__depth"],
-            deposit=fields["debris_flow__deposit_thickness"],
-            erosion=fields["debris_flow__erosion_depth"],
-            max_depth=fields["debris_flow__max_flow_depth"],
-            max_speed=fields["debris_flow__max_speed"],
-            max_flux=fields["debris_flow__max_momentum_flux"],
-            arrival=fields["debris_flow__arrival_time"],
-            node_code=self._node_code,
-            manning=self._manning_n,
-            icr_max=self._critical_slope,
-            icr_bed=self._bed_critical_slope,
-            arrival_depth=self._arrival_depth,
-            clock=self._clock,
-            bed_strength=self._bed_critical_shear_stress / self._options["water_density"],
-        )
-
-    def deposit_moving(self):
-        """Let every particle join the bed where it is, now.
-
-        Ends a run whose time is up (step 1 of the two-step method does so at
-        its time limit): the bed takes the particles as loose deposit, spread
-        over the nodes under their kernels; particles in outlet cells are
-        tallied as outflow. The fields and the budget are updated.
-        """
-        self._solver.deposit_all(self._grid_arrays(), self._bed)
-        self._write_fields()
-
-    def _seed(self, name):
-        """Turn a source field into particles at core nodes, and zero it there."""
-        taken = take_source(self._grid, name, self._bed, self._critical_slope)
-        if taken is None:
-            return
-        self._released_soil += taken.released_soil
-        self._released_water += taken.released_water
-        self._added_water += taken.added_water
-        self._seed_layer(taken.nodes, taken.layer, taken.soil, taken.tolerance)
-
-    def _seed_rain(self, release=False):
-        """The rain on the cells joins the flow (:meth:`.rain.Rain.join`).
-
-        On wet cells it joins the particles there; a dry cell that has
-        gathered the hold-back depth (every dry cell that holds any, with
-        ``release``) starts a film of water particles, not relaxed: rain
-        drops onto the flow as it comes.
-        """
-        self._rain.join(self._solver.particles, self._solver.geometry, self._node_code,
-                        self._solver.physics.particle_volume)
-        nodes, depth = self._rain.release() if release else self._rain.ready()
-        if nodes.size:
-            self._seed_layer(nodes, depth, np.zeros(nodes.size), None)
-
-    def _seed_layer(self, nodes, layer, soil, tolerance):
-        """Particles for a layer at ``nodes`` into the flow (:func:`.sources.seed_layer`)."""
-        seed_layer(self._grid, self._solver, nodes, layer, soil, tolerance,
-                   node_code=self._node_code, relaxation_steps=self._relaxation_steps,
-                   manning_n=self._manning_n, critical_slope=self._critical_slope,
-                   jitter=self._jitter, rng=self._rng)
-
-    # -- saved state (landlab_debris.state) ---------------------------------------
-    #: Float counters of the component: time, event start and the budget's inputs.
-    STATE_COUNTERS = ("time", "event_start", "initial_bed_soil", "initial_bed_water",
-                      "added_water", "external_soil", "external_water", "released_soil",
-                      "released_water")
-    #: Keyword arguments with no public property of their own name.
-    _PARAMETER_GETTERS = {
-        "kernel_support": attrgetter("_physics.kernel_support"),
-        "yield_exponent": attrgetter("_physics.yield_exponent"),
-        "settle_time": attrgetter("_physics.settle_time"),
-        "relaxation_steps": attrgetter("_relaxation_steps"),
-        "seed_jitter": attrgetter("_jitter"),
-    }
-
-    def save_state(self):
-        """The whole state of the run, as a dict of arrays, numbers and dicts.
-
-        ``parameters`` holds the keyword arguments that rebuild this component
-        (as checked and normalised: per-node ones as node arrays; ``seed`` is
-        left out, the generator's own state is kept); ``counters``
-        (:attr:`STATE_COUNTERS`), ``clock`` and ``rng`` (the bit generator's
-        state dict) are the component's; ``solver``, ``bed`` and ``rain`` are
-        what :meth:`.ParticleSolver.save_state`, :meth:`.Bed.save_state` and
-        :meth:`.Rain.save_state` give. The grid's fields are not part of it.
-        :meth:`restore_state` takes it back.
-        """
-        import inspect
-
-        parameters = {}
-        for name, parameter in inspect.signature(type(self).__init__).parameters.items():
-            if parameter.kind is not inspect.Parameter.KEYWORD_ONLY or name == "seed":
-                continue
-            get = self._PARAMETER_GETTERS.get(name, attrgetter(name))
-            value = get(self)
-            parameters[name] = np.array(value) if isinstance(value, np.ndarray) else value
-        return {
-            "parameters": parameters,
-            "counters": {name: float(getattr(self, "_" + name)) for name in self.STATE_COUNTERS},
-            "clock": self._clock.copy(),
-            "rng": self._rng.bit_generator.state,
-            "solver": self._solver.save_state(),
-            "bed": self._bed.save_state(),
-            "rain": self._rain.save_state(),
-        }
-
-    def restore_state(self, state):
-        """Resume from a dict of :meth:`save_state` (of a component built with its
-        ``parameters`` on a grid holding the saved fields).
-
-        Everything is checked before it is kept: on ``ValueError`` or
-        ``TypeError`` the component is as it was. The parameters are the
-        constructor's and are not read here.
-        """
-        from .grid.validate import require_state
-
-        if not hasattr(state, "keys"):
-            raise TypeError(f"state: expected a mapping, got {type(state).__name__}")
-        for part in ("counters", "clock", "rng", "solver", "bed", "rain"):
-            if part not in state:
-                raise ValueError(f"component state: {part} is missing")
-        counters = require_state(state["counters"], "component",
-                                 numbers={name: float for name in self.STATE_COUNTERS})
-        clock = require_state(state, "component", {"clock": self._clock.shape})["clock"]
-        rng = random_generator(state["rng"])
-        parts = {"solver": self._solver, "bed": self._bed, "rain": self._rain}
-        before = {part: owner.save_state() for part, owner in parts.items()}
-        try:
-            for part, owner in parts.items():
-                owner.restore_state(state[part])
-        except (TypeError, ValueError):
-            for part, owner in parts.items():  # put back those already restored
-                owner.restore_state(before[part])
-            raise
-        for name, value in counters.items():
-            setattr(self, "_" + name, value)
-        self._clock[:] = clock
-        self._rng = rng
-
-
-#: Bit generators a saved state may name (no other name is looked up).
-_BIT_GENERATORS = {"PCG64": np.random.PCG64, "PCG64DXSM": np.random.PCG64DXSM,
-                   "Philox": np.random.Philox, "SFC64": np.random.SFC64,
-                   "MT19937": np.random.MT19937}
-
-
-def random_generator(state):
-    """A numpy Generator from its bit generator's ``state`` dict (``bit_generator.state``).
-
-    Only numpy's own bit generators are accepted; anything else is a
-    ``ValueError``.
-
-    Examples
-    --------
-    >>> rng = np.random.default_rng(1)
-    >>> again = random_generator(rng.bit_generator.state)
-    >>> again.random() == rng.random()
-    True
-    """
-    try:
-        bit_generator = _BIT_GENERATORS[state["bit_generator"]]()
-        bit_generator.state = state
-    except (TypeError, KeyError, ValueError) as error:
-        raise ValueError(f"rng state: not a numpy bit generator state ({error!r})") from None
-    return np.random.Generator(bit_generator)
 
 
 def keyword_defaults():
