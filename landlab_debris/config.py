@@ -117,6 +117,46 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
     -------
     Configuration
     """
+    checked = {
+        **_bed_and_exchange(grid, manning_n, critical_slope, bed_critical_slope,
+                            bed_saturation, bed_layer_thickness, diffusion_coefficient,
+                            erosion_law, erosion_coefficient, bed_critical_shear_stress,
+                            max_concentration, critical_slope_relation),
+        **_particles_and_material(grid, particle_spacing, particle_height, water_density,
+                                  sediment_density, grav_accel),
+        **_scheme(courant_number, pressure_model, hydraulic_radius, gravity_model,
+                  kernel_support, smoothing_length, yield_exponent, settle_time),
+        **_seeding(relaxation_steps, seed_jitter, seed, arrival_depth),
+    }
+    rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
+    _check_input_fields(grid)
+    return Configuration(
+        physics=_physics(checked),
+        options={name: checked[name] for name in _OPTIONS},
+        manning_n=checked["manning_n"],
+        critical_slope=checked["critical_slope"],
+        bed_critical_slope=checked["bed_critical_slope"],
+        bed_saturation=checked["bed_saturation"],
+        diffusion_coefficient=checked["diffusion_coefficient"],
+        bed_critical_shear_stress=checked["bed_critical_shear_stress"],
+        seed_jitter=checked["seed_jitter"],
+        relaxation_steps=checked["relaxation_steps"],
+        seed=checked["seed"],
+        arrival_depth=checked["arrival_depth"],
+        rain=rain,
+    )
+
+
+#: The string choices and the densities, kept as given (``Configuration.options``).
+_OPTIONS = ("critical_slope_relation", "pressure_model", "hydraulic_radius", "gravity_model",
+            "smoothing_length", "erosion_law", "water_density", "sediment_density")
+
+
+def _bed_and_exchange(grid, manning_n, critical_slope, bed_critical_slope, bed_saturation,
+                      bed_layer_thickness, diffusion_coefficient, erosion_law,
+                      erosion_coefficient, bed_critical_shear_stress, max_concentration,
+                      critical_slope_relation):
+    """The bed's friction and strength, and its exchange of soil with the flow, checked."""
     manning = node_parameter("manning_n", manning_n, grid, 0.0)
     icr = node_parameter("critical_slope", critical_slope, grid, 0.0, low_open=True)
     if bed_critical_slope is None:
@@ -135,6 +175,17 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
                            low_open=True, high_open=True)
     relation = require_choice("critical_slope_relation", critical_slope_relation,
                               {"linear", "takahashi"})
+    return {"manning_n": manning, "critical_slope": icr, "bed_critical_slope": icr_bed,
+            "bed_saturation": saturation, "bed_layer_thickness": layer_thickness,
+            "diffusion_coefficient": diffusion, "erosion_law": law,
+            "erosion_coefficient": epsilon, "bed_critical_shear_stress": tau_bed,
+            "max_concentration": c_max, "critical_slope_relation": relation}
+
+
+def _particles_and_material(grid, particle_spacing, particle_height, water_density,
+                            sediment_density, grav_accel):
+    """The particles' size (by default from the grid and its sources), the densities and
+    gravity, checked."""
     if particle_spacing is None:
         particle_spacing = grid.dx
     d0 = require_number("particle_spacing", particle_spacing, low=0.0, low_open=True)
@@ -144,6 +195,13 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
     rho_w = require_number("water_density", water_density, low=0.0, low_open=True)
     rho_s = require_number("sediment_density", sediment_density, low=rho_w, low_open=True)
     g = require_number("grav_accel", grav_accel, low=0.0, low_open=True)
+    return {"particle_spacing": d0, "particle_height": h0, "water_density": rho_w,
+            "sediment_density": rho_s, "grav_accel": g}
+
+
+def _scheme(courant_number, pressure_model, hydraulic_radius, gravity_model, kernel_support,
+            smoothing_length, yield_exponent, settle_time):
+    """The numerical scheme's choices and constants, checked."""
     courant = require_number("courant_number", courant_number, low=0.0, high=0.5,
                              low_open=True)
     pressure = require_choice("pressure_model", pressure_model, {"sph", "balanced", "paper"})
@@ -157,6 +215,14 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
         raise ValueError('smoothing_length: "variable" needs pressure_model="sph"')
     m = require_number("yield_exponent", yield_exponent, low=0.0, high=1.0)
     settle = require_number("settle_time", settle_time, low=0.0)
+    return {"courant_number": courant, "pressure_model": pressure,
+            "hydraulic_radius": radius, "gravity_model": gravity, "kernel_support": support,
+            "smoothing_length": smoothing, "yield_exponent": m, "settle_time": settle}
+
+
+def _seeding(relaxation_steps, seed_jitter, seed, arrival_depth):
+    """How sources become particles (relaxation, jitter, random seed) and the arrival
+    depth, checked."""
     if isinstance(relaxation_steps, bool) or not isinstance(relaxation_steps, (int, np.integer)):
         raise TypeError("relaxation_steps: expected an integer")
     if relaxation_steps < 0:
@@ -165,57 +231,41 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise TypeError("seed: expected an integer")
     arrival = require_number("arrival_depth", arrival_depth, low=0.0, low_open=True)
-    rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
+    return {"relaxation_steps": int(relaxation_steps), "seed_jitter": jitter, "seed": seed,
+            "arrival_depth": arrival}
+
+
+def _check_input_fields(grid):
+    """The grid's boundaries, bed and source fields, checked (after the parameters)."""
     require_supported_boundaries(grid)
     require_bed(grid)
     for name in (RELEASE, WATER, RAIN, LOOSE):
         if name in grid.at_node:
             require_source(grid, name)
 
-    physics = Physics(
-        grav_accel=g,
-        particle_spacing=d0,
-        particle_height=h0,
-        max_concentration=c_max,
-        density_ratio=rho_s / rho_w - 1.0,
-        relation=relation_code(relation),
-        yield_exponent=m,
+
+def _physics(checked):
+    """The :class:`.solver.Physics` record of the ``checked`` parameters."""
+    pressure = checked["pressure_model"]
+    return Physics(
+        grav_accel=checked["grav_accel"],
+        particle_spacing=checked["particle_spacing"],
+        particle_height=checked["particle_height"],
+        max_concentration=checked["max_concentration"],
+        density_ratio=checked["sediment_density"] / checked["water_density"] - 1.0,
+        relation=relation_code(checked["critical_slope_relation"]),
+        yield_exponent=checked["yield_exponent"],
         pressure_model=pressure_code(pressure),
-        hydraulic_radius_is_depth=radius == "depth",
-        project_on_slope=gravity == "projected",
-        kernel_support=support,
-        courant_number=courant,
-        settle_time=settle,
-        diffusion=diffusion,
-        bed_layer_thickness=layer_thickness,
-        variable_smoothing=smoothing == "variable",
+        hydraulic_radius_is_depth=checked["hydraulic_radius"] == "depth",
+        project_on_slope=checked["gravity_model"] == "projected",
+        kernel_support=checked["kernel_support"],
+        courant_number=checked["courant_number"],
+        settle_time=checked["settle_time"],
+        diffusion=checked["diffusion_coefficient"],
+        bed_layer_thickness=checked["bed_layer_thickness"],
+        variable_smoothing=checked["smoothing_length"] == "variable",
         well_balanced=pressure == "balanced",
-        erosion_law=erosion_law_code(law),
-        erosion_coefficient=epsilon,
-        bed_saturation=saturation,
-    )
-    options = {
-        "critical_slope_relation": relation,
-        "pressure_model": pressure,
-        "hydraulic_radius": radius,
-        "gravity_model": gravity,
-        "smoothing_length": smoothing,
-        "erosion_law": law,
-        "water_density": rho_w,
-        "sediment_density": rho_s,
-    }
-    return Configuration(
-        physics=physics,
-        options=options,
-        manning_n=manning,
-        critical_slope=icr,
-        bed_critical_slope=icr_bed,
-        bed_saturation=saturation,
-        diffusion_coefficient=diffusion,
-        bed_critical_shear_stress=tau_bed,
-        seed_jitter=jitter,
-        relaxation_steps=int(relaxation_steps),
-        seed=seed,
-        arrival_depth=arrival,
-        rain=rain,
+        erosion_law=erosion_law_code(checked["erosion_law"]),
+        erosion_coefficient=checked["erosion_coefficient"],
+        bed_saturation=checked["bed_saturation"],
     )
