@@ -122,7 +122,7 @@ def _docstring_entries():
 #: (on a component built with every default): a keyword given None by the
 #: signature needs an entry here.
 def _none_defaults(flow, grid):
-    from landlab_debris.config import (DEFAULT_PARTICLE_HEIGHT, MIN_RELEASE_PARTICLES,
+    from landlab_debris.component.config import (DEFAULT_PARTICLE_HEIGHT, MIN_RELEASE_PARTICLES,
                                        PARTICLE_HEIGHT_FRACTION)
 
     return {

@@ -1,10 +1,10 @@
 """The package's layout: one folder per layer, imports only going down, no cycle.
 
-The layers, top to bottom (docs/development.md, "The layout"): the package
-root, ``workflows/``, ``ensemble/``, ``io/``, the component and its state
-(the modules at the top of the package), ``grid/`` (the exchange between the
-Landlab grid and the particles), ``solver/`` (the model over plain arrays) and
-``physics/`` (the numba kernels). A module may import its own layer and the
+The layers, top to bottom (docs/development.md, "Layout"): the package root,
+``workflows/``, ``ensemble/``, ``io/``, ``component/`` (the component and its
+state), ``grid/`` (the exchange between the Landlab grid and the particles),
+``solver/`` (the model over plain arrays) and ``physics/`` (the numba
+kernels). A module may import its own layer and the
 layers below it; the module graph, lazy imports included, has no cycle.
 """
 
@@ -18,7 +18,7 @@ import pytest
 PACKAGE = pathlib.Path(__file__).resolve().parents[1] / "landlab_debris"
 
 #: Rank of each layer: a module imports modules of its rank or lower.
-LAYERS = {"physics": 0, "solver": 1, "grid": 2, "": 3, "io": 4, "ensemble": 5,
+LAYERS = {"physics": 0, "solver": 1, "grid": 2, "component": 3, "io": 4, "ensemble": 5,
           "workflows": 6}
 #: The package root's own modules, above every layer.
 ROOT = {"__init__", "__main__", "_moved"}
@@ -39,7 +39,7 @@ def rank(name):
         return -1
     if name in ROOT or name == "":
         return 99
-    return LAYERS[parts[0]] if len(parts) > 1 or parts[0] in LAYERS else LAYERS[""]
+    return LAYERS[parts[0]]
 
 
 def imports_of(path, source=None):
@@ -100,6 +100,13 @@ def cycles_of(edges):
         if node not in state:
             visit(node, [node])
     return cycles
+
+
+def test_every_module_is_in_a_layer():
+    """The package root holds only the package's own modules: the rest is in layers."""
+    loose = [name for name in graph() if name not in ROOT | BOTTOM and name != ""
+             and name.split(".")[0] not in LAYERS]
+    assert loose == []
 
 
 def test_imports_only_go_down_the_layers():

@@ -11,7 +11,7 @@ import pytest
 
 from cases import flat_grid, plane
 from landlab_debris import DebrisFlowParticles
-from landlab_debris.events import STILL_WATER_SPEED
+from landlab_debris.component.events import STILL_WATER_SPEED
 from landlab_debris.solver.particles import ParticleSet
 
 #: mm/hr for 10 minutes: 8.3 mm, of which the 5 mm hold-back of a dry cell

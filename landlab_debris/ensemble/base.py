@@ -36,7 +36,7 @@ _RAIN = "rainfall__flux"
 
 
 def _input_fields():
-    from ..component import DebrisFlowParticles
+    from ..component.debris_flow_particles import DebrisFlowParticles
 
     return tuple(name for name, info in DebrisFlowParticles._info.items()
                  if "in" in info["intent"])
@@ -163,7 +163,7 @@ class Base:
         """
         from landlab import RasterModelGrid
 
-        from ..component import keyword_defaults
+        from ..component.debris_flow_particles import keyword_defaults
 
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(f"grid: expected a RasterModelGrid, got {type(grid).__name__}")
@@ -388,7 +388,7 @@ def run_member(base, parameters):
     >>> bool(out["maps"]["max_flow_depth"].max() > 0.0)
     True
     """
-    from ..component import DebrisFlowParticles
+    from ..component.debris_flow_particles import DebrisFlowParticles
     from ..io.netcdf import Recorder
     from ..io.summary import event_summary, flow_path
 

@@ -151,7 +151,7 @@ def varied_names():
     >>> "pressure_model" in names
     False
     """
-    from ..component import keyword_defaults
+    from ..component.debris_flow_particles import keyword_defaults
 
     numeric = [name for name, default in keyword_defaults().items()
                if default is None or (isinstance(default, numbers.Real)

@@ -301,7 +301,7 @@ class Rain:
                           *geometry.args())
         particles.split(grown[fits], offset_x[fits], offset_y[fits])
 
-    # -- saved state (landlab_debris.state) -----------------------------------
+    # -- saved state (landlab_debris.component.state) -----------------------------------
     def save_state(self):
         """The rain's state: the depth (m) each node holds back, and whether a
         cumulative rainfall (:meth:`add`) waits to be seeded.

@@ -15,7 +15,7 @@ import datetime
 
 import numpy as np
 
-from ..component import DebrisFlowParticles
+from ..component.debris_flow_particles import DebrisFlowParticles
 
 __all__ = ["GRID_MAPPING", "NOMINAL_REFERENCE_TIME", "STANDARD_NAMES", "field_attributes",
            "cf_crs", "reference_time_text", "time_attributes", "attribute_value",

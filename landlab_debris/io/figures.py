@@ -112,7 +112,7 @@ def extent_of(grid):
 
 def field_units(grid, name):
     """Units of a node field: the component's, else the grid's, else ``"-"``."""
-    from ..component import DebrisFlowParticles
+    from ..component.debris_flow_particles import DebrisFlowParticles
 
     if name in DebrisFlowParticles._info:
         return DebrisFlowParticles.var_units(name)

@@ -42,7 +42,7 @@ from landlab import Component, NodeStatus
 from tqdm import tqdm
 
 from ..solver.budget import VolumeBudget
-from ..component import DebrisFlowParticles
+from ..component.debris_flow_particles import DebrisFlowParticles
 from ..grid.validate import node_parameter
 from .cf import (GRID_MAPPING, NOMINAL_REFERENCE_TIME, STANDARD_NAMES,  # noqa: F401
                  attribute_value, cf_crs, field_attributes, global_attributes, map_coordinates,

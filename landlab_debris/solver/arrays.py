@@ -1,7 +1,7 @@
 """What the solver is given: the raster's geometry, the node arrays and the model constants.
 
 The component builds these from the grid and its parameters
-(:mod:`landlab_debris.config`); the solver and its kernels read them and
+(:mod:`landlab_debris.component.config`); the solver and its kernels read them and
 update the node arrays in place.
 """
 

@@ -162,7 +162,7 @@ class Bed:
         """Store the thickness we wrote, to detect outside changes next time."""
         self.last_thickness[:] = thickness
 
-    # -- saved state (landlab_debris.state) -----------------------------------
+    # -- saved state (landlab_debris.component.state) -----------------------------------
     #: The node arrays that make up the bed's state.
     STATE_ARRAYS = ("soil", "water", "loose", "loose_soil", "loose_water", "last_thickness")
 

@@ -411,7 +411,7 @@ class ParticleSolver(BedExchange, Relaxation):
         else:
             self.particles.extend(batch)
 
-    # -- saved state (landlab_debris.state) -----------------------------------
+    # -- saved state (landlab_debris.component.state) -----------------------------------
     #: The budget counters that make up the solver's state, with their types.
     STATE_COUNTERS = {"substeps": int, "particle_steps": int, "mixing_substeps": int,
                       "outflow_soil": float, "outflow_water": float,

@@ -88,7 +88,7 @@ from .schema import (  # noqa: F401  (CaseError, NoCRSWarning, SCHEMA and RASTER
     json_safe,
     resolve_path,
 )
-from ..component import keyword_defaults
+from ..component.debris_flow_particles import keyword_defaults
 from .case_inputs import case_crs, component_error, node_values, rain_schedule
 from .casefile import check_ensemble_tables
 
@@ -276,7 +276,7 @@ def _read_node_values(tables, dem, base, grid):
 
 def _build_component(tables, base, grid, values):
     """The component of the case, its keywords, the rain schedule and the cumulative rain."""
-    from ..component import DebrisFlowParticles
+    from ..component.debris_flow_particles import DebrisFlowParticles
 
     schedule = rain_schedule(tables, base, values["rain.intensity"])
     keywords = {"rainfall_intensity": (values["rain.intensity"] if schedule is None

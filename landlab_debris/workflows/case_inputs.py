@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..component import keyword_defaults
+from ..component.debris_flow_particles import keyword_defaults
 from .schema import (CORE_SOURCES, FIELD_KEYS, NODATA_DEFAULTS, CaseError, is_raster_keyword,
                      resolve_path)
 

@@ -86,7 +86,7 @@ def demo(output="debris_flow_demo", duration=300.0, interval=5.0, particle_heigh
     dict
         The summary: paths written and the figures printed.
     """
-    from ..component import DebrisFlowParticles
+    from ..component.debris_flow_particles import DebrisFlowParticles
     from ..io.netcdf import run_and_record, write_netcdf
     from ..io.plot import plot_runout
     from .synthetic import landslide, valley

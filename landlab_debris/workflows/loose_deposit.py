@@ -18,7 +18,7 @@ import warnings
 import numpy as np
 from numba import njit
 
-from ..component import DebrisFlowParticles
+from ..component.debris_flow_particles import DebrisFlowParticles
 from ..grid.fields import RELEASE
 from ..physics.terrain import downhill_slope, node_codes
 

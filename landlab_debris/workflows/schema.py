@@ -7,7 +7,7 @@ problem is a :class:`CaseError` whose message starts with the key.
 import math
 from pathlib import Path
 
-from ..component import keyword_defaults
+from ..component.debris_flow_particles import keyword_defaults
 
 __all__ = ["CaseError", "NoCRSWarning", "SCHEMA", "RASTER_NAMES"]
 

@@ -29,7 +29,7 @@ import time
 
 import numpy as np
 
-from ..component import DebrisFlowParticles
+from ..component.debris_flow_particles import DebrisFlowParticles
 from .loose_deposit import settle_loose_deposit
 from ..io.summary import RUNOUT_DEPTH
 from .synthetic import CHANNEL, FAN, ZONE, ZONES

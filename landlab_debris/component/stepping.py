@@ -12,11 +12,11 @@ import math
 
 import numpy as np
 
-from .grid.fields import RAIN, RELEASE, WATER
-from .grid.rain import RAIN_INTERVAL, TIME_TOLERANCE
-from .grid.validate import active_nodes, require_bed, require_source, require_supported_boundaries
+from ..grid.fields import RAIN, RELEASE, WATER
+from ..grid.rain import RAIN_INTERVAL, TIME_TOLERANCE
+from ..grid.validate import active_nodes, require_bed, require_source, require_supported_boundaries
 from .parameters import _value
-from .solver.particles import X, Y
+from ..solver.particles import X, Y
 
 
 class SteppingMixIn:

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .grid.fields import LOOSE, RAIN, RELEASE, WATER
-from .grid.rain import Rain
-from .solver.arrays import Physics, erosion_law_code, pressure_code, relation_code
-from .grid.validate import (
+from ..grid.fields import LOOSE, RAIN, RELEASE, WATER
+from ..grid.rain import Rain
+from ..solver.arrays import Physics, erosion_law_code, pressure_code, relation_code
+from ..grid.validate import (
     node_parameter,
     require_bed,
     require_choice,

@@ -11,7 +11,7 @@ from operator import attrgetter
 
 import numpy as np
 
-from .grid.validate import require_state
+from ..grid.validate import require_state
 
 
 class SnapshotMixIn:

@@ -25,18 +25,18 @@ from .config import (  # noqa: F401  (the two defaults the class docstring names
     require_grid,
 )
 from .events import EventsMixIn
-from .grid.fields import FIELDS, LOOSE, RAIN
-from .grid.sources import WATER_RELAXATION  # noqa: F401  (as before)
-from .grid.validate import require_number
+from ..grid.fields import FIELDS, LOOSE, RAIN
+from ..grid.sources import WATER_RELAXATION  # noqa: F401  (as before)
+from ..grid.validate import require_number
 from .inputs import InputsMixIn
 from .outputs import OutputsMixIn
 from .parameters import ParametersMixIn
-from .physics.terrain import node_codes
+from ..physics.terrain import node_codes
 from .rainfall import RainfallMixIn
 from .snapshot import SnapshotMixIn, random_generator  # noqa: F401  (where it was)
-from .solver.arrays import RasterGeometry
-from .solver.bed import Bed
-from .solver.solver import ParticleSolver
+from ..solver.arrays import RasterGeometry
+from ..solver.bed import Bed
+from ..solver.solver import ParticleSolver
 from .state import SaveAndLoadMixIn
 from .stepping import SteppingMixIn
 

@@ -8,10 +8,10 @@ solver, in the node arrays that :meth:`OutputsMixIn._grid_arrays` hands it.
 
 import numpy as np
 
-from .grid.fields import LOOSE
-from .grid.raster import flow_at_nodes
+from ..grid.fields import LOOSE
+from ..grid.raster import flow_at_nodes
 from .parameters import _node_array, _value
-from .solver.arrays import GridArrays
+from ..solver.arrays import GridArrays
 
 
 class OutputsMixIn:

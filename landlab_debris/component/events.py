@@ -13,9 +13,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .solver.particles import SOIL, VX, VY
-from .physics.integrate import still_or_moving
-from .grid.validate import require_number
+from ..solver.particles import SOIL, VX, VY
+from ..physics.integrate import still_or_moving
+from ..grid.validate import require_number
 
 #: Speed (m/s) below which water counts as still: a pond in a pit, the slack
 #: water behind a deposit. Water has no yield, so it never joins the bed by

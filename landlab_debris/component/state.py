@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 from landlab import RasterModelGrid
 
-from .solver.particles import N_QUANTITIES
+from ..solver.particles import N_QUANTITIES
 
 #: Version of the layout below; a file of another version is rejected.
 FORMAT_VERSION = 1
@@ -63,7 +63,7 @@ class SaveAndLoadMixIn:
 
         A temporary file in the same folder is renamed over ``path``, so a
         failure part-way leaves a previous file intact. :meth:`load` resumes
-        the run exactly (see :mod:`landlab_debris.state`).
+        the run exactly (see :mod:`landlab_debris.component.state`).
 
         Parameters
         ----------
@@ -334,7 +334,7 @@ def load(cls, grid, path):
         from a grid of another shape, spacing or origin, or holds a bad
         value; the grid is then unchanged.
     """
-    from .grid.validate import require_raster
+    from ..grid.validate import require_raster
 
     require_raster(grid)
     ds = _read(path)

@@ -8,9 +8,9 @@ enters once it has stopped or after a cumulative rainfall. Each input is
 counted, so that :attr:`InputsMixIn.budget` closes to round-off.
 """
 
-from .grid.fields import RELEASE, WATER
-from .grid.sources import seed_layer, take_source
-from .solver.budget import Budget, VolumeBudget
+from ..grid.fields import RELEASE, WATER
+from ..grid.sources import seed_layer, take_source
+from ..solver.budget import Budget, VolumeBudget
 
 
 class InputsMixIn:
