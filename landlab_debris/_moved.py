@@ -21,7 +21,7 @@ MOVED = {
     "landlab_debris.summary": "landlab_debris.io.summary",
     "landlab_debris.plot": "landlab_debris.io.plot",
     "landlab_debris.georaster": "landlab_debris.io.rasters",
-    "landlab_debris.ensemble.casefile": "landlab_debris.workflows.casefile",
+    "landlab_debris.ensemble.casefile": "landlab_debris.workflows.case_ensemble",
 }
 
 

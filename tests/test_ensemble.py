@@ -483,7 +483,7 @@ def test_command_line_refuses_bad_tables_naming_the_key(tmp_path, tables, key):
 
 def test_path_from_a_file_is_the_path_given_inline(tmp_path):
     from landlab_debris.workflows.case import load_case
-    from landlab_debris.workflows.casefile import _base_of
+    from landlab_debris.workflows.case_ensemble import _base_of
 
     (tmp_path / "path.csv").write_text("x,y\n27.5,120.0\n27.5,60.0\n30.0,5.0\n")
     inline = write_case(tmp_path, tables="[ensemble]\npath = [[27.5, 120.0], [27.5, 60.0], "

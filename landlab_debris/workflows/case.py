@@ -90,7 +90,7 @@ from .schema import (  # noqa: F401  (CaseError, NoCRSWarning, SCHEMA and RASTER
 )
 from ..component.debris_flow_particles import keyword_defaults
 from .case_inputs import case_crs, component_error, node_values, rain_schedule
-from .casefile import check_ensemble_tables
+from .case_ensemble import check_ensemble_tables
 
 __all__ = ["CaseError", "NoCRSWarning", "Case", "load_case", "run_case", "SCHEMA",
            "RASTER_NAMES"]

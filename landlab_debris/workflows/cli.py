@@ -24,7 +24,7 @@ and rain vary (its ``[ensemble]`` table) on a Dask cluster (a LocalCluster,
 or the scheduler at ``--scheduler``) and writes the probability maps as
 NetCDF and as rasters in the DEM's format; ``calibrate`` searches the
 parameters (``[calibration]``) whose run best matches an observed DEM of
-difference (:mod:`landlab_debris.workflows.casefile`, docs/ensemble.md).
+difference (:mod:`landlab_debris.workflows.case_ensemble`, docs/ensemble.md).
 
 ``demo`` runs the paper's two-step method on a synthetic catchment
 (:func:`landlab_debris.workflows.synthetic.catchment`,
@@ -284,7 +284,7 @@ def _warnings_as_lines():
 def _ensemble_command(args):
     """``ensemble`` and ``calibrate``: the exit status."""
     from .case import CaseError, load_case
-    from .casefile import calibrate_case, ensemble_case
+    from .case_ensemble import calibrate_case, ensemble_case
 
     stream = None if args.quiet else sys.stdout
     if args.scheduler is not None and args.workers is not None:

@@ -62,7 +62,7 @@ SCHEMA = {
         "animation": ("bool", False),
         "runout_depth": ("positive", 0.1),
     },
-    # landlab-debris ensemble (landlab_debris.workflows.casefile checks the subtables)
+    # landlab-debris ensemble (landlab_debris.workflows.case_ensemble checks the subtables)
     "ensemble": {
         "members": ("count", 100),
         "seed": ("count0", 0),
