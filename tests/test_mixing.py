@@ -9,6 +9,18 @@ from landlab_debris.physics.mixing import (
     MIXING_STABILITY,
     mix_particles,
 )
+from landlab_debris.physics.bundles import (
+    DEPTH,
+    N_QUANTITIES,
+    SOIL,
+    VOLUME,
+    X,
+    Y,
+    CellList,
+    PairOutputs,
+    Supports,
+    constants_of,
+)
 from landlab_debris.physics.neighbours import build_cell_list
 from landlab_debris.physics.sph import SPH, depth_and_pressure
 
@@ -47,29 +59,32 @@ def test_step_in_concentration_spreads_like_the_diffusion_equation():
     x0 = 0.5 * nx * spacing
     soil_real = np.where(ex[:n] < x0, c_max, 0.0)
     ox, oy, ncx, ncy, start, items = build_cell_list(ex, ey, ex.size, 2.0)
-    depth = np.empty(n)
-    ax = np.empty(n)
-    ay = np.empty(n)
-    still = np.zeros(ex.size)
-    depth_and_pressure(ex, ey, still, still, volume, volume, volume, n, ox, oy, ncx, ncy, 2.0,
-                       start, items, np.full(ex.size, 1.0), np.full(ncx * ncy, 1.0),
-                       np.full(ncx * ncy, 1.0), G, SPH, 0.0, 1.0, 1.0,
-                       0.0, depth, ax, ay, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
-    full_depth = depth[source]
+    cells = CellList(ox, oy, ncx, ncy, 2.0, start, items)
+    data = np.zeros((N_QUANTITIES, ex.size))  # at rest
+    data[X], data[Y] = ex, ey
+    data[VOLUME] = data[SOIL] = data[DEPTH] = volume
+    out = PairOutputs(*(np.empty(n) for _ in PairOutputs._fields))
+    const = constants_of(grav_accel=G, pressure_model=SPH, particle_spacing=1.0,
+                         particle_volume=1.0, smoothing_length=1.0)
+    depth_and_pressure(data, n, cells, Supports(np.full(ex.size, 1.0), np.full(ncx * ncy, 1.0),
+                                                np.full(ncx * ncy, 1.0)), const, out)
+    full_depth = out.depth[source]
+    data[DEPTH] = full_depth
     diffusion = 0.5
+    const = const._replace(diffusion=diffusion)
     total_time = 12.0  # 6 d0**2 / D
     soil_total = soil_real.sum()
     water_total = (volume[:n] - soil_real).sum()
     out = np.empty(n)
     # the explicit bound, measured on the lattice
-    rate = mix_particles(ex, ey, volume, soil_real[source], full_depth, n, ex.size, ox, oy,
-                         ncx, ncy, 2.0, start, items, 1.0, diffusion, 0.0, out)
+    data[SOIL] = soil_real[source]
+    rate = mix_particles(data, n, ex.size, cells, const, 0.0, out)
     dt = MIXING_STABILITY / rate
     steps = int(math.ceil(total_time / dt))
     dt = total_time / steps
     for _ in range(steps):
-        mix_particles(ex, ey, volume, soil_real[source], full_depth, n, ex.size, ox, oy, ncx,
-                      ncy, 2.0, start, items, 1.0, diffusion, dt, out)
+        data[SOIL] = soil_real[source]
+        mix_particles(data, n, ex.size, cells, const, dt, out)
         soil_real = out.copy()
     c = soil_real / volume[:n]
     assert c.min() >= 0.0 and c.max() <= c_max

@@ -10,11 +10,23 @@ import math
 import numpy as np
 import pytest
 
+from landlab_debris.physics.bundles import (
+    DEPTH,
+    N_QUANTITIES,
+    SOIL,
+    VOLUME,
+    X,
+    Y,
+    CellList,
+    PairOutputs,
+    Raster,
+    Supports,
+    constants_of,
+)
 from landlab_debris.physics.friction import LINEAR, TAKAHASHI
 from landlab_debris.physics.neighbours import build_cell_list
 from landlab_debris.physics.sph import (
     PAPER,
-    PAPER_STIFFNESS,
     PILE_SLOPE,
     SPH,
     cell_reach,
@@ -39,8 +51,11 @@ def hexagonal_lattice(n_cols, n_rows, a):
     return x.ravel(), y.ravel(), n_cols * a, n_rows * a * math.sqrt(3.0) / 2.0
 
 
-def periodic_forces(x, y, volume, box, reach, smoothing, model, stiffness, d0, v0):
-    """Depth and pressure in a periodic box: images within reach of the edges."""
+def periodic_forces(x, y, volume, box, reach, smoothing, model, h0, d0, v0):
+    """Depth and pressure in a periodic box: images within reach of the edges.
+
+    The paper's force has the stiffness ``PAPER_STIFFNESS g h0 / d0``.
+    """
     lx, ly = box
     xs, ys = [x], [y]
     for sx in (-1, 0, 1):
@@ -57,22 +72,24 @@ def periodic_forces(x, y, volume, box, reach, smoothing, model, stiffness, d0, v
     ev = np.full(ex.size, volume)
     n = x.size
     ox, oy, ncx, ncy, start, items = build_cell_list(ex, ey, ex.size, reach)
-    depth = np.empty(n)
-    ax = np.empty(n)
-    ay = np.empty(n)
-    still = np.zeros(ex.size)
-    depth_and_pressure(ex, ey, still, still, ev, ev, ev, n, ox, oy, ncx, ncy, reach, start,
-                       items, np.full(ex.size, smoothing), np.full(ncx * ncy, smoothing),
-                       np.full(ncx * ncy, smoothing), G, model, stiffness, d0, v0, 0.0, depth,
-                       ax, ay, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
-    return depth, ax, ay
+    cells = CellList(ox, oy, ncx, ncy, reach, start, items)
+    data = np.zeros((N_QUANTITIES, ex.size))  # at rest, no last acceleration
+    data[X], data[Y] = ex, ey
+    data[VOLUME] = data[SOIL] = data[DEPTH] = ev
+    supports = Supports(np.full(ex.size, smoothing), np.full(ncx * ncy, smoothing),
+                        np.full(ncx * ncy, smoothing))
+    const = constants_of(grav_accel=G, pressure_model=model, particle_spacing=d0,
+                         particle_height=h0, particle_volume=v0)
+    out = PairOutputs(*(np.empty(n) for _ in PairOutputs._fields))
+    depth_and_pressure(data, n, cells, supports, const, out)
+    return out.depth, out.ax, out.ay
 
 
-def periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, stiffness, d0, h0):
+def periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, d0, h0):
     """One symplectic Euler step of a periodic lattice, in place."""
     lx, ly = box
-    _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model, stiffness,
-                                d0, h0 * d0 * d0)
+    _, ax, ay = periodic_forces(x % lx, y % ly, volume, box, reach, smoothing, model, h0, d0,
+                                h0 * d0 * d0)
     vx += dt * ax
     vy += dt * ay
     x += dt * vx
@@ -94,14 +111,12 @@ def wave_speed(x0, y0, box, volume, direction, model=SPH, d0=1.0, h0=1.0, suppor
     vy = np.zeros_like(y)
     smoothing = 0.5 * support * d0
     reach = max(2.0 * smoothing, 1.5 * d0)
-    stiffness = PAPER_STIFFNESS * G * h0 / d0
     h_mean = volume * x.size / (lx * ly)
     dt = 0.02 * d0 / math.sqrt(G * h_mean)
     t = 0.0
     previous = amp
     for _ in range(200000):
-        periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, stiffness, d0,
-                      h0)
+        periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, d0, h0)
         t += dt
         u = (x - x0) * e[0] + (y - y0) * e[1]
         a = 2.0 * np.mean(u * np.sin(phase))
@@ -149,7 +164,7 @@ def test_kernel_depth_of_uniform_layer(per_d0, packing):
         a = spacing * math.sqrt(2.0 / math.sqrt(3.0))
         x, y, lx, ly = hexagonal_lattice(int(20 / a), 2 * int(10 / (a * 0.866)), a)
     volume = h_true * lx * ly / x.size
-    depth, ax, ay = periodic_forces(x % lx, y % ly, volume, (lx, ly), 2.0, 1.0, SPH, 0.0, d0,
+    depth, ax, ay = periodic_forces(x % lx, y % ly, volume, (lx, ly), 2.0, 1.0, SPH, volume, d0,
                                     volume)
     assert abs(depth.mean() / h_true - 1.0) < 0.05
     # a perfect lattice is an equilibrium of the SPH force
@@ -192,11 +207,9 @@ def perturbation_growth(x0, y0, box, volume, model, steps, eps=1e-6, d0=1.0, h0=
     vy = np.zeros_like(y)
     smoothing = 0.5 * support * d0
     reach = max(2.0 * smoothing, 1.5 * d0)
-    stiffness = PAPER_STIFFNESS * G * h0 / d0
     dt = 0.02 * d0 / math.sqrt(G * volume * x.size / (lx * ly))
     for _ in range(steps):
-        periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, stiffness, d0,
-                      h0)
+        periodic_step(x, y, vx, vy, dt, volume, box, reach, smoothing, model, d0, h0)
     return np.hypot(x - x0, y - y0).max() / start
 
 
@@ -239,7 +252,8 @@ def test_the_reach_of_each_cell_is_the_largest_smoothing_length_within_its_windo
     ox, oy, cx_count, cy_count, start, items = build_cell_list(x, y, n, cell_size)
     cell_max = np.empty(cx_count * cy_count)
     out = np.empty(cx_count * cy_count)
-    largest = cell_reach(smoothing, cx_count, cy_count, start, items, cell_size, cell_max, out)
+    cells = CellList(ox, oy, cx_count, cy_count, cell_size, start, items)
+    largest = cell_reach(smoothing, cells, cell_max, out)
     assert largest == h_max
     grid = cell_max.reshape(cy_count, cx_count)
     expected = np.empty_like(grid)
@@ -272,9 +286,12 @@ def test_variable_smoothing_lengths_follow_the_spacing_and_the_pile_bound(relati
     icr_max_at_node = rng.uniform(0.05, 1.0, nrows * ncols)
     factor, h_min, h_max, c_max, delta = math.sqrt(2.0), 1.0, 4.0, 0.6, 1.65
     out = np.empty(n)
-    variable_smoothing_lengths(volume, soil, x, y, depth, n, factor, h_min, h_max,
-                               icr_max_at_node, c_max, relation, delta, x0, y0, dx, nrows,
-                               ncols, out)
+    data = np.zeros((N_QUANTITIES, n))
+    data[VOLUME], data[SOIL], data[X], data[Y], data[DEPTH] = volume, soil, x, y, depth
+    const = constants_of(smoothing_length=h_min, c_max=c_max, relation=relation,
+                         density_ratio=delta)
+    variable_smoothing_lengths(data, n, factor, h_max, icr_max_at_node, const,
+                               Raster(x0, y0, dx, nrows, ncols), out)
 
     with np.errstate(divide="ignore"):
         spacing = np.clip(factor * np.sqrt(volume / depth), h_min, h_max)

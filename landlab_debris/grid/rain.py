@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from ..solver.particles import DEPTH, VOLUME, VX, VY, X, Y
+from ..solver.particles import DEPTH, VOLUME, VX, VY
 from ..physics.rainfall import halves_fit, join_runoff, wet_depth_at_nodes
 from .validate import node_parameter, require_number
 
@@ -241,15 +241,14 @@ class Rain:
             return 0.0
         data = particles.data
         wet = self._wet_depth
-        wet_depth_at_nodes(data[X], data[Y], data[VOLUME], n, *geometry.args(), wet)
+        wet_depth_at_nodes(data, n, geometry.raster, wet)
         covered = wet > 0.0
         joined = np.where(covered, self._pending, 0.0)
         volume = float(joined.sum() * self._area)
         if volume == 0.0:
             return 0.0
         before = data[VOLUME, :n].copy()
-        join_runoff(data[X], data[Y], data[VX], data[VY], data[VOLUME], n, wet, joined,
-                    self._area, *geometry.args())
+        join_runoff(data, n, wet, joined, self._area, geometry.raster)
         self._pending[covered] = 0.0
         self.split_grown(particles, np.flatnonzero(data[VOLUME, :n] > before), geometry,
                          node_code, nominal_volume)
@@ -297,8 +296,7 @@ class Rain:
         offset = 0.5 * np.minimum(spacing, geometry.dx)
         offset_x = offset * across_x
         offset_y = offset * across_y
-        fits = halves_fit(data[X], data[Y], grown, offset_x, offset_y, node_code,
-                          *geometry.args())
+        fits = halves_fit(data, grown, offset_x, offset_y, node_code, geometry.raster)
         particles.split(grown[fits], offset_x[fits], offset_y[fits])
 
     # -- saved state (landlab_debris.state) -----------------------------------

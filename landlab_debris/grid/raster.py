@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from ..solver.particles import SOIL, SOIL_GAIN, VOLUME, VX, VY, X, Y
-from ..physics.sph import kernel_sums_at_points
+from ..physics.kernel import kernel_sums_at_points
 from ..physics.terrain import WALL
 
 
@@ -78,10 +78,10 @@ def flow_at_nodes(solver, node_code, depth, speed, concentration):
     nodes = nodes[node_code[nodes] != WALL]
     px = geo.x0 + (nodes % geo.ncols) * geo.dx
     py = geo.y0 + (nodes // geo.ncols) * geo.dx
-    ox, oy, ncx, ncy, start, items = solver.cell_list(p, total, reach)
+    cells = solver.cell_list(p, total, reach)
     sums = np.empty((3, nodes.size))
-    kernel_sums_at_points(px, py, x, y, data, np.array([VOLUME, SOIL_GAIN, SOIL]), total, ox, oy,
-                          ncx, ncy, reach, start, items, smoothing, sums)
+    kernel_sums_at_points(px, py, x, y, data, np.array([VOLUME, SOIL_GAIN, SOIL]), total, cells,
+                          smoothing, sums)
     depth[nodes] = sums[0]
     wet = sums[0] > 0.0
     speed[nodes[wet]] = sums[1][wet] / sums[0][wet]

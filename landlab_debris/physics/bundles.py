@@ -61,6 +61,42 @@ Constants = namedtuple(
     "erosion_coefficient bed_saturation rest_froude",
 )
 
+# -- The pair pass's bundles (:mod:`.sph`) --------------------------------------
+
+#: The smoothing lengths of a pass over the neighbours: H (m) of every point
+#: (particles, then their wall images), and the largest H in each cell of
+#: the cell list and within reach of each cell (:func:`.smoothing.cell_reach`).
+Supports = namedtuple("Supports", "smoothing cell_max reach_of_cell")
+
+#: What the pair pass writes for each target (:func:`.sph.depth_and_pressure`):
+#: the kernel depth (m), the pressure acceleration (m/s2), the soil gain rate
+#: (m3/s) and exchange rate (1/s) of the mixing, the signal speed (m/s), the
+#: depth rate (m/s) and the depth's second derivative (m/s2).
+PairOutputs = namedtuple("PairOutputs", "depth ax ay gain rate signal depth_rate depth_accel")
+
+#: The work arrays of the pair pass (:func:`.sph.pair_work`): the packed copy
+#: of the points (:mod:`.pair_sums`), a list of candidates per numba thread,
+#: and the free surface of the targets (the well-balanced pass).
+PairWork = namedtuple("PairWork", "packed candidates eta")
+
+#: The bed under the well-balanced pressure (:mod:`.free_surface`): the bed
+#: elevation (m) and code of each node, the particle each wall image mirrors
+#: and the :class:`Raster` of the nodes.
+FreeSurfaceBed = namedtuple("FreeSurfaceBed", "surface node_code ghost_source raster")
+
+
+def constants_of(**values):
+    """A :class:`Constants` of ``values``, every other field 0 of its type (examples, tests).
+
+    The integer codes and the flags are ``0`` and ``False``, the other fields
+    ``0.0``: a kernel's arguments then have the types the solver gives it.
+    """
+    fields = dict.fromkeys(Constants._fields, 0.0)
+    fields.update(relation=0, pressure_model=0, erosion_law=0, hydraulic_radius_is_depth=False,
+                  project_on_slope=False, surface_pressure=False)
+    fields.update(values)
+    return Constants(**fields)
+
 __all__ = ["Raster", "CellList", "BedColumns", "NodeParameters", "Constants",
            "N_QUANTITIES", "X", "Y", "VX", "VY", "VOLUME", "SOIL", "DEPTH", "AX", "AY",
            "REST_TIME", "SOIL_GAIN"]

@@ -8,7 +8,9 @@ r"""The smoothing kernel: 2-D Wendland C2, normalised over the plane.
 
 import math
 
-from numba import njit
+from numba import njit, prange
+
+from .neighbours import cell_coordinates
 
 #: ``W(r; H) H**2`` at q = 0 over the polynomial: 7 / (4 pi).
 WENDLAND_NORM = 7.0 / (4.0 * math.pi)
@@ -69,3 +71,38 @@ def wendland_pair(r, inverse_length):
     a3 = a * a * a
     inv2 = inverse_length * inverse_length
     return WENDLAND_NORM * inv2 * a3 * a * (2.0 * q + 1.0), WENDLAND_SLOPE_NORM * inv2 * inv2 * a3
+
+
+@njit(parallel=True, cache=True)
+def kernel_sums_at_points(px, py, x, y, weights, rows, n_sources, cells, smoothing, out):
+    """Kernel sums ``out[q, k] = sum_j weights[rows[q], j] W(|p_k - x_j|; H_j)`` at points.
+
+    One pass over the neighbours for the chosen rows of ``weights``: used to
+    map particle volume (depth), momentum and soil volume to grid nodes at
+    once. Each source spreads its weight over its own kernel (``smoothing[j]``,
+    a scatter sum), so the integral of the sum over the plane is exactly the
+    sum of the weights. The sources are the first ``n_sources`` points of the
+    :class:`.bundles.CellList` ``cells``, whose cell size must be at least the
+    largest support 2H.
+    """
+    origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items = cells
+    n_weights = rows.shape[0]
+    for k in prange(px.shape[0]):
+        cx, cy = cell_coordinates(px[k], py[k], origin_x, origin_y, cell_size, ncx, ncy)
+        for q in range(n_weights):
+            out[q, k] = 0.0
+        for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = jy * ncx + jx
+                for m in range(cell_start[c], cell_start[c + 1]):
+                    j = cell_items[m]
+                    if j >= n_sources:
+                        continue
+                    dx = px[k] - x[j]
+                    dy = py[k] - y[j]
+                    r2 = dx * dx + dy * dy
+                    h = smoothing[j]
+                    if r2 < 4.0 * h * h:
+                        w = wendland(math.sqrt(r2), h)
+                        for q in range(n_weights):
+                            out[q, k] += weights[rows[q], j] * w

@@ -28,6 +28,7 @@ import math
 
 from numba import njit, prange
 
+from .bundles import DEPTH, SOIL, VOLUME, X, Y
 from .kernel import wendland_pair
 from .neighbours import cell_coordinates
 
@@ -51,36 +52,28 @@ def pair_coefficient(diffusion, volume_i, volume_j, slope_over_r, depth_sum):
 
 
 @njit(parallel=True, cache=True)
-def mix_particles(
-    x,
-    y,
-    volume,
-    soil,
-    depth,
-    n,
-    n_sources,
-    origin_x,
-    origin_y,
-    ncx,
-    ncy,
-    cell_size,
-    cell_start,
-    cell_items,
-    smoothing_length,
-    diffusion,
-    dt,
-    soil_out,
-):
+def mix_particles(data, n, n_sources, cells, const, dt, soil_out):
     """One explicit exchange step of the first ``n`` particles.
 
-    Neighbours are the first ``n_sources`` points of the cell list: the
-    particles themselves (``n_sources = n``: wall ghosts, stored after them,
-    are skipped, so walls are closed to soil and water), or particles and
-    their periodic images. Reads ``soil`` (and ``depth``) of all sources and
-    writes ``soil_out`` for the first ``n``; returns the largest exchange
-    rate ``sum_j k_ij / V_i`` (1/s) met, so that the caller can check the
-    explicit bound.
+    Neighbours are the first ``n_sources`` points of the
+    :class:`.bundles.CellList` ``cells`` (cells of at least the fixed
+    support): the particles themselves (``n_sources = n``: wall ghosts,
+    stored after them, are skipped, so walls are closed to soil and water),
+    or particles and their periodic images. Reads the positions, volumes,
+    ``data[SOIL]`` and ``data[DEPTH]`` of all sources (rows of
+    :mod:`.bundles`), the fixed smoothing length and the diffusion D of
+    ``const`` (:class:`.bundles.Constants`), and writes ``soil_out`` for the
+    first ``n``; returns the largest exchange rate ``sum_j k_ij / V_i``
+    (1/s) met, so that the caller can check the explicit bound.
     """
+    origin_x, origin_y, ncx, ncy, cell_size, cell_start, cell_items = cells
+    x = data[X]
+    y = data[Y]
+    volume = data[VOLUME]
+    soil = data[SOIL]
+    depth = data[DEPTH]
+    smoothing_length = const.smoothing_length
+    diffusion = const.diffusion
     inverse_length = 1.0 / smoothing_length
     rate_max = 0.0
     for i in prange(n):

@@ -29,6 +29,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .bundles import VOLUME, VX, VY, X, Y
 from .terrain import WALL, node_of
 from .kernel import wendland
 
@@ -52,21 +53,27 @@ def _reach(px, py, x0, y0, dx, nrows, ncols):
 
 
 @njit(cache=True)
-def wet_depth_at_nodes(x, y, volume, n, x0, y0, dx, nrows, ncols, out):
+def wet_depth_at_nodes(data, n, raster, out):
     """Depth of the flow at the nodes on the grid's kernel (m), into ``out``.
 
-    ``out`` (one value per node) is overwritten; nodes no particle reaches
-    read 0. Serial: each particle adds to the nodes around it.
+    Of the first ``n`` particles of ``data`` (rows of :mod:`.bundles`), at
+    the nodes of the :class:`.bundles.Raster` ``raster``. ``out`` (one value
+    per node) is overwritten; nodes no particle reaches read 0. Serial: each
+    particle adds to the nodes around it.
 
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_debris.physics.bundles import N_QUANTITIES, Raster
     >>> out = np.zeros(9)
-    >>> wet_depth_at_nodes(np.array([1.0]), np.array([1.0]), np.array([1.0]), 1,
-    ...                    0.0, 0.0, 1.0, 3, 3, out)
+    >>> wet_depth_at_nodes(np.ones((N_QUANTITIES, 1)), 1, Raster(0.0, 0.0, 1.0, 3, 3), out)
     >>> bool(out[4] > out[1] > out[0] > 0.0)
     True
     """
+    x = data[X]
+    y = data[Y]
+    volume = data[VOLUME]
+    x0, y0, dx, nrows, ncols = raster
     out[:] = 0.0
     for j in range(n):
         row_lo, row_hi, col_lo, col_hi = _reach(x[j], y[j], x0, y0, dx, nrows, ncols)
@@ -77,11 +84,11 @@ def wet_depth_at_nodes(x, y, volume, n, x0, y0, dx, nrows, ncols, out):
 
 
 @njit(parallel=True, cache=True)
-def join_runoff(x, y, vx, vy, volume, n, wet_depth, runoff, cell_area, x0, y0, dx, nrows,
-                ncols):
-    """The runoff ``runoff`` (m per node) of the wet nodes into the particles.
+def join_runoff(data, n, wet_depth, runoff, cell_area, raster):
+    """The runoff ``runoff`` (m per node) of the wet nodes into the first ``n`` particles.
 
-    ``wet_depth`` is :func:`wet_depth_at_nodes` of the same particles. Each
+    ``wet_depth`` is :func:`wet_depth_at_nodes` of the same particles, on
+    nodes of ``cell_area`` (m2) of the :class:`.bundles.Raster` ``raster``. Each
     particle gains its share of the runoff of the nodes it wets (module
     docstring); its momentum is kept. Returns nothing: the caller zeroes the
     runoff of the wet nodes, which has all joined.
@@ -89,16 +96,23 @@ def join_runoff(x, y, vx, vy, volume, n, wet_depth, runoff, cell_area, x0, y0, d
     Examples
     --------
     >>> import numpy as np
-    >>> x, y = np.array([1.0, 1.5]), np.array([1.0, 1.0])
-    >>> vx, vy, v = np.array([1.0, 0.0]), np.zeros(2), np.array([1.0, 3.0])
-    >>> depth, runoff = np.zeros(9), np.full(9, 0.01)
-    >>> wet_depth_at_nodes(x, y, v, 2, 0.0, 0.0, 1.0, 3, 3, depth)
-    >>> join_runoff(x, y, vx, vy, v, 2, depth, runoff, 1.0, 0.0, 0.0, 1.0, 3, 3)
-    >>> round(float(v.sum()), 12)           # the nine wet nodes' 0.01 m each joined
+    >>> from landlab_debris.physics.bundles import N_QUANTITIES, VOLUME, VX, X, Y, Raster
+    >>> data = np.zeros((N_QUANTITIES, 2))
+    >>> data[X], data[Y], data[VX], data[VOLUME] = [1.0, 1.5], 1.0, [1.0, 0.0], [1.0, 3.0]
+    >>> depth, runoff, raster = np.zeros(9), np.full(9, 0.01), Raster(0.0, 0.0, 1.0, 3, 3)
+    >>> wet_depth_at_nodes(data, 2, raster, depth)
+    >>> join_runoff(data, 2, depth, runoff, 1.0, raster)
+    >>> round(float(data[VOLUME].sum()), 12)      # the nine wet nodes' 0.01 m each joined
     4.09
-    >>> bool(vx[0] * v[0] == 1.0)           # momentum kept
+    >>> bool(data[VX, 0] * data[VOLUME, 0] == 1.0)    # momentum kept
     True
     """
+    x = data[X]
+    y = data[Y]
+    vx = data[VX]
+    vy = data[VY]
+    volume = data[VOLUME]
+    x0, y0, dx, nrows, ncols = raster
     for j in prange(n):
         row_lo, row_hi, col_lo, col_hi = _reach(x[j], y[j], x0, y0, dx, nrows, ncols)
         gained = 0.0
@@ -116,19 +130,28 @@ def join_runoff(x, y, vx, vy, volume, n, wet_depth, runoff, cell_area, x0, y0, d
 
 
 @njit(cache=True)
-def halves_fit(x, y, parents, offset_x, offset_y, node_code, x0, y0, dx, nrows, ncols):
+def halves_fit(data, parents, offset_x, offset_y, node_code, raster):
     """Whether both halves of each split parent, ``offset`` (m) either side, lie in open cells.
+
+    ``parents`` are columns of ``data`` (rows of :mod:`.bundles`), ``node_code``
+    the code of each node of the :class:`.bundles.Raster` ``raster``.
 
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_debris.physics.bundles import N_QUANTITIES, X, Raster
     >>> from landlab_debris.physics.terrain import WALL
     >>> code = np.array([0, 0, WALL], dtype=np.int8)    # the third node a wall
-    >>> fits = halves_fit(np.array([0.0, 1.2]), np.zeros(2), np.array([0, 1]),
-    ...                   np.full(2, 0.4), np.zeros(2), code, 0.0, 0.0, 1.0, 1, 3)
+    >>> data = np.zeros((N_QUANTITIES, 2))
+    >>> data[X] = [0.0, 1.2]
+    >>> fits = halves_fit(data, np.array([0, 1]), np.full(2, 0.4), np.zeros(2), code,
+    ...                   Raster(0.0, 0.0, 1.0, 1, 3))
     >>> fits.tolist()                   # the second one's right half (x = 1.6) is in the wall
     [True, False]
     """
+    x = data[X]
+    y = data[Y]
+    x0, y0, dx, nrows, ncols = raster
     fits = np.ones(parents.size, dtype=np.bool_)
     for k in range(parents.size):
         i = parents[k]

@@ -20,6 +20,8 @@ import numpy as np
 from landlab import NodeStatus
 from numba import njit, prange
 
+from .bundles import AX, AY, VOLUME, VX, VY, X, Y
+
 INTERIOR = 0
 OUTLET = 1
 WALL = 2
@@ -168,13 +170,30 @@ def downhill_slope(node, surface, node_code, dx, nrows, ncols):
 
 
 @njit(cache=True)
-def _wall_face(px, py, step_col, step_row, reach, node_code, x0, y0, dx, nrows, ncols):
+def descent_at_nodes(surface, node_code, dx, nrows, ncols, out):
+    """:func:`downhill_slope` from every node of the raster, into ``out``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> out = np.empty(3)
+    >>> descent_at_nodes(np.array([2.0, 1.0, 1.5]), np.zeros(3, dtype=np.int8), 0.5, 1, 3, out)
+    >>> out.tolist()
+    [2.0, 0.0, 1.0]
+    """
+    for node in range(surface.size):
+        out[node] = downhill_slope(node, surface, node_code, dx, nrows, ncols)
+
+
+@njit(cache=True)
+def _wall_face(px, py, step_col, step_row, reach, node_code, raster):
     """Distance-defining face of the first wall cell along one axis direction.
 
     Walks from the point's cell in the direction (step_col, step_row) up to
     ``reach`` metres and returns the coordinate of the face of the first wall
     cell met, or NaN if none lies within reach.
     """
+    x0, y0, dx, nrows, ncols = raster
     col = int(math.floor((px - x0) / dx + 0.5))
     row = int(math.floor((py - y0) / dx + 0.5))
     ncell = int(math.ceil(reach / dx)) + 1
@@ -197,15 +216,15 @@ def _wall_face(px, py, step_col, step_row, reach, node_code, x0, y0, dx, nrows, 
 
 
 @njit(cache=True)
-def _wall_faces(px, py, reach, node_code, x0, y0, dx, nrows, ncols):
+def _wall_faces(px, py, reach, node_code, raster):
     """The wall faces within ``reach`` of a point: west, east, south, north.
 
     Each is the coordinate of the nearest wall face in that direction, or NaN.
     """
-    west = _wall_face(px, py, -1, 0, reach, node_code, x0, y0, dx, nrows, ncols)
-    east = _wall_face(px, py, 1, 0, reach, node_code, x0, y0, dx, nrows, ncols)
-    south = _wall_face(px, py, 0, -1, reach, node_code, x0, y0, dx, nrows, ncols)
-    north = _wall_face(px, py, 0, 1, reach, node_code, x0, y0, dx, nrows, ncols)
+    west = _wall_face(px, py, -1, 0, reach, node_code, raster)
+    east = _wall_face(px, py, 1, 0, reach, node_code, raster)
+    south = _wall_face(px, py, 0, -1, reach, node_code, raster)
+    north = _wall_face(px, py, 0, 1, reach, node_code, raster)
     return west, east, south, north
 
 
@@ -234,19 +253,23 @@ def near_wall_mask(node_code, nrows, ncols, dx, reach):
 
 
 @njit(parallel=True, cache=True)
-def count_ghosts(x, y, n, reach, node_code, near_wall, x0, y0, dx, nrows, ncols, counts):
-    """Number of wall images of each of the first ``n`` particles.
+def count_ghosts(data, n, reach, node_code, near_wall, raster, counts):
+    """Number of wall images of each of the first ``n`` particles of ``data``.
 
     One image behind the nearest wall face in each axis direction within
     ``reach``, and one behind each corner that an x face and a y face make.
+    ``near_wall`` is :func:`near_wall_mask` of the ``node_code`` of the
+    :class:`.bundles.Raster` ``raster``.
     """
+    x = data[X]
+    y = data[Y]
+    x0, y0, dx, nrows, ncols = raster
     for i in prange(n):
         node = node_of(x[i], y[i], x0, y0, dx, nrows, ncols)
         if node < 0 or not near_wall[node]:
             counts[i] = 0
             continue
-        west, east, south, north = _wall_faces(x[i], y[i], reach, node_code, x0, y0, dx,
-                                               nrows, ncols)
+        west, east, south, north = _wall_faces(x[i], y[i], reach, node_code, raster)
         counts[i] = _image_count(west, east, south, north)
 
 
@@ -274,9 +297,8 @@ def image_offsets(counts, n, offsets):
 
 
 @njit(parallel=True, cache=True)
-def fill_ghosts(x, y, vx, vy, ax, ay, volume, n, counts, offsets, reach, node_code, x0, y0,
-                dx, nrows, ncols, source):
-    """Append the wall images after the ``n`` particles.
+def fill_ghosts(data, n, counts, offsets, reach, node_code, raster, source):
+    """Append the wall images after the ``n`` particles of ``data``.
 
     ``offsets[i]`` is where the images of particle ``i`` start (``n`` plus the
     running sum of :func:`count_ghosts`); ``source`` receives, for each image,
@@ -284,16 +306,22 @@ def fill_ghosts(x, y, vx, vy, ax, ay, volume, n, counts, offsets, reach, node_co
     particle (the velocity component normal to the face reversed), so that
     a particle running at a wall closes on its image at twice its normal
     speed; its acceleration ``ax, ay`` (the last pressure acceleration, which
-    the depth carried over a step reads) is mirrored the same way. ``x``,
-    ``y``, ``vx``, ``vy``, ``ax``, ``ay`` and ``volume`` must hold room for
-    the images.
+    the depth carried over a step reads) is mirrored the same way. ``data``
+    (rows of :mod:`.bundles`) must hold room for the images.
     """
+    x = data[X]
+    y = data[Y]
+    vx = data[VX]
+    vy = data[VY]
+    ax = data[AX]
+    ay = data[AY]
+    volume = data[VOLUME]
     for i in prange(n):
         if counts[i] == 0:
             continue
         px = x[i]
         py = y[i]
-        faces = _wall_faces(px, py, reach, node_code, x0, y0, dx, nrows, ncols)
+        faces = _wall_faces(px, py, reach, node_code, raster)
         g = offsets[i]
         for a in range(2):
             if not np.isnan(faces[a]):

@@ -7,7 +7,6 @@ particles are added; nothing is allocated per time step.
 """
 
 import numpy as np
-from numba import njit
 
 from ..physics.bundles import (  # noqa: F401  (the rows, named where the particles are)
     AX,
@@ -23,6 +22,7 @@ from ..physics.bundles import (  # noqa: F401  (the rows, named where the partic
     X,
     Y,
 )
+from ..physics.columns import permute_columns
 from ..physics.neighbours import fill_cell_list
 
 
@@ -118,7 +118,7 @@ class ParticleSet:
             return
         order = cell_work[1]
         fill_cell_list(self._data[X], self._data[Y], self.n, cell_size, cell_work[0], order)
-        _permute(self._data, self._state, self.n, order, scratch)
+        permute_columns(self._data, self._state, self.n, order, scratch)
 
     def split(self, parents, offset_x, offset_y):
         """Split each of ``parents`` into two halves, ``offset`` (m) either side of it.
@@ -165,17 +165,3 @@ class ParticleSet:
         for value in out.values():
             value.flags.writeable = False
         return out
-
-
-@njit(cache=True)
-def _permute(data, state, n, order, scratch):
-    """Apply the permutation ``order`` to the first ``n`` columns, row by row."""
-    for q in range(data.shape[0]):
-        for k in range(n):
-            scratch[k] = data[q, order[k]]
-        for k in range(n):
-            data[q, k] = scratch[k]
-    for k in range(n):
-        scratch[k] = state[order[k]]
-    for k in range(n):
-        state[k] = np.int8(scratch[k])

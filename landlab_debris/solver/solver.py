@@ -26,16 +26,12 @@ from contextlib import contextmanager
 import numba
 import numpy as np
 
+from ..physics.bundles import CellList, FreeSurfaceBed, PairOutputs, Supports
+from ..physics.columns import first_non_finite as _first_non_finite  # (the name the benchmarks time)
 from ..physics.integrate import REST_FROUDE, advance, carry_depth, stable_time_step
 from ..physics.mixing import MIXING_STABILITY, mix_particles
 from ..physics.neighbours import fill_cell_list
-from ..physics.sph import (
-    PAPER_STIFFNESS,
-    cell_reach,
-    depth_and_pressure,
-    pair_work,
-    variable_smoothing_lengths,
-)
+from ..physics.sph import cell_reach, depth_and_pressure, pair_work, variable_smoothing_lengths
 from ..physics.terrain import count_ghosts, fill_ghosts, image_offsets, near_wall_mask
 from .bed_exchange import BedExchange
 from .particles import (
@@ -117,14 +113,13 @@ class ParticleSolver(BedExchange, Relaxation):
         counts = self.ghost_counts[0, :n]
         offsets = self.ghost_counts[1, :n]
         data = particles.data
-        count_ghosts(data[X], data[Y], n, reach, node_code, self._near_wall, *geo.args(), counts)
+        count_ghosts(data, n, reach, node_code, self._near_wall, geo.raster, counts)
         n_ghosts = int(image_offsets(counts, n, offsets))
         particles.reserve(n + n_ghosts)
         data = particles.data
         if self.ghost_source.size < n_ghosts:
             self.ghost_source = np.zeros(max(n_ghosts, 2 * self.ghost_source.size), dtype=np.int64)
-        fill_ghosts(data[X], data[Y], data[VX], data[VY], data[AX], data[AY], data[VOLUME], n,
-                    counts, offsets, reach, node_code, *geo.args(), self.ghost_source)
+        fill_ghosts(data, n, counts, offsets, reach, node_code, geo.raster, self.ghost_source)
         return n_ghosts
 
     def cell_work_rows(self, n):
@@ -138,19 +133,20 @@ class ParticleSolver(BedExchange, Relaxation):
         """Cell list of the first ``n_points`` points, in reused work arrays.
 
         The cells are ``cell_size`` wide, by default the interaction reach.
+        Returns a :class:`.physics.bundles.CellList`.
         """
         work = self.cell_work_rows(n_points)
         data = particles.data
-        ox, oy, ncx, ncy, start = fill_cell_list(data[X], data[Y], n_points,
-                                                 cell_size or self.physics.reach, work[0],
+        cell_size = float(cell_size or self.physics.reach)
+        ox, oy, ncx, ncy, start = fill_cell_list(data[X], data[Y], n_points, cell_size, work[0],
                                                  work[1])
-        return ox, oy, ncx, ncy, start, work[1]
+        return CellList(ox, oy, ncx, ncy, cell_size, start, work[1])
 
     def smoothing_lengths(self, particles):
         """H (m) of the first ``n`` particles, in a reused work vector.
 
         Variable: from each particle's volume and last kernel depth
-        (:func:`.physics.sph.variable_smoothing_lengths`); fixed: all equal.
+        (:func:`.physics.smoothing.variable_smoothing_lengths`); fixed: all equal.
         The vector has room for the particles' wall images after them.
         """
         n = particles.n
@@ -159,12 +155,9 @@ class ParticleSolver(BedExchange, Relaxation):
             self.smoothing = np.zeros(max(n, int(1.25 * self.smoothing.size)))
         h = self.smoothing[:n]
         if ph.variable_smoothing:
-            data = particles.data
-            variable_smoothing_lengths(data[VOLUME], data[SOIL], data[X], data[Y],
-                                       data[DEPTH], n, SMOOTHING_FACTOR,
-                                       ph.smoothing_length, ph.max_smoothing_length,
-                                       self.yield_slope, ph.max_concentration, ph.relation,
-                                       ph.density_ratio, *self.geometry.args(), h)
+            variable_smoothing_lengths(particles.data, n, SMOOTHING_FACTOR,
+                                       ph.max_smoothing_length, self.yield_slope, ph.constants,
+                                       self.geometry.raster, h)
         else:
             h.fill(ph.smoothing_length)
         return h
@@ -186,8 +179,8 @@ class ParticleSolver(BedExchange, Relaxation):
         the acceleration is the well-balanced one, gravity included
         (:func:`.physics.sph.depth_and_pressure`); without, ``-g grad h``.
 
-        Returns the cell list used with its cell size, and the largest mixing
-        rate (1/s).
+        Returns the cell list used (a :class:`.physics.bundles.CellList`),
+        and the largest mixing rate (1/s).
         """
         n = particles.n
         if n == 0:
@@ -201,42 +194,35 @@ class ParticleSolver(BedExchange, Relaxation):
         # reach with 5 x 5 cells less their corners (21 cells of H**2 against
         # 3 x 3 of 4 H**2: 40 % fewer candidates, measured 25 % faster), and
         # larger variable supports take more cells, not larger ones.
-        cell_size = 0.5 * ph.reach
-        cells = self.cell_list(particles, n + n_ghosts, cell_size)
-        ox, oy, ncx, ncy, start, items = cells
+        cells = self.cell_list(particles, n + n_ghosts, 0.5 * ph.reach)
+        n_cells = cells.ncx * cells.ncy
         if ph.variable_smoothing:
-            cell_max = np.empty(ncx * ncy)
-            reach_of_cell = np.empty(ncx * ncy)
-            cell_reach(smoothing, ncx, ncy, start, items, cell_size, cell_max, reach_of_cell)
+            cell_max = np.empty(n_cells)
+            reach_of_cell = np.empty(n_cells)
+            cell_reach(smoothing, cells, cell_max, reach_of_cell)
         else:
-            reach_of_cell = np.full(ncx * ncy, ph.smoothing_length)
+            reach_of_cell = np.full(n_cells, ph.smoothing_length)
             cell_max = reach_of_cell
         new_depth = self.scratch_row(n, 0)
         rates = self.scratch_row(n, 1)
-        balance = {}
+        # the last pressure acceleration (data[AX], data[AY]) is read before it is written
+        out = PairOutputs(new_depth, data[AX], data[AY], data[SOIL_GAIN], rates,
+                          self.scratch_row(n, 2), self.scratch_row(n, 3), self.scratch_row(n, 4))
+        const = ph.constants if mixing else ph.constants._replace(diffusion=0.0)
+        bed = None
         if surface is not None and ph.surface_pressure:
-            balance = {"surface": surface, "node_code": node_code,
-                       "geometry": self.geometry.args(),
-                       "ghost_source": self.ghost_source[:max(n_ghosts, 1)]}
+            bed = FreeSurfaceBed(surface, node_code, self.ghost_source[:max(n_ghosts, 1)],
+                                 self.geometry.raster)
         with self.kernel_threads(n, heavy=True):
-            depth_and_pressure(
-                data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH], n,
-                ox, oy, ncx, ncy, cell_size, start, items, smoothing, cell_max, reach_of_cell,
-                ph.grav_accel, ph.pressure_model,
-                PAPER_STIFFNESS * ph.grav_accel * ph.particle_height / ph.particle_spacing,
-                ph.particle_spacing, ph.particle_volume, ph.diffusion if mixing else 0.0,
-                new_depth, data[AX], data[AY], data[SOIL_GAIN], rates, self.scratch_row(n, 2),
-                self.scratch_row(n, 3), self.pair_work_for(n + n_ghosts),
-                last_ax=data[AX], last_ay=data[AY], depth_accel_out=self.scratch_row(n, 4),
-                **balance,
-            )
+            depth_and_pressure(data, n, cells, Supports(smoothing, cell_max, reach_of_cell),
+                               const, out, self.pair_work_for(n + n_ghosts), bed)
         data[DEPTH, :n] = new_depth
-        return (cells, cell_size), float(rates.max()) if mixing else 0.0
+        return cells, float(rates.max()) if mixing else 0.0
 
     def pair_work_for(self, n_points):
         """The work arrays of the pair pass (:func:`.physics.sph.pair_work`), reused."""
-        if self.pair_work[0].shape[1] <= n_points:
-            self.pair_work = pair_work(max(n_points, int(1.25 * self.pair_work[0].shape[1])))
+        if self.pair_work.packed.shape[1] <= n_points:
+            self.pair_work = pair_work(max(n_points, int(1.25 * self.pair_work.packed.shape[1])))
         return self.pair_work
 
     def scratch_row(self, n, which=0):
@@ -390,17 +376,14 @@ class ParticleSolver(BedExchange, Relaxation):
         ph = self.physics
         data = particles.data
         out = self.scratch_row(n)
-        cells, cell_size = cells
-        if cell_size < ph.reach:
+        if cells.cell_size < ph.reach:
             # the exchange searches 3 x 3 cells of the fixed support
             cells = self.cell_list(particles, n, ph.reach)
-        ox, oy, ncx, ncy, start, items = cells
         parts = max(1, int(math.ceil(dt * rate / MIXING_STABILITY)))
         soil = data[SOIL]
+        const = ph.constants
         for _ in range(parts):
-            mix_particles(data[X], data[Y], data[VOLUME], soil, data[DEPTH], n, n, ox, oy,
-                          ncx, ncy, ph.reach, start, items, ph.smoothing_length, ph.diffusion,
-                          dt / parts, out)
+            mix_particles(data, n, n, cells, const, dt / parts, out)
             soil[:n] = out
         self.mixing_substeps += parts
 
@@ -457,19 +440,6 @@ class ParticleSolver(BedExchange, Relaxation):
         self.particles = particles
         for name, value in checked.items():
             setattr(self, name, value)
-
-
-@numba.njit(parallel=True, cache=True)
-def _first_non_finite(data, n):
-    """First column of the first ``n`` of ``data`` holding a NaN or an infinity, or -1."""
-    first = n
-    for k in numba.prange(n):
-        bad = False
-        for q in range(data.shape[0]):
-            bad |= not np.isfinite(data[q, k])
-        if bad:
-            first = min(first, k)
-    return first if first < n else -1
 
 
 #: H_i = SMOOTHING_FACTOR * sqrt(V_i / h_i) where it exceeds the fixed H:

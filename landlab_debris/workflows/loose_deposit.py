@@ -16,11 +16,10 @@ The source is never chosen automatically: a bed is stable where it lies
 import warnings
 
 import numpy as np
-from numba import njit
 
 from ..component import DebrisFlowParticles
 from ..grid.fields import RELEASE
-from ..physics.terrain import downhill_slope, node_codes
+from ..physics.terrain import descent_at_nodes, node_codes
 
 
 
@@ -125,12 +124,6 @@ def settle_loose_deposit(grid, sources=None, steeper_than=None, max_time=600.0, 
 def steepest_descent(grid):
     """Steepest descent gradient (D8, closed nodes skipped) from every node."""
     out = np.zeros(grid.number_of_nodes)
-    _descent(grid.at_node["topographic__elevation"], node_codes(grid.status_at_node), grid.dx,
-             grid.shape[0], grid.shape[1], out)
+    descent_at_nodes(grid.at_node["topographic__elevation"], node_codes(grid.status_at_node),
+                     grid.dx, grid.shape[0], grid.shape[1], out)
     return out
-
-
-@njit(cache=True)
-def _descent(surface, code, dx, nrows, ncols, out):
-    for node in range(surface.size):
-        out[node] = downhill_slope(node, surface, code, dx, nrows, ncols)
