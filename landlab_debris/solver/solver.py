@@ -27,7 +27,7 @@ import numba
 import numpy as np
 
 from ..physics.bundles import CellList, FreeSurfaceBed, PairOutputs, Supports
-from ..physics.columns import first_non_finite as _first_non_finite  # (the name the benchmarks time)
+from ..physics.columns import first_non_finite as _first_non_finite  # the benchmarks' name
 from ..physics.integrate import REST_FROUDE, advance, carry_depth, stable_time_step
 from ..physics.mixing import MIXING_STABILITY, mix_particles
 from ..physics.neighbours import fill_cell_list
