@@ -18,6 +18,7 @@ from landlab_debris.physics.bundles import (
     X,
     Y,
     CellList,
+    FreeSurfaceBed,
     PairOutputs,
     Raster,
     Supports,
@@ -311,3 +312,38 @@ def test_variable_smoothing_lengths_follow_the_spacing_and_the_pile_bound(relati
     expected = np.where(binds, pile, wanted)
     assert 0.1 < binds.mean() < 0.5  # both branches are exercised
     np.testing.assert_allclose(out, expected, rtol=4e-16, atol=0.0)
+
+
+def test_the_pair_pass_writes_every_output_of_every_target():
+    """Each of the eight outputs is written for every target, in both passes.
+
+    The outputs start as NaN: an output the parallel loop did not write (as
+    when numba drops the writes to an array unpacked from a bundle) stays
+    NaN. With mixing on, the soil gain and exchange rate are written too;
+    the well-balanced pass rewrites the pressure over a tilted bed.
+    """
+    x, y, lx, ly = square_lattice(12, 1.0)
+    n = x.size
+    ox, oy, ncx, ncy, start, items = build_cell_list(x, y, n, 2.0)
+    cells = CellList(ox, oy, ncx, ncy, 2.0, start, items)
+    data = np.zeros((N_QUANTITIES, n))
+    data[X], data[Y] = x, y
+    data[VOLUME], data[DEPTH] = 1.0, 1.0
+    data[SOIL] = np.where(x < 6.0, 0.6, 0.0)
+    supports = Supports(np.full(n, 1.0), np.full(ncx * ncy, 1.0), np.full(ncx * ncy, 1.0))
+    const = constants_of(grav_accel=G, pressure_model=SPH, particle_spacing=1.0,
+                         particle_height=1.0, particle_volume=1.0, diffusion=0.5)
+    out = PairOutputs(*(np.full(n, np.nan) for _ in PairOutputs._fields))
+    depth_and_pressure(data, n, cells, supports, const, out)
+    for name, values in zip(PairOutputs._fields, out):
+        assert np.all(np.isfinite(values)), name
+    assert out.gain[(x > 5.0) & (x < 7.0)].min() != 0.0  # soil crosses the step
+    flat = out.ax.copy()
+    surface = 0.2 * np.tile(np.arange(13.0), 13)  # a 13 x 13 raster of 1 m tilted along x
+    bed = FreeSurfaceBed(surface, np.zeros(169, dtype=np.int8), np.zeros(1, dtype=np.int64),
+                         Raster(0.0, 0.0, 1.0, 13, 13))
+    out.ax[:] = np.nan
+    out.ay[:] = np.nan
+    depth_and_pressure(data, n, cells, supports, const, out, bed=bed)
+    assert np.all(np.isfinite(out.ax)) and np.all(np.isfinite(out.ay))
+    assert not np.array_equal(out.ax, flat)

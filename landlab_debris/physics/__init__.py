@@ -2,7 +2,11 @@
 
 - :mod:`.neighbours`: cell lists;
 - :mod:`.kernel`: the Wendland C2 smoothing kernel;
-- :mod:`.sph`: kernel depth and pressure (SPH and the paper's pair force);
+- :mod:`.sph`: kernel depth and pressure, the pass over the neighbours; its
+  parts: :mod:`.smoothing` (the smoothing lengths and each cell's reach),
+  :mod:`.pair_sums` (the packed points, one target's pair sums),
+  :mod:`.free_surface` (the well-balanced pressure) and :mod:`.paper_force`;
+- :mod:`.columns`: the particle array's columns reordered and checked;
 - :mod:`.friction`: Eq. (3), the critical slope i_cr(c);
 - :mod:`.integrate`: the time step;
 - :mod:`.lanes`: scalar functions with a vector form (maximum, cube root).
