@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from landlab_debris.solver.bed import Bed, uptake
+from landlab_debris.physics.entrainment import uptake
+from landlab_debris.solver.bed import Bed
 
 
 def _grow(volume, soil, c_lim, water_per_soil, rate, dt):
@@ -64,7 +65,8 @@ def _settle_one(volume, soil, c_max):
 
     Returns what the kernel returns and the bed's soil and water columns.
     """
-    from landlab_debris.solver.bed import settle_and_remove
+    from landlab_debris.physics.bundles import BedColumns, Raster
+    from landlab_debris.physics.deposition import settle_and_remove
     from landlab_debris.solver.particles import N_QUANTITIES, REST_TIME, SOIL, VOLUME, X, Y
     from landlab_debris.physics.integrate import HALTED
 
@@ -76,11 +78,10 @@ def _settle_one(volume, soil, c_max):
     bed_soil, bed_water = np.zeros(9), np.zeros(9)
     code = np.full(9, 2, dtype=np.int8)
     code[4] = 0  # the middle node is the only interior one
-    arrival = np.full(9, np.nan)
-    kept, *volumes = settle_and_remove(
-        data, state, 1, 1.0, nodes.copy(), nodes.copy(), bed_soil, bed_water, nodes.copy(),
-        nodes.copy(), nodes.copy(), nodes.copy(), nodes.copy(), nodes.copy(), code, 1.0,
-        nodes.copy(), arrival, 0.1, 0.0, 0.0, 0.0, 1.0, 3, 3, c_max)
+    bed = BedColumns(nodes.copy(), nodes.copy(), bed_soil, bed_water, nodes.copy(),
+                     nodes.copy(), nodes.copy(), nodes.copy(), nodes.copy(), 1.0)
+    kept, *volumes = settle_and_remove(data, state, 1, 1.0, bed, code, Raster(0.0, 0.0, 1.0, 3, 3),
+                                       1.0, c_max)
     return kept, volumes, data[:, :kept], state[:kept], bed_soil, bed_water
 
 

@@ -38,6 +38,12 @@ CellList = namedtuple("CellList", "origin_x origin_y ncx ncy cell_size start ite
 BedColumns = namedtuple("BedColumns", "thickness surface soil water loose loose_soil "
                                       "loose_water erosion deposit cell_area")
 
+#: The event's records, one value per node, raised in place
+#: (:func:`.records.raise_event_records`): the largest flow depth (m), speed
+#: (m/s) and momentum flux depth * speed**2 (m3/s2) seen at the node, and the
+#: event time (s) at which the flow first reached it (NaN until then).
+EventRecords = namedtuple("EventRecords", "max_depth max_speed max_flux arrival")
+
 #: Per-node parameters: the node codes (:mod:`.terrain`: interior, outlet,
 #: wall), Manning's n (s/m^(1/3)), the critical slope at c_max of the flow
 #: and the loose deposit, and of the in-situ bed, and the in-situ bed's
@@ -63,4 +69,4 @@ Constants = namedtuple(
 
 __all__ = ["Raster", "CellList", "BedColumns", "NodeParameters", "Constants",
            "N_QUANTITIES", "X", "Y", "VX", "VY", "VOLUME", "SOIL", "DEPTH", "AX", "AY",
-           "REST_TIME", "SOIL_GAIN"]
+           "REST_TIME", "SOIL_GAIN", "EventRecords"]

@@ -50,13 +50,15 @@ import math
 import numpy as np
 from numba import njit
 
-from .terrain import INTERIOR, downhill_slope, node_of, surface_gradient
+from .bundles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
+from .columns import take_from_column
 from .friction import concentration_of, critical_slope_of
 from .integrate import HALTED, MOVING, rest_speed_squared
 from .lanes import cube_root
+from .terrain import INTERIOR, downhill_slope, node_of, surface_gradient
 
 #: ``erosion_law`` codes.
-MIXING = 0  # the paper's constant-D exchange across the flow depth (:func:`..bed.erode`)
+MIXING = 0  # the paper's constant-D exchange across the flow depth (:func:`.entrainment.erode`)
 SHEAR = 1  # this module
 
 #: A particle that would keep less than this fraction of its volume after
@@ -238,55 +240,6 @@ def capacity(soil, volume, equilibrium, water_per_soil):
 NODE_ROWS = 9
 _AREA, _SOIL, _VOLUME, _SHEAR, _DEPTH, _SPEED2, _COS, _SHARE, _FLUID = range(NODE_ROWS)
 
-@njit(cache=True, inline="always")
-def take_from_column(node, taken, layer_soil, layer_water, layer_volume, cell_area, on_loose,
-                     thickness, surface, erosion, bed_soil, bed_water, loose, loose_soil,
-                     loose_water):
-    """Take ``taken`` m3 of soil from the top layer of the bed column at ``node``.
-
-    The top layer (the loose deposit if ``on_loose``, else the in-situ soil
-    under it) holds ``layer_soil`` m3 of soil with ``layer_water`` m3 of
-    water in ``layer_volume`` m3; the soil goes with the same share of its
-    water, and the bed surface (``surface``, ``thickness``) drops by the same
-    share of the layer's thickness (``erosion`` records it). A column eaten
-    through to bedrock gives up its round-off too. Both exchange laws (the
-    shear law here, the paper's mixing in :mod:`landlab_debris.solver.bed`) take
-    their soil this way.
-
-    Returns
-    -------
-    taken, water : float
-        Soil and water (m3) that left the column.
-    """
-    fraction = taken / layer_soil
-    water = fraction * layer_water
-    drop = fraction * layer_volume / cell_area
-    if on_loose:
-        loose_soil[node] -= taken
-        loose_water[node] -= water
-        loose[node] -= drop
-        if fraction >= 1.0 - 1e-12:
-            loose[node] = 0.0
-            loose_soil[node] = 0.0
-            loose_water[node] = 0.0
-    bed_soil[node] -= taken
-    bed_water[node] -= water
-    drop = min(drop, thickness[node])
-    thickness[node] -= drop
-    surface[node] -= drop
-    erosion[node] += drop
-    if thickness[node] <= 0.0 or bed_soil[node] <= 0.0:
-        # round-off of a column eaten to bedrock
-        thickness[node] = 0.0
-        taken += max(bed_soil[node], 0.0)
-        water += max(bed_water[node], 0.0)
-        bed_soil[node] = 0.0
-        bed_water[node] = 0.0
-        loose[node] = 0.0
-        loose_soil[node] = 0.0
-        loose_water[node] = 0.0
-    return taken, water
-
 
 def node_work(number_of_nodes):
     """The zeroed per-node work array of :func:`exchange` (it leaves it zeroed)."""
@@ -294,49 +247,69 @@ def node_work(number_of_nodes):
 
 
 @njit(cache=True)
-def exchange(x, y, vx, vy, volume, soil, depth, rest_time, state, n, dt, surface, thickness,
-             bed_soil, bed_water, loose, loose_soil, loose_water, erosion, deposit, cell_area,
-             manning_at_node, icr_loose_at_node, icr_bed_at_node, strength_at_node,
-             saturation, layer_thickness, coefficient, c_max, relation, density_ratio,
-             yield_exponent, hydraulic_radius_is_depth, particle_spacing, project_on_slope,
-             node_code, x0, y0, dx, nrows, ncols, grav_accel, rest_froude, work, node_of_particle):
+def exchange(data, state, n, dt, bed, nodes, raster, const, work, node_of_particle):
     """The flow over each node erodes its bed, or lays soil on it (module docstring).
 
-    The moving particles over an interior node are one column of flow: its
-    footprint ``A`` (the sum of their ``V/h``), soil, volume, and the
-    footprint-weighted means of their basal shear stress, depth, speed and
-    turbulent shear. Where the column carries more than c_eq of the
-    steepest descent from the node (as :func:`..bed.erode`) and its turbulent shear is below
-    :data:`DEPOSITION_SHEAR` of what moves a deposit's grains, it lays
-    saturated soil (at ``c_max``) there at the rate of
-    :func:`deposition_rate`, at most down to c_eq, each particle giving in
-    proportion to its soil; where it carries no more, if it moves faster than
-    ``rest_froude`` times ``sqrt(g h)`` and its shear stress exceeds the
-    critical shear stress of the layer exposed there (loose deposit: no
-    strength, saturated, ``critical_slope``; in-situ soil:
-    ``strength_at_node``, ``saturation``, ``bed_critical_slope``), it takes up
-    the bed at the rate of :func:`erosion_rate` over ``A``, within its
-    :func:`capacity`, each particle in proportion to its footprint. One
-    exchange per node and step: particles of different concentrations over
-    one node do not lay down and take up the same soil (they are one flow).
-    A particle left with less than :data:`WHOLE_DEPOSIT` of its volume is
-    set at rest to join the bed whole. Picked-up material was at rest: each
-    particle's momentum is shared with what it took; laid-down material
-    leaves at the particle's velocity.
+    The moving particles over an interior node are one column of flow
+    (:func:`gather_columns`). Where the column carries more than c_eq of the
+    steepest descent from the node (as :func:`.entrainment.erode`) and its
+    turbulent shear is below :data:`DEPOSITION_SHEAR` of what moves a
+    deposit's grains, it lays saturated soil (at ``c_max``) there at the rate
+    of :func:`deposition_rate`, at most down to c_eq; where it carries no
+    more, if it moves faster than ``rest_froude`` times ``sqrt(g h)`` and its
+    shear stress exceeds the critical shear stress of the layer exposed there
+    (loose deposit: no strength, saturated, ``critical_slope``; in-situ soil:
+    the node's strength, ``bed_saturation``, ``bed_critical_slope``), it
+    takes up the bed at the rate of :func:`erosion_rate` over its footprint,
+    within its :func:`capacity` (:func:`exchange_at_nodes`). One exchange per
+    node and step: particles of different concentrations over one node do not
+    lay down and take up the same soil (they are one flow). Each particle
+    gives in proportion to its soil, or takes in proportion to its footprint
+    (:func:`share_with_particles`).
 
-    ``work`` is the zeroed array of :func:`node_work` (left zeroed),
-    ``node_of_particle`` an integer work vector of at least ``n``.
+    It takes the particles ``data, state, n`` and the bundles (:mod:`.bundles`)
+    of the bed columns (updated in place), node parameters, raster and
+    constants; ``work`` is the zeroed array of :func:`node_work` (left
+    zeroed), ``node_of_particle`` an integer work vector of at least ``n``.
 
     Returns
     -------
     entrained_soil, entrained_water, deposited_soil, deposited_water : float
         Volumes (m3) taken from the bed and laid on it.
     """
-    ent_soil = 0.0
-    ent_water = 0.0
-    dep_soil = 0.0
-    dep_water = 0.0
-    # 1. the column of flow over each node
+    gather_columns(data, state, n, bed, nodes, raster, const, work, node_of_particle)
+    ent_soil, ent_water = exchange_at_nodes(n, dt, bed, nodes, raster, const, work,
+                                            node_of_particle)
+    dep_soil, dep_water = share_with_particles(data, state, n, bed, const, work,
+                                               node_of_particle)
+    # leave the work array zeroed
+    for i in range(n):
+        node = node_of_particle[i]
+        if node >= 0:
+            for q in range(NODE_ROWS):
+                work[node, q] = 0.0
+    return ent_soil, ent_water, dep_soil, dep_water
+
+
+@njit(cache=True)
+def gather_columns(data, state, n, bed, nodes, raster, const, work, node_of_particle):
+    """Step 1 of :func:`exchange`: the column of flow over each interior node.
+
+    Sums into ``work`` (:func:`node_work`) each node's footprint ``A`` (the
+    sum of the particles' ``V/h``), soil, volume and the footprint-weighted
+    sums of their basal shear stress, turbulent shear, bed-normal depth,
+    squared speed and slope cosine; writes each moving particle's node in
+    ``node_of_particle`` (-1 for a particle in no column).
+    """
+    x0, y0, dx, nrows, ncols = raster
+    x, y, vx, vy, volume, soil, depth = (data[X], data[Y], data[VX], data[VY], data[VOLUME],
+                                         data[SOIL], data[DEPTH])
+    surface = bed.surface
+    node_code, manning_at_node, icr_loose_at_node = nodes.node_code, nodes.manning, nodes.icr_max
+    c_max, relation, density_ratio = const.c_max, const.relation, const.density_ratio
+    grav_accel, yield_exponent = const.grav_accel, const.yield_exponent
+    hydraulic_radius_is_depth, particle_spacing, project_on_slope = (
+        const.hydraulic_radius_is_depth, const.particle_spacing, const.project_on_slope)
     for i in range(n):
         node_of_particle[i] = -1
         if state[i] != MOVING:
@@ -377,7 +350,29 @@ def exchange(x, y, vx, vy, volume, soil, depth, rest_time, state, n, dt, surface
         work[node, _DEPTH] += a * normal_depth
         work[node, _SPEED2] += a * u2
         work[node, _COS] += a * cos_phi
-    # 2. one exchange per node, the first time one of its particles comes
+
+
+@njit(cache=True)
+def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
+    """Step 2 of :func:`exchange`: one exchange per node, the first time one of its particles comes.
+
+    Sets ``work[node, _SHARE]``: > 0 the fraction of its soil each particle
+    lays down, < 0 minus the soil each takes up per m2 of footprint
+    (``work[node, _SOIL]`` is then the water per soil taken), NaN nothing.
+    Returns the soil and water (m3) taken from the bed.
+    """
+    dx, nrows, ncols = raster.dx, raster.nrows, raster.ncols
+    surface, thickness, bed_soil, bed_water = bed.surface, bed.thickness, bed.soil, bed.water
+    loose, loose_soil, loose_water, cell_area = (bed.loose, bed.loose_soil, bed.loose_water,
+                                                 bed.cell_area)
+    node_code, icr_loose_at_node, icr_bed_at_node, strength_at_node = (
+        nodes.node_code, nodes.icr_max, nodes.icr_bed, nodes.strength)
+    saturation, layer_thickness = const.bed_saturation, const.bed_layer_thickness
+    coefficient, c_max, relation = const.erosion_coefficient, const.c_max, const.relation
+    density_ratio, grav_accel, rest_froude = (const.density_ratio, const.grav_accel,
+                                              const.rest_froude)
+    ent_soil = 0.0
+    ent_water = 0.0
     for i in range(n):
         node = node_of_particle[i]
         if node < 0 or work[node, _SHARE] != 0.0:
@@ -392,8 +387,6 @@ def exchange(x, y, vx, vy, volume, soil, depth, rest_time, state, n, dt, surface
         density = 1.0 + density_ratio * c
         slope = downhill_slope(node, surface, node_code, dx, nrows, ncols)
         c_eq = concentration_of(slope, icr_loose_at_node[node], c_max, relation, density_ratio)
-        # _SHARE: > 0 the fraction of its soil each particle lays down, < 0
-        # minus the soil each takes up per m2 of footprint; NaN nothing
         work[node, _SHARE] = math.nan
         if c > c_eq + EQUILIBRIUM_TOLERANCE and c_eq < c_max:
             # richer than the slope can carry: where its shear cannot hold
@@ -441,13 +434,33 @@ def exchange(x, y, vx, vy, volume, soil, depth, rest_time, state, n, dt, surface
         if taken <= 0.0:
             continue
         taken, water = take_from_column(node, taken, layer_soil, layer_water, layer_volume,
-                                        cell_area, on_loose, thickness, surface, erosion,
-                                        bed_soil, bed_water, loose, loose_soil, loose_water)
+                                        on_loose, bed)
         ent_soil += taken
         ent_water += water
         work[node, _SHARE] = -taken / area
         work[node, _SOIL] = water / taken  # water per soil of what was taken
-    # 3. each particle's part
+    return ent_soil, ent_water
+
+
+@njit(cache=True)
+def share_with_particles(data, state, n, bed, const, work, node_of_particle):
+    """Step 3 of :func:`exchange`: each particle's part of its node's exchange.
+
+    A particle over a node that lays soil down gives its share of its soil,
+    with the water of the deposit's pores, to the bed's loose deposit (or is
+    set at rest to join the bed whole, if little of it would be left); one
+    over a node that takes up its bed grows by its share, its momentum
+    shared with what it took at rest (laid-down material leaves at the
+    particle's velocity). Returns the soil and water (m3) laid on the bed.
+    """
+    vx, vy, volume, soil, depth, rest_time = (data[VX], data[VY], data[VOLUME], data[SOIL],
+                                              data[DEPTH], data[REST_TIME])
+    thickness, surface, deposit, cell_area = bed.thickness, bed.surface, bed.deposit, bed.cell_area
+    loose, loose_soil, loose_water = bed.loose, bed.loose_soil, bed.loose_water
+    bed_soil, bed_water = bed.soil, bed.water
+    c_max = const.c_max
+    dep_soil = 0.0
+    dep_water = 0.0
     for i in range(n):
         node = node_of_particle[i]
         if node < 0:
@@ -484,10 +497,4 @@ def exchange(x, y, vx, vy, volume, soil, depth, rest_time, state, n, dt, surface
             vy[i] *= v / grown
             volume[i] = grown
             soil[i] = s + taken
-    # leave the work array zeroed
-    for i in range(n):
-        node = node_of_particle[i]
-        if node >= 0:
-            for q in range(NODE_ROWS):
-                work[node, q] = 0.0
-    return ent_soil, ent_water, dep_soil, dep_water
+    return dep_soil, dep_water

@@ -36,8 +36,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .terrain import confine, downhill_slope, node_of, surface_gradient
+from .bundles import AX, AY, DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
 from .friction import basal_update, critical_slope_of
+from .terrain import confine, downhill_slope, node_of, surface_gradient
 
 #: Particle states written by :func:`advance`.
 MOVING = 0
@@ -55,55 +56,28 @@ def rest_speed_squared(depth, grav_accel, rest_froude):
     """Square of the rest speed ``rest_froude sqrt(g h)`` (m2/s2) of a particle ``depth`` deep.
 
     Slower than it, a particle creeps (:func:`advance` may count it at rest)
-    and takes up no bed (:func:`.bed.erode`).
+    and takes up no bed (:func:`.entrainment.erode`).
     """
     return rest_froude * rest_froude * grav_accel * depth
 
 
 @njit(parallel=True, cache=True)
-def advance(
-    x,
-    y,
-    vx,
-    vy,
-    volume,
-    soil,
-    depth,
-    ax_pressure,
-    ay_pressure,
-    rest_time,
-    state,
-    n,
-    dt,
-    surface,
-    node_code,
-    manning_at_node,
-    icr_max_at_node,
-    x0,
-    y0,
-    dx,
-    nrows,
-    ncols,
-    grav_accel,
-    c_max,
-    relation,
-    delta,
-    yield_exponent,
-    hydraulic_radius_is_depth,
-    particle_spacing,
-    project_on_slope,
-    gravity_on,
-    rest_froude,
-    level_lakes=False,
-):
+def advance(data, state, n, dt, surface, nodes, raster, const, gravity_on, level_lakes=False):
     """Advance the first ``n`` particles by one step of length ``dt``.
+
+    The particles are ``data, state, n`` (:mod:`.bundles`: positions,
+    velocities and rest times are updated in place, from the pressure
+    accelerations ``AX``, ``AY``); ``surface`` is the bed surface (m) per
+    node, ``nodes`` the :class:`.bundles.NodeParameters` (node codes,
+    Manning's n and i_cr at c_max are read), ``raster`` the
+    :class:`.bundles.Raster` and ``const`` the :class:`.bundles.Constants`.
 
     ``state`` receives ``MOVING``, ``HALTED`` or ``LEFT`` for each particle.
     A particle with a yield stress is ``HALTED`` when the yield term holds it
-    or when it creeps at a Froude number below ``rest_froude``
+    or when it creeps at a Froude number below ``const.rest_froude``
     (``|v| < rest_froude sqrt(g h)``) where the steepest descent from its node
     is no steeper than its ``i_cr`` and its pressure acceleration is below
-    the yield deceleration; ``rest_time`` accumulates the time it has
+    the yield deceleration; ``REST_TIME`` accumulates the time it has
     been so and is reset when it moves faster.
     ``gravity_on`` is False only while freshly seeded particles relax (pressure
     alone: no gravity, no yield, no Manning). With ``level_lakes`` and the
@@ -111,33 +85,34 @@ def advance(
     taken back (:func:`lake_lift`). Returns the number of particles that left
     through an outlet.
     """
+    # One row a line: numba 0.68 loses the writes of a parallel kernel into
+    # arrays unpacked four or more at a time (``x, y, vx, vy = ...``).
+    x = data[X]
+    y = data[Y]
+    vx = data[VX]
+    vy = data[VY]
+    volume = data[VOLUME]
+    soil = data[SOIL]
+    depth = data[DEPTH]
+    ax_pressure = data[AX]
+    ay_pressure = data[AY]
+    rest_time = data[REST_TIME]
+    x0, y0, dx, nrows, ncols = raster
+    node_code, manning_at_node, icr_max_at_node = nodes.node_code, nodes.manning, nodes.icr_max
+    grav_accel, c_max, relation, delta = (const.grav_accel, const.c_max, const.relation,
+                                          const.density_ratio)
+    yield_exponent = const.yield_exponent
+    hydraulic_radius_is_depth = const.hydraulic_radius_is_depth
+    particle_spacing, project_on_slope = const.particle_spacing, const.project_on_slope
+    rest_froude = const.rest_froude
     n_left = 0
     for i in prange(n):
         px = x[i]
         py = y[i]
         node = node_of(px, py, x0, y0, dx, nrows, ncols)
-        axi = ax_pressure[i]
-        ayi = ay_pressure[i]
-        cos2 = 1.0
-        gx = 0.0
-        gy = 0.0
-        if gravity_on:
-            gx, gy = surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols)
-            if project_on_slope:
-                g2 = gx * gx + gy * gy
-                cos2 = 1.0 / (1.0 + g2)
-                # pressure on the bed: G^-1 grad h, times the normal load's cos^2
-                along = (gx * axi + gy * ayi) * cos2
-                axi = cos2 * (axi - along * gx)
-                ayi = cos2 * (ayi - along * gy)
-        pressure2 = axi * axi + ayi * ayi
-        if gravity_on:
-            if project_on_slope and level_lakes:
-                lift = lake_lift(ax_pressure[i], ay_pressure[i], gx, gy, grav_accel)
-                axi += lift * gx
-                ayi += lift * gy
-            axi -= grav_accel * gx * cos2
-            ayi -= grav_accel * gy * cos2
+        axi, ayi, gx, gy, cos2, pressure2 = driving_acceleration(
+            px, py, ax_pressure[i], ay_pressure[i], surface, node_code, raster, const,
+            gravity_on, level_lakes)
         ux = vx[i] + dt * axi
         uy = vy[i] + dt * ayi
         h = depth[i]
@@ -164,7 +139,7 @@ def advance(
         )
         nx = px + dt * ux
         ny = py + dt * uy
-        nx, ny, ux, uy, left = confine(nx, ny, ux, uy, px, py, node_code, x0, y0, dx, nrows, ncols)
+        nx, ny, ux, uy, left = confine(nx, ny, ux, uy, px, py, node_code, raster)
         speed2 = ux * ux + uy * uy
         rest_speed2 = rest_speed_squared(h, grav_accel, rest_froude)
         if left:
@@ -190,6 +165,56 @@ def advance(
         vx[i] = ux
         vy[i] = uy
     return n_left
+
+
+@njit(cache=True, inline="always")
+def driving_acceleration(px, py, ax, ay, surface, node_code, raster, const, gravity_on,
+                         level_lakes):
+    """What drives a particle at ``(px, py)`` with pressure acceleration ``(ax, ay)`` (m/s2).
+
+    Gravity along the bed surface (``surface``, none into walls) and the
+    pressure, both on the inclined bed with the slope projection
+    (``const.project_on_slope``; module docstring), with :func:`lake_lift`
+    where ``level_lakes``; pressure alone without ``gravity_on``. ``raster``
+    and ``const`` are the :class:`.bundles.Raster` and
+    :class:`.bundles.Constants`.
+
+    Returns
+    -------
+    ax, ay : float
+        The driving acceleration (m/s2).
+    gx, gy : float
+        The bed surface's gradient (zero without ``gravity_on``).
+    cos2 : float
+        The squared cosine of the bed's slope (1 without the projection).
+    pressure2 : float
+        The squared pressure acceleration on the bed (m2/s4).
+    """
+    x0, y0, dx, nrows, ncols = raster
+    grav_accel, project_on_slope = const.grav_accel, const.project_on_slope
+    axi = ax
+    ayi = ay
+    cos2 = 1.0
+    gx = 0.0
+    gy = 0.0
+    if gravity_on:
+        gx, gy = surface_gradient(px, py, surface, node_code, x0, y0, dx, nrows, ncols)
+        if project_on_slope:
+            g2 = gx * gx + gy * gy
+            cos2 = 1.0 / (1.0 + g2)
+            # pressure on the bed: G^-1 grad h, times the normal load's cos^2
+            along = (gx * axi + gy * ayi) * cos2
+            axi = cos2 * (axi - along * gx)
+            ayi = cos2 * (ayi - along * gy)
+    pressure2 = axi * axi + ayi * ayi
+    if gravity_on:
+        if project_on_slope and level_lakes:
+            lift = lake_lift(ax, ay, gx, gy, grav_accel)
+            axi += lift * gx
+            ayi += lift * gy
+        axi -= grav_accel * gx * cos2
+        ayi -= grav_accel * gy * cos2
+    return axi, ayi, gx, gy, cos2, pressure2
 
 
 @njit(cache=True, inline="always")
@@ -327,15 +352,21 @@ def fire_turn(vx, vy, ax, ay, n, alpha):
 
 
 @njit(parallel=True, cache=True)
-def subtract_layer_pressure(x, y, ax, ay, n, layer, node_code, x0, y0, dx, nrows, ncols,
-                            grav_accel):
+def subtract_layer_pressure(data, n, layer, node_code, raster, grav_accel):
     """Take the seeded layer's own pressure out of the pressure accelerations.
 
     ``layer`` is the thickness (m) the batch was seeded from, per node. Its
     pressure, ``-g grad(layer)`` (the bilinear gradient, none into walls), is
     physics that the flow must keep; what remains is the seeding noise that a
-    relaxation removes. A uniform layer keeps all of its acceleration.
+    relaxation removes. A uniform layer keeps all of its acceleration. The
+    particles are ``data, n`` (:mod:`.bundles`: ``AX``, ``AY`` are updated),
+    ``raster`` the :class:`.bundles.Raster`.
     """
+    x = data[X]  # one row a line (see advance)
+    y = data[Y]
+    ax = data[AX]
+    ay = data[AY]
+    x0, y0, dx, nrows, ncols = raster
     for i in prange(n):
         gx, gy = surface_gradient(x[i], y[i], layer, node_code, x0, y0, dx, nrows, ncols)
         ax[i] += grav_accel * gx

@@ -329,13 +329,13 @@ def fill_ghosts(x, y, vx, vy, ax, ay, volume, n, counts, offsets, reach, node_co
 
 
 @njit(cache=True, inline="always")
-def confine(px, py, vx, vy, old_x, old_y, node_code, x0, y0, dx, nrows, ncols):
+def confine(px, py, vx, vy, old_x, old_y, node_code, raster):
     """Keep a moved particle out of wall cells; tell whether it left the raster.
 
     A particle whose new cell is a wall is reflected across the face it
     crossed (position mirrored, normal velocity reversed), one axis at a time;
     if it still lands in a wall (a corner), it is put back where it was and
-    stopped.
+    stopped. ``raster`` is the :class:`.bundles.Raster`.
 
     Returns
     -------
@@ -344,6 +344,7 @@ def confine(px, py, vx, vy, old_x, old_y, node_code, x0, y0, dx, nrows, ncols):
     outlet : bool
         True if the particle is now in an outlet cell or off the raster.
     """
+    x0, y0, dx, nrows, ncols = raster
     node = node_of(px, py, x0, y0, dx, nrows, ncols)
     if node < 0:
         return px, py, vx, vy, True

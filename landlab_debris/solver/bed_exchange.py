@@ -1,11 +1,13 @@
 """The flow's exchange with the bed, as the solver runs it each sub-step.
 
 Moving particles take up soil from the bed or lay it down
-(:func:`.physics.erosion.exchange` under the shear law, :func:`.bed.erode`
-under the paper's mixing), particles at rest join it once their body of
-flow is still (:func:`.bed.restart_stirred_clocks`,
-:func:`.bed.settle_and_remove`), and a dense moving flow takes back the
-deposit it runs into (:func:`.bed.deposit_met_by_flow`,
+(:func:`.physics.erosion.exchange` under the shear law,
+:func:`.physics.entrainment.erode` under the paper's mixing), the event's
+records are raised (:func:`.physics.records.raise_event_records`), particles
+at rest join the bed once their body of flow is still
+(:func:`.physics.bodies.restart_stirred_clocks`,
+:func:`.physics.deposition.settle_and_remove`), and a dense moving flow takes
+back the deposit it runs into (:func:`.physics.deposition.deposit_met_by_flow`,
 :func:`.bed.take_back_deposit`). :class:`BedExchange` is a part of
 :class:`.solver.ParticleSolver`, whose particles, geometry and physics it
 uses.
@@ -16,24 +18,23 @@ import math
 import numpy as np
 
 from ..physics import erosion
-from ..physics.integrate import HALTED, REST_FROUDE
-from .bed import (
-    deposit_met_by_flow,
-    erode,
-    restart_stirred_clocks,
-    settle_and_remove,
-    take_back_deposit,
-)
-from .particles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
+from ..physics.bodies import restart_stirred_clocks
+from ..physics.bundles import EventRecords
+from ..physics.deposition import deposit_met_by_flow, settle_and_remove
+from ..physics.entrainment import erode
+from ..physics.integrate import HALTED
+from ..physics.records import raise_event_records
+from .bed import take_back_deposit
+from .particles import DEPTH
 
 #: Fraction of a body of flow's volume that moving keeps the whole body in
-#: the flow (:func:`.bed.restart_stirred_clocks`). Measured on St. Helens
+#: the flow (:func:`.physics.bodies.restart_stirred_clocks`). Measured on St. Helens
 #: (runout 743-750 m, at rest after 340-410 s, three seeds): 0.25 froze a
 #: pausing front in one seed of three (595 m), 0.5 in all (576-597 m); 0.05
 #: and 0.1 agree.
 BODY_MOVING_FRACTION = 0.1
 #: Particles at least this fraction of max_concentration count as debris,
-#: which forms bodies of flow (:func:`.bed.restart_stirred_clocks`); muddier
+#: which forms bodies of flow (:func:`.physics.bodies.restart_stirred_clocks`); muddier
 #: water runs past a deposit without pushing it, and in a rain event it links
 #: the deposits on a fan to the runoff in the channel for the whole storm.
 DEBRIS_FRACTION = 0.5
@@ -43,28 +44,28 @@ class BedExchange:
     """The bed-exchange part of :class:`.solver.ParticleSolver` (a mix-in)."""
 
     def settle(self, arrays, bed, settle_time, time, deposit_concentration=None):
-        """Tally the particles that left and let those at rest ``settle_time`` join the bed.
+        """Raise the event's records, tally the particles that left and let those
+        at rest ``settle_time`` join the bed.
 
         ``time`` is the event time at the end of the sub-step (for arrival times).
         Deposits are laid at ``deposit_concentration`` (by default c_max: the
         water beyond the pores stays a particle; 0: particles join whole),
-        see :func:`.bed.settle_and_remove`.
+        see :func:`.physics.deposition.settle_and_remove`.
         """
         p = self.particles
         ph = self.physics
         geo = self.geometry
         if deposit_concentration is None:
             deposit_concentration = ph.max_concentration
-        restart_stirred_clocks(p.data, p.state, p.n, *geo.args(), self.body_reach,
-                               ph.grav_accel, REST_FROUDE, BODY_MOVING_FRACTION,
-                               DEBRIS_FRACTION * ph.max_concentration)
+        raster = geo.raster
+        restart_stirred_clocks(p.data, p.state, p.n, raster, self.body_reach, ph.constants,
+                               BODY_MOVING_FRACTION, DEBRIS_FRACTION * ph.max_concentration)
+        records = EventRecords(arrays.max_depth, arrays.max_speed, arrays.max_flux,
+                               arrays.arrival)
+        raise_event_records(p.data, p.n, records, arrays.arrival_depth, time, raster)
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
-            p.data, p.state, p.n, settle_time, arrays.thickness, arrays.surface, bed.soil,
-            bed.water, bed.loose, bed.loose_soil, bed.loose_water, arrays.deposit,
-            arrays.max_depth, arrays.max_speed, arrays.node_code,
-            max(ph.smoothing_length, geo.dx), arrays.max_flux, arrays.arrival,
-            arrays.arrival_depth, time, *geo.args(), deposit_concentration,
-        )
+            p.data, p.state, p.n, settle_time, arrays.bed_columns(bed, geo.cell_area),
+            arrays.node_code, raster, max(ph.smoothing_length, geo.dx), deposit_concentration)
         p.n = kept
         self.outflow_soil += out_s
         self.outflow_water += out_w
@@ -73,14 +74,14 @@ class BedExchange:
 
     @property
     def body_reach(self):
-        """Nodes (in rows and in columns) within which two soil particles belong to
-        one body of flow (:func:`.bed.restart_stirred_clocks`): the pair forces' reach."""
+        """Nodes (in rows and in columns) within which two soil particles belong to one
+        body of flow (:func:`.physics.bodies.restart_stirred_clocks`): the pair forces' reach."""
         return max(1, int(math.ceil(self.physics.reach / self.geometry.dx - 1e-9)))
 
     def take_back(self, arrays, bed):
         """The deposit a dense moving flow runs into rejoins the flow as particles.
 
-        :func:`.bed.deposit_met_by_flow` marks the nodes, and
+        :func:`.physics.deposition.deposit_met_by_flow` marks the nodes, and
         :func:`.bed.take_back_deposit` turns their deposit of this event
         into particles at rest, so that a deposit is not a wall: the flow
         pushes it through the pressure field, or it holds by its own yield
@@ -94,10 +95,8 @@ class BedExchange:
         if self._met is None or self._met.size != geo.nrows * geo.ncols:
             self._met = np.zeros(geo.nrows * geo.ncols, dtype=np.int8)
         met = self._met
-        marked = deposit_met_by_flow(
-            p.data, p.state, p.n, arrays.deposit, bed.loose, arrays.surface, arrays.node_code,
-            arrays.icr_max, ph.max_concentration, ph.relation, ph.density_ratio, geo.dx,
-            geo.x0, geo.y0, geo.nrows, geo.ncols, ph.grav_accel, REST_FROUDE, met)
+        marked = deposit_met_by_flow(p.data, p.state, p.n, arrays.bed_columns(bed, geo.cell_area),
+                                     arrays.node_parameters(), geo.raster, ph.constants, met)
         if marked == 0:
             return
         nodes = np.flatnonzero(met)
@@ -130,38 +129,26 @@ class BedExchange:
 
         By the flow's basal shear (:func:`.physics.erosion.exchange`,
         ``erosion_law="shear"``) or by the paper's mixing across the flow
-        depth (:func:`.bed.erode`, ``"mixing"``).
+        depth (:func:`.physics.entrainment.erode`, ``"mixing"``).
         """
         ph = self.physics
         if ph.erosion_law == erosion.SHEAR:
             self._exchange_by_shear(particles, dt, arrays, bed)
             return
-        ent_s, ent_w = erode(
-            particles.data, particles.state, particles.n, dt, ph.diffusion,
-            ph.bed_layer_thickness, arrays.thickness,
-            arrays.surface, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
-            arrays.erosion, self.geometry.cell_area, arrays.icr_max, arrays.icr_bed,
-            ph.max_concentration, ph.relation, ph.density_ratio, arrays.node_code,
-            *self.geometry.args(), ph.grav_accel, REST_FROUDE,
-        )
+        geo = self.geometry
+        ent_s, ent_w = erode(particles.data, particles.state, particles.n, dt,
+                             arrays.bed_columns(bed, geo.cell_area), arrays.node_parameters(),
+                             geo.raster, ph.constants)
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
 
     def _exchange_by_shear(self, particles, dt, arrays, bed):
         """:func:`.physics.erosion.exchange` over ``dt``; tallies both ways."""
-        ph = self.physics
-        data = particles.data
+        geo = self.geometry
         ent_s, ent_w, dep_s, dep_w = erosion.exchange(
-            data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH],
-            data[REST_TIME], particles.state, particles.n, dt, arrays.surface,
-            arrays.thickness, bed.soil, bed.water, bed.loose, bed.loose_soil, bed.loose_water,
-            arrays.erosion, arrays.deposit, self.geometry.cell_area, arrays.manning,
-            arrays.icr_max, arrays.icr_bed, arrays.bed_strength, ph.bed_saturation,
-            ph.bed_layer_thickness, ph.erosion_coefficient, ph.max_concentration, ph.relation,
-            ph.density_ratio, ph.yield_exponent, ph.hydraulic_radius_is_depth,
-            ph.particle_spacing, ph.project_on_slope, arrays.node_code, *self.geometry.args(), ph.grav_accel,
-            REST_FROUDE, self._exchange_work(), self.cell_work_rows(particles.n)[0],
-        )
+            particles.data, particles.state, particles.n, dt,
+            arrays.bed_columns(bed, geo.cell_area), arrays.node_parameters(), geo.raster,
+            self.physics.constants, self._exchange_work(), self.cell_work_rows(particles.n)[0])
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
         self.deposited_soil += dep_s

@@ -7,7 +7,7 @@ batch with the solver's own forces and move, before the batch joins the flow.
 import numpy as np
 
 from ..physics.integrate import fire_turn, subtract_layer_pressure
-from .particles import AX, AY, REST_TIME, VX, VY, X, Y
+from .particles import AX, AY, REST_TIME, VX, VY
 
 FIRE_ALPHA_START = 0.1
 #: Relaxation steps without progress (the largest residual falling below
@@ -61,9 +61,8 @@ class Relaxation:
 
         def residual_forces():
             self.compute_forces(batch, node_code, surface=surface)
-            data = batch.data
-            subtract_layer_pressure(data[X], data[Y], data[AX], data[AY], batch.n, layer,
-                                    node_code, *geo.args(), ph.grav_accel)
+            subtract_layer_pressure(batch.data, batch.n, layer, node_code, geo.raster,
+                                    ph.grav_accel)
 
         residual_forces()
         dt = self.time_step(batch, RELAX_COURANT)  # FIRE's own, whatever the flow's

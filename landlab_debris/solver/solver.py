@@ -26,7 +26,8 @@ from contextlib import contextmanager
 import numba
 import numpy as np
 
-from ..physics.integrate import REST_FROUDE, advance, carry_depth, stable_time_step
+from ..physics.bundles import NodeParameters
+from ..physics.integrate import advance, carry_depth, stable_time_step
 from ..physics.mixing import MIXING_STABILITY, mix_particles
 from ..physics.neighbours import fill_cell_list
 from ..physics.sph import (
@@ -42,7 +43,6 @@ from .particles import (
     AX,
     AY,
     DEPTH,
-    REST_TIME,
     SOIL,
     SOIL_GAIN,
     VOLUME,
@@ -308,18 +308,18 @@ class ParticleSolver(BedExchange, Relaxation):
             self._threads = None
 
     def move(self, particles, dt, surface, node_code, manning, icr_max, gravity_on=True):
-        """One application of :func:`advance` (forces must be current)."""
+        """One application of :func:`advance` (forces must be current).
+
+        ``node_code``, ``manning`` and ``icr_max`` are the node arrays it
+        reads (the relaxation passes its own node codes, with walls around
+        the seeded cells).
+        """
         ph = self.physics
-        data = particles.data
+        # advance reads these three of the node parameters (not icr_bed, strength)
+        nodes = NodeParameters(node_code, manning, icr_max, icr_max, icr_max)
         with self.kernel_threads(particles.n, heavy=True):
-            return advance(
-                data[X], data[Y], data[VX], data[VY], data[VOLUME], data[SOIL], data[DEPTH],
-                data[AX], data[AY], data[REST_TIME], particles.state, particles.n, dt, surface,
-                node_code, manning, icr_max, *self.geometry.args(), ph.grav_accel,
-                ph.max_concentration, ph.relation, ph.density_ratio, ph.yield_exponent,
-                ph.hydraulic_radius_is_depth, ph.particle_spacing, ph.project_on_slope,
-                gravity_on, REST_FROUDE, ph.surface_pressure,
-            )
+            return advance(particles.data, particles.state, particles.n, dt, surface, nodes,
+                           self.geometry.raster, ph.constants, gravity_on, ph.surface_pressure)
 
     # -- the flow ------------------------------------------------------------------
     def step(self, dt_max, arrays, bed):
