@@ -18,7 +18,7 @@ Speed and concentration are the volume-weighted kernel means of the particles'
 speeds and concentrations. Only nodes within reach of a particle are
 evaluated. The maxima since the event began are kept from the particles
 themselves at every sub-step (the depth and speed of the particles in each
-node's cell, :func:`.bed.settle_and_remove`), which costs O(N) and no grid
+node's cell, :func:`.physics.records.raise_event_records`), which costs O(N) and no grid
 work.
 """
 

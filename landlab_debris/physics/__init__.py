@@ -5,6 +5,12 @@
 - :mod:`.sph`: kernel depth and pressure (SPH and the paper's pair force);
 - :mod:`.friction`: Eq. (3), the critical slope i_cr(c);
 - :mod:`.integrate`: the time step;
+- :mod:`.entrainment`: the paper's uptake of bed soil across the flow depth;
+- :mod:`.erosion`: the shear law's erosion and deposition;
+- :mod:`.columns`: soil and water taken off the bed columns;
+- :mod:`.bodies`: bodies of flow, whose particles settle together;
+- :mod:`.deposition`: particles joining the bed, a deposit met by the flow;
+- :mod:`.records`: the event's maxima and arrival at the nodes;
 - :mod:`.lanes`: scalar functions with a vector form (maximum, cube root).
 
 The small functions that the pair loop calls for every candidate (the
