@@ -85,8 +85,9 @@ def advance(data, state, n, dt, surface, nodes, raster, const, gravity_on, level
     taken back (:func:`lake_lift`). Returns the number of particles that left
     through an outlet.
     """
-    # One row a line: numba 0.68 loses the writes of a parallel kernel into
-    # arrays unpacked four or more at a time (``x, y, vx, vy = ...``).
+    # One row a line: under parallel=True, numba 0.68 loses the writes into
+    # arrays unpacked four or more at a time (``x, y, vx, vy = ...``), as it
+    # does into the arrays of a namedtuple (numba/numba#5872).
     x = data[X]
     y = data[Y]
     vx = data[VX]
