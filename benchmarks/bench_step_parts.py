@@ -19,9 +19,12 @@ seconds and the share of the wall time of each stage:
   points in cell order that it reads (parallel);
 - ``time step``: the CFL bound (parallel reduction);
 - ``mixing``: the soil-water exchange applied over the step;
-- ``move``: :func:`advance` (parallel);
-- ``bed``: entrainment (:func:`.bed.erode`, serial scatter to the nodes);
-- ``settle``: tallies and node maxima (:func:`.bed.settle_and_remove`, serial);
+- ``move``: :func:`.physics.integrate.advance` (parallel);
+- ``bed``: the exchange with the bed (:func:`.physics.entrainment.erode` or
+  :func:`.physics.erosion.exchange`, serial scatter to the nodes);
+- ``take back``: a deposit met by a dense flow (:func:`.physics.deposition.deposit_met_by_flow`);
+- ``settle``: bodies of flow, node maxima, tallies and deposition
+  (:mod:`.physics.bodies`, :mod:`.physics.records`, :mod:`.physics.deposition`, serial);
 - ``checks``: the non-finite scan after every sub-step;
 - ``other``: what is left of the wall time: the Python of each sub-step and
   of ``run_one_step`` (node fields at the end of the call, ...).
@@ -67,7 +70,7 @@ def timed(name, function):
 
 def instrument():
     """Wrap the stages of a sub-step in timers (module globals and methods)."""
-    from landlab_debris import particles, solver
+    from landlab_debris.solver import particles, solver
 
     solver_globals = {
         "variable_smoothing_lengths": "smoothing",
@@ -76,9 +79,6 @@ def instrument():
         "depth_and_pressure": "forces",
         "stable_time_step": "time step",
         "mix_particles": "mixing",
-        "advance": "move",
-        "erode": "bed",
-        "settle_and_remove": "settle",
         "count_ghosts": "ghosts",
         "fill_ghosts": "ghosts",
         "image_offsets": "ghosts",
@@ -87,6 +87,10 @@ def instrument():
     for attribute, name in solver_globals.items():
         if hasattr(solver, attribute):
             setattr(solver, attribute, timed(name, getattr(solver, attribute)))
+    # the stages that the solver's methods are (their kernels are called elsewhere)
+    for method, name in {"move": "move", "exchange_with_bed": "bed", "take_back": "take back",
+                         "settle": "settle"}.items():
+        setattr(solver.ParticleSolver, method, timed(name, getattr(solver.ParticleSolver, method)))
     particles.ParticleSet.sort_by_cell = timed("sort", particles.ParticleSet.sort_by_cell)
     solver.ParticleSolver.smoothing_with_ghosts = timed(
         "ghosts", solver.ParticleSolver.smoothing_with_ghosts)
