@@ -6,9 +6,15 @@
   parts: :mod:`.smoothing` (the smoothing lengths and each cell's reach),
   :mod:`.pair_sums` (the packed points, one target's pair sums),
   :mod:`.free_surface` (the well-balanced pressure) and :mod:`.paper_force`;
-- :mod:`.columns`: the particle array's columns reordered and checked;
+- :mod:`.particle_arrays`: the particle array's columns reordered and checked;
 - :mod:`.friction`: Eq. (3), the critical slope i_cr(c);
 - :mod:`.integrate`: the time step;
+- :mod:`.entrainment`: the paper's uptake of bed soil across the flow depth;
+- :mod:`.erosion`: the shear law's erosion and deposition;
+- :mod:`.columns`: soil and water taken off the bed columns;
+- :mod:`.bodies`: bodies of flow, whose particles settle together;
+- :mod:`.deposition`: particles joining the bed, a deposit met by the flow;
+- :mod:`.records`: the event's maxima and arrival at the nodes;
 - :mod:`.lanes`: scalar functions with a vector form (maximum, cube root).
 
 The small functions that the pair loop calls for every candidate (the

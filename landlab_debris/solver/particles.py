@@ -22,7 +22,7 @@ from ..physics.bundles import (  # noqa: F401  (the rows, named where the partic
     X,
     Y,
 )
-from ..physics.columns import permute_columns
+from ..physics.particle_arrays import permute_columns
 from ..physics.neighbours import fill_cell_list
 
 
