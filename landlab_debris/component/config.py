@@ -2,7 +2,7 @@
 
 :func:`configure` takes the grid and the component's keyword arguments and
 returns them in the forms the component keeps (:class:`Configuration`: the
-:class:`.solver.Physics` record, the string options, per-node arrays, the
+:class:`.solver.arrays.Physics` record, the string options, per-node arrays, the
 :class:`.rain.Rain`). It checks every parameter, and then the grid's input
 fields, before the component writes any field, and raises ``TypeError`` or
 ``ValueError`` naming the parameter or field (see :mod:`.validate`). The
@@ -245,7 +245,7 @@ def _check_input_fields(grid):
 
 
 def _physics(checked):
-    """The :class:`.solver.Physics` record of the ``checked`` parameters."""
+    """The :class:`.solver.arrays.Physics` record of the ``checked`` parameters."""
     pressure = checked["pressure_model"]
     return Physics(
         grav_accel=checked["grav_accel"],

@@ -38,7 +38,7 @@ class OutputsMixIn:
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
         # The event maps (maxima, arrival) are raised at every sub-step from
-        # the particles (.bed.settle_and_remove), and only there: folding in
+        # the particles (.physics.records.raise_event_records), and only there: folding in
         # the node map above at the end of each call made them depend on how
         # often a user calls (a node's peak 0.07 m with calls of 300 s, 0.12 m
         # with calls of 100 s).

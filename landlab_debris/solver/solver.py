@@ -10,11 +10,17 @@ One sub-step (docs/model.md Section 9):
    (:mod:`.physics.mixing`, split into shorter steps past its bound);
 5. gravity, pressure, friction, new positions, walls and outlets
    (:mod:`.physics.integrate`);
-6. entrainment: moving particles take up soil from the bed beneath them,
-   towards what they can carry (:mod:`.bed`);
-7. the node maxima of depth and speed are raised, particles that left are
-   tallied, particles held at rest for the settle time join the bed as
-   saturated soil, and their other water runs on (:mod:`.bed`).
+6. the exchange with the bed: moving particles take up soil from the bed
+   beneath them or lay it down (:mod:`.physics.erosion` under the shear law,
+   :mod:`.physics.entrainment` under the paper's mixing), and a dense flow
+   takes back the deposit it meets (:mod:`.physics.deposition`);
+7. the node maxima of depth and speed are raised (:mod:`.physics.records`),
+   particles that left are tallied, and particles whose body of flow
+   (:mod:`.physics.bodies`) has been still for the settle time join the bed
+   as saturated soil, their other water running on (:mod:`.physics.deposition`).
+
+:mod:`.bed_exchange` and :mod:`.relax` are parts of the solver: the
+exchange with the bed, and the relaxation of a seeded batch.
 
 The solver works on plain arrays handed to it by the component: the surface
 elevation, the bed thickness and the per-node parameters, all updated in place.
@@ -40,7 +46,6 @@ from .particles import (
     DEPTH,
     SOIL,
     SOIL_GAIN,
-    VOLUME,
     VX,
     VY,
     X,

@@ -75,10 +75,7 @@ from pathlib import Path
 import numpy as np
 
 from .schema import (  # noqa: F401  (CaseError, NoCRSWarning, SCHEMA and RASTER_NAMES: the API)
-    CORE_SOURCES,
     DEFAULT_INTERVAL,
-    FIELD_KEYS,
-    NODATA_DEFAULTS,
     RASTER_NAMES,
     SCHEMA,
     CaseError,
