@@ -1,13 +1,22 @@
 """The named bundles the kernels take, instead of dozens of positional arrays.
 
 numba passes a namedtuple of arrays and numbers to a jitted function as one
-argument, and a kernel reads ``raster.dx`` or ``bed.loose`` from it at no
-cost, so that a kernel's signature says what it touches: the particles'
+argument (typing it costs about 11 us a call, in Python: docs/performance.md),
+and a kernel reads ``raster.dx`` or ``bed.loose`` from it at no cost, so
+that a kernel's signature says what it touches: the particles'
 arrays (``data``, ``state``, ``n``: one row of ``data`` per quantity below),
 the raster (:class:`Raster`), the bed columns (:class:`BedColumns`), the
 per-node parameters (:class:`NodeParameters`), the cell list
 (:class:`CellList`) and the model's constants (:class:`Constants`). Kernels
 unpack what they use at their top, so that the loops are the ones they were.
+
+A parallel kernel takes each array it writes out of its bundle on a line of
+its own (``depth = out.depth``) and writes through that name: numba 0.68
+loses, without a word, the writes of a ``prange`` loop into an array
+written as ``bundle.a[i]`` or unpacked with others in one statement
+(``a, b = bundle``), as seen with numba 0.68.1 (a move that moved nothing;
+tests/test_sph.py holds the pair pass to writing every output). Reading
+either way is safe.
 
 The solver builds the bundles (:mod:`landlab_debris.solver.arrays`); a
 bundle of arrays holds views, so a kernel that writes ``bed.thickness``
@@ -103,6 +112,8 @@ def constants_of(**values):
     fields.update(values)
     return Constants(**fields)
 
-__all__ = ["Raster", "CellList", "BedColumns", "NodeParameters", "Constants",
+
+__all__ = ["Raster", "CellList", "BedColumns", "NodeParameters", "Constants", "EventRecords",
+           "Supports", "PairOutputs", "PairWork", "FreeSurfaceBed", "constants_of",
            "N_QUANTITIES", "X", "Y", "VX", "VY", "VOLUME", "SOIL", "DEPTH", "AX", "AY",
-           "REST_TIME", "SOIL_GAIN", "EventRecords"]
+           "REST_TIME", "SOIL_GAIN"]

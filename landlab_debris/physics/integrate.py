@@ -87,7 +87,7 @@ def advance(data, state, n, dt, surface, nodes, raster, const, gravity_on, level
     """
     # One row a line: under parallel=True, numba 0.68 loses the writes into
     # arrays unpacked four or more at a time (``x, y, vx, vy = ...``), as it
-    # does into the arrays of a namedtuple (numba/numba#5872).
+    # does into the arrays of a namedtuple (seen with numba 0.68.1: physics/bundles.py).
     x = data[X]
     y = data[Y]
     vx = data[VX]
