@@ -187,6 +187,67 @@ def test_a_film_leaves_a_vegetated_hillslope_alone(film, gradient):
     assert budget.relative_error < 1e-9
 
 
+#: A sheet of flow in steady uniform motion over an erodible plane: gradient,
+#: depth (m), speed (m/s) and Manning n; its bed saturated and with no
+#: strength under no load, so only the top layer's weight holds it.
+SHEET = dict(gradient=0.15, depth=0.5, speed=2.0, manning_n=0.05)
+
+
+def exchange_under_a_sheet(concentration, dt=0.1):
+    """Soil (m3) the sheet at ``concentration`` takes up and lays down over ``dt``.
+
+    One particle of 1 m2 footprint over each of the 5 x 5 inner nodes of a
+    plane, moving downhill at the sheet's speed; one exchange
+    (:func:`landlab_debris.physics.erosion.exchange`), in the small-slope
+    form of the resistance terms, in which the sheet is uniform when
+    ``S = i_cr(c) + n^2 u^2 / h^(4/3)``.
+    """
+    from landlab_debris.solver.particles import DEPTH
+
+    grid = RasterModelGrid((9, 9), xy_spacing=1.0)
+    grid.add_field("topographic__elevation", SHEET["gradient"] * grid.x_of_node + 1.0, at="node")
+    grid.add_ones("soil__depth", at="node")
+    flow = DebrisFlowParticles(grid, manning_n=SHEET["manning_n"], gravity_model="small_slope",
+                               bed_saturation=1.0, bed_critical_shear_stress=0.0)
+    inner = (np.abs(grid.x_of_node - 4.0) <= 2.0) & (np.abs(grid.y_of_node - 4.0) <= 2.0)
+    k = int(inner.sum())
+    h = SHEET["depth"]
+    solver = flow._solver
+    solver.particles.append(grid.x_of_node[inner], grid.y_of_node[inner], np.full(k, h),
+                            np.full(k, concentration * h), vx=np.full(k, -SHEET["speed"]),
+                            vy=np.zeros(k))
+    solver.particles.data[DEPTH, :k] = h
+    solver.exchange_with_bed(solver.particles, dt, flow._grid_arrays(), flow._bed)
+    return solver.entrained_soil, solver.deposited_soil
+
+
+def test_a_uniform_flow_at_capacity_neither_erodes_nor_deposits():
+    """A sheet in steady uniform motion carries what it can: it takes up and lays down nothing.
+
+    Uniform, the sheet spends its slope on its yield and its drag, ``S =
+    i_cr(c) + n^2 u^2 / h^(4/3)``: that c is what it can carry and keep
+    moving (the law's c_eq). Before issue 23's fix c_eq was i_cr^-1(S), the
+    concentration of a flow at rest, and this sheet (c = 0.107 against
+    0.129) took up 0.059 m3 of soil in 0.1 s (the same sheet at half its
+    soil 0.042), on its way to c_eq, where its yield holds it and it lays
+    everything down. Bound: c and c_eq differ by round-off, so what it takes
+    or lays is round-off of its 1.34 m3 of soil (measured 2e-15 m3; 1e-9
+    of it allowed); the same sheet at half its soil takes up its bed.
+    """
+    from landlab_debris.physics.friction import LINEAR, concentration_of
+
+    drag = SHEET["manning_n"] ** 2 * SHEET["speed"] ** 2 / SHEET["depth"] ** (4.0 / 3.0)
+    c = concentration_of(SHEET["gradient"] - drag, 0.7, 0.6, LINEAR, 1.65)
+    static = concentration_of(SHEET["gradient"], 0.7, 0.6, LINEAR, 1.65)
+    assert c < static - 0.02  # the drag matters
+    entrained, deposited = exchange_under_a_sheet(c)
+    carried = 25 * c * SHEET["depth"]
+    assert entrained <= 1e-9 * carried
+    assert deposited <= 1e-9 * carried
+    under, _ = exchange_under_a_sheet(0.5 * c)
+    assert under > 1e-3 * carried  # an erodible bed: a sheet under capacity takes it up
+
+
 def test_bad_erosion_parameters():
     grid = RasterModelGrid((5, 5))
     grid.add_zeros("topographic__elevation", at="node")

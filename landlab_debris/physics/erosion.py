@@ -52,10 +52,10 @@ from numba import njit
 
 from .bundles import DEPTH, REST_TIME, SOIL, VOLUME, VX, VY, X, Y
 from .columns import take_from_column
-from .friction import concentration_of, critical_slope_of
+from .friction import critical_slope_of
 from .integrate import HALTED, MOVING, rest_speed_squared
 from .shear_rates import (basal_shear_parts, capacity, critical_shear_stress,
-                          erosion_rate, soil_laid)
+                          equilibrium_concentration, erosion_rate, soil_laid)
 from .terrain import INTERIOR, downhill_slope, node_of, surface_gradient
 
 #: ``erosion_law`` codes.
@@ -227,7 +227,10 @@ def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
         cos_phi = work[node, _COS] / area
         density = 1.0 + density_ratio * c
         slope = downhill_slope(node, surface, node_code, dx, nrows, ncols)
-        c_eq = concentration_of(slope, icr_loose_at_node[node], c_max, relation, density_ratio)
+        # what it can carry and keep moving (Takahashi's c_eq less its drag)
+        c_eq = equilibrium_concentration(slope, work[node, _FLUID] / area, normal_depth, density,
+                                         grav_accel, icr_loose_at_node[node], c_max, relation,
+                                         density_ratio)
         work[node, _SHARE] = math.nan
         if c > c_eq + EQUILIBRIUM_TOLERANCE and c_eq < c_max:
             # richer than the slope can carry: where its shear cannot hold

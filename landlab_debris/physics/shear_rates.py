@@ -11,6 +11,7 @@ import math
 
 from numba import njit
 
+from .friction import concentration_of
 from .lanes import cube_root
 
 @njit(cache=True)
@@ -195,3 +196,37 @@ def capacity(soil, volume, equilibrium, water_per_soil):
         return math.inf
     return max(equilibrium * volume - soil, 0.0) / excess
 
+
+@njit(cache=True)
+def equilibrium_concentration(slope, turbulent, normal_depth, density, grav_accel, icr_max,
+                              c_max, relation, density_ratio):
+    r"""The concentration a flow carries in steady uniform motion on ``slope``: its c_eq.
+
+    Along a uniform flow the bed's slope is spent on the yield and on the
+    turbulent resistance, Eq. (3): :math:`S = i_{cr}(c) + \tau_t / (\rho g h_n)`,
+    so the soil a flow can hold and keep moving is
+
+    .. math::
+
+        c_{eq} = i_{cr}^{-1}\!\left(S - \frac{\tau_t}{\rho g h_n}\right),
+
+    Takahashi's :math:`i_{cr}^{-1}(S)` less what the flow's own turbulent
+    drag takes of its slope. With the drag left out, a flow loaded to
+    :math:`i_{cr}^{-1}(S)` is held by its yield and lays all of it down where
+    it took it up (issue 23: the churn). ``turbulent`` is :math:`\tau_t/\rho_w`
+    (m2/s2, :func:`basal_shear_parts`), ``density`` :math:`\rho/\rho_w`; the
+    others as :func:`.friction.concentration_of`.
+
+    Examples
+    --------
+    Slow flow (no drag): Takahashi's c_eq; a 0.5 m flow at 2 m/s with
+    n = 0.05 spends 0.025 of a 0.35 slope on its drag:
+
+    >>> round(equilibrium_concentration(0.35, 0.0, 0.5, 1.0, 9.81, 0.7, 0.6, 0, 1.65), 12)
+    0.3
+    >>> drag = basal_shear_parts(0.0, 0.0, 0.05, 2.0, 0.5, 1.0, 1.65, 9.81, 0.01)[1]
+    >>> round(equilibrium_concentration(0.35, drag, 0.5, 1.0, 9.81, 0.7, 0.6, 0, 1.65), 4)
+    0.2784
+    """
+    drag_slope = turbulent / (density * grav_accel * normal_depth)
+    return concentration_of(slope - drag_slope, icr_max, c_max, relation, density_ratio)
