@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
+from scipy.ndimage import binary_dilation
 
 from cases import COURANT, HALF_COURANT, hillside_with_film
 from flume import USGS, loose_channel, pour, usgs_flume
@@ -98,10 +99,10 @@ def test_a_saturated_bed_is_scoured_at_the_measured_rate(flume_runs):
 def test_a_saturated_bed_grows_the_flow_and_its_runout(flume_runs):
     """The flow takes up most of the bed, more than doubles, and runs farther on the pad.
 
-    Measured: 5.05 m3 of soil, the bed's 5.04 m3 and a little of the
-    flow's own deposit, with 3.4 m3 of pore water, on top of the 6 m3
-    released (2.4 times the volume); 13.0 m on the pad against 8.5 m over the
-    rigid flume.
+    Measured: 5.04 m3 of soil, the bed's, with 3.4 m3 of pore water, on top of the 6 m3
+    released (2.4 times the volume); 14.0 m on the pad against 8.0 m over the
+    rigid flume (18.0 m before c_eq became what a moving flow can carry:
+    on the 2-degree pad the flow now lays down more of what it carries).
     """
     wet, rigid = flume_runs["wet"], flume_runs["rigid"]
     assert wet["uptake"] > 0.5 * wet["bed_soil"]
@@ -115,9 +116,9 @@ def test_a_dry_bed_is_hardly_touched_and_the_flow_goes_no_farther(flume_runs):
     """A bed at 10 % saturation loses a small fraction of what the saturated one does.
 
     It holds with its friction, and the flow (at c_max) cannot carry its
-    soil with the air of its pores (measured 0.08 m3, 1.6 % of the wet
-    bed's uptake); it reaches no farther than over the rigid flume (7.0 m
-    against 8.5 m).
+    soil with the air of its pores (measured 0.005 m3, 0.1 % of the wet
+    bed's uptake); it reaches no farther than over the rigid flume (8.0 m
+    both).
     """
     dry, wet, rigid = flume_runs["dry"], flume_runs["wet"], flume_runs["rigid"]
     assert dry["uptake"] < 0.05 * wet["uptake"]
@@ -290,16 +291,18 @@ def rain_on_hugo_site(law):
 def test_rain_on_a_real_dem_leaves_its_hillslopes():
     """hugo_site: the hillslopes (drainage area under 5,000 m2) keep 99 % of their soil.
 
-    Measured with the shear law: 99.93 % (0.9 % of their nodes lost more
-    than 1 cm), against 99.02 % (10 %) with the mixing law; the gross soil
-    entrained, 149 m3, is 6.5 times the net bed loss (23 m3) against 32
-    times (3,522 for 111 m3) with mixing. The issue's 1.5 times, and most
-    of the erosion in the channels (24 % measured), are not met yet: on this
-    DEM of whole metres the flow lays soil on every flat and takes it up
-    again below the next step (docs/model.md Section 6b). With deposition by
-    bodies of flow (issue 22) merged in: 160 m3 entrained for a net loss of
-    9.3 m3, 17 times (20 Dec 2026); the test holds 20 times against a
-    regression, not the issue's aim.
+    And the erosion lies in the channels: within one node of a node of
+    drainage area 5,000 m2 or more (a channel's flow is two or three nodes
+    wide; D8 gives its area to one of them). Measured 20 Dec 2026
+    (benchmarks/bench_churn.py): 108-110 m3 of soil entrained for a net bed
+    loss of 9.2-9.7 m3, 11-12 times (two runs differ by the order of the
+    threads' sums), against 160 for 9.3 (17 times) before c_eq became what
+    a flow can carry and keep moving (issue 23); 98 % of the erosion within
+    one node of the channels (97 % before), 27 % on the channel nodes
+    themselves (36 %). The test holds 13 times, what is measured now, not
+    the issue's aim (1.5): the rest of the churn is the DEM's whole-metre
+    terraces, the flow laying soil on the flats and taking it up below the
+    next riser (docs/model.md Section 6b).
     """
     grid, flow, area = rain_on_hugo_site("shear")
     budget = flow.budget
@@ -310,5 +313,8 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     assert lost[hillslope].sum() <= 0.01 * hillslope.sum()
     net = budget.soil.initial_bed - budget.soil.bed
     assert net > 0.0
-    assert budget.soil.entrained <= 20.0 * net
+    assert budget.soil.entrained <= 13.0 * net
+    eroded = grid.at_node["debris_flow__erosion_depth"]
+    near = binary_dilation((area >= 5000.0).reshape(grid.shape), np.ones((3, 3))).ravel()
+    assert eroded[near].sum() > 0.9 * eroded.sum()
     assert budget.relative_error < 1e-9

@@ -1,0 +1,114 @@
+"""Where the gross bed exchange of rain on hugo_site goes (issue 23: the churn).
+
+The run of ``tests/test_erosion_law.py::test_rain_on_a_real_dem_leaves_its_hillslopes``
+(50 mm/hr for 30 min and 30 min of drainage on ``examples/hugo_site`` with 1 m
+of soil, the defaults), then, per node over the event, from the records
+``debris_flow__erosion_depth`` and ``debris_flow__deposit_thickness`` (volumes
+of bed, m3):
+
+- **local churn**: ``min(eroded, deposited)``, laid again on the node it came from;
+- **transport**: the rest of the deposits, laid on another node of the domain;
+- **outflow**: the soil that left through the outlet (the budget);
+
+the share of the erosion in the channels (drainage area >= 5,000 m2, D8),
+and within one node of them (a channel's flow spans two or three nodes, D8
+gives its area to one); the erosion by slope and by the flow's peak depth. The
+erosion of the event's own deposits is told apart from that of in-situ soil by
+watching the loose layer across each call of the shear exchange (a wrapper of
+``BedExchange._exchange_by_shear``: the one place this script reaches inside).
+
+Run: ``.venv/bin/python benchmarks/bench_churn.py`` (1.5-3 min on one core).
+Measured 20 Dec 2026 (docs/model.md Section 6b): 108-110 m3 of soil entrained
+for a net bed loss of 9.2-9.7 m3 (11-12x); before the moving c_eq, 160 for 9.3
+(17x).
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.ndimage import binary_dilation
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
+from landlab.components import FlowAccumulator  # noqa: E402
+
+from landlab_debris import DebrisFlowParticles  # noqa: E402
+from landlab_debris.solver.bed_exchange import BedExchange  # noqa: E402
+from overland_reference import dem_grid  # noqa: E402
+
+CHANNEL_AREA = 5000.0  # m2
+
+
+def watch_loose_erosion(eroded_loose):
+    """Add to ``eroded_loose`` (per node, m) the loose deposit each shear exchange takes up."""
+    exchange = BedExchange._exchange_by_shear
+
+    def watched(self, particles, dt, arrays, bed):
+        loose, deposit = bed.loose.copy(), arrays.deposit.copy()
+        exchange(self, particles, dt, arrays, bed)
+        eroded_loose[:] += np.maximum(loose - bed.loose - (arrays.deposit - deposit), 0.0)
+
+    BedExchange._exchange_by_shear = watched
+
+
+def rain_on_hugo_site():
+    """The test's run; returns the grid, the component and the D8 drainage area and slope."""
+    grid, _ = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")
+    FlowAccumulator(grid, flow_director="D8",
+                    depression_finder="DepressionFinderAndRouter").run_one_step()
+    area = grid.at_node["drainage_area"].copy()
+    slope = grid.at_node["topographic__steepest_slope"].copy()
+    soil = grid.add_zeros("soil__depth", at="node")
+    soil[grid.core_nodes] = 1.0
+    grid.at_node["topographic__elevation"][grid.core_nodes] += 1.0
+    flow = DebrisFlowParticles(grid, rainfall_intensity=50.0)
+    for minute in range(60):
+        if minute == 30:
+            flow.rainfall_intensity = 0.0
+        flow.run_one_step(60.0)
+    return grid, flow, area, slope
+
+
+def main():
+    start = time.process_time()
+    shape = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")[0].shape
+    eroded_loose = np.zeros(shape[0] * shape[1])
+    watch_loose_erosion(eroded_loose)
+    grid, flow, area, slope = rain_on_hugo_site()
+    cpu = time.process_time() - start
+    budget = flow.budget
+    cell = grid.dx ** 2
+    eroded = grid.at_node["debris_flow__erosion_depth"] * cell
+    deposited = grid.at_node["debris_flow__deposit_thickness"] * cell
+    peak = grid.at_node["debris_flow__max_flow_depth"]
+    net = budget.soil.initial_bed - budget.soil.bed
+    local = np.minimum(eroded, deposited)
+    print(f"hugo_site, 1 m of soil, 50 mm/hr 30 min + 30 min ({cpu:.0f} s CPU)")
+    print(f"soil: entrained {budget.soil.entrained:.1f} m3, net bed loss {net:.2f} m3, "
+          f"gross / net {budget.soil.entrained / net:.1f}; out {budget.soil.outflow:.2f}, "
+          f"still moving {budget.soil.moving:.2f}")
+    print(f"bed eroded {eroded.sum():.1f} m3: local churn {local.sum():.1f}, transport "
+          f"{deposited.sum() - local.sum():.1f}, the rest net ({eroded.sum() - deposited.sum():.1f}"
+          f" m3, as soil at the bed's concentration the outflow and what still moves)")
+    loose = eroded_loose * cell
+    print(f"of the erosion: the event's deposits {loose.sum():.1f} m3, in-situ soil "
+          f"{eroded.sum() - loose.sum():.1f}")
+    channel = area >= CHANNEL_AREA
+    near = binary_dilation(channel.reshape(shape), np.ones((3, 3))).ravel()
+    print(f"in the channels (area >= {CHANNEL_AREA:.0f} m2, {channel.sum()} nodes): "
+          f"{eroded[channel].sum() / eroded.sum():.2f} of the erosion; within one node of them "
+          f"({near.sum()} nodes): {eroded[near].sum() / eroded.sum():.2f}")
+    for low, high in ((0.0, 0.05), (0.05, 0.2), (0.2, 0.4), (0.4, np.inf)):
+        at = (slope >= low) & (slope < high)
+        print(f"  slope {low:.2f}-{high:.2f} ({at.sum()} nodes): eroded {eroded[at].sum():.1f}, "
+              f"deposited {deposited[at].sum():.1f}, local {local[at].sum():.1f}")
+    for low, high in ((0.0, 0.1), (0.1, 0.5), (0.5, np.inf)):
+        at = (peak >= low) & (peak < high)
+        print(f"  peak depth {low:.1f}-{high:.1f} m ({at.sum()} nodes): in-situ eroded "
+              f"{(eroded - loose)[at].sum():.1f}, deposits eroded {loose[at].sum():.1f}")
+
+
+if __name__ == "__main__":
+    main()
