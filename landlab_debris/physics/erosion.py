@@ -32,8 +32,12 @@ friction (a critical slope). The bed is lowered at
     E = \varepsilon\, u_* \left(1 - \frac{\tau_c}{\tau_b}\right), \qquad
     u_* = \sqrt{\tau_b / \rho}, \qquad \tau_b > \tau_c,
 
-towards Takahashi's equilibrium concentration :math:`c_{eq} = i_{cr}^{-1}(S)`
-of the bed's slope :math:`S`: bed material, taken up at its own
+towards the concentration the flow can carry and keep moving on the bed's
+slope :math:`S`, that of a steady uniform flow,
+:math:`c_{eq} = i_{cr}^{-1}(S - \tau_t/\rho g h_n)` with :math:`\tau_t`
+its turbulent (Manning) shear (:func:`.shear_rates.equilibrium_concentration`:
+Takahashi's :math:`i_{cr}^{-1}(S)` less the slope its drag spends, so that a
+flow at capacity is not held by its yield). Bed material, taken up at its own
 concentration with its free pore water, counts against it, so a flow at
 :math:`c_{max}` takes up a saturated bed without bound and a dry one not at
 all. A flow richer than :math:`c_{eq}` whose turbulent shear (the Manning
@@ -93,7 +97,8 @@ def exchange(data, state, n, dt, bed, nodes, raster, const, work, node_of_partic
 
     The moving particles over an interior node are one column of flow
     (:func:`gather_columns`). Where the column carries more than c_eq of the
-    steepest descent from the node (as :func:`.entrainment.erode`) and its
+    steepest descent from the node, less the slope its turbulent drag spends
+    (:func:`.shear_rates.equilibrium_concentration`), and its
     turbulent shear is below :data:`DEPOSITION_SHEAR` of what moves a
     deposit's grains, it lays saturated soil (at ``c_max``) there at the rate
     of :func:`deposition_rate`, at most down to c_eq; where it carries no
