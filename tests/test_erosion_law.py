@@ -295,8 +295,8 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     drainage area 5,000 m2 or more (a channel's flow is two or three nodes
     wide; D8 gives its area to one of them). Measured 20 Dec 2026
     (benchmarks/bench_churn.py): 108-110 m3 of soil entrained for a net bed
-    loss of 9.2-9.7 m3, 11-12 times (two runs differ by the order of the
-    threads' sums), against 160 for 9.3 (17 times) before c_eq became what
+    loss of 9.2-9.7 m3, 11-12 times (two runs of the same setup gave 11.1
+    and 11.9, a difference not traced), against 160 for 9.3 (17 times) before c_eq became what
     a flow can carry and keep moving (issue 23); 98 % of the erosion within
     one node of the channels (97 % before), 27 % on the channel nodes
     themselves (36 %). The test holds 13 times, what is measured now, not
