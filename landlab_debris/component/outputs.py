@@ -26,6 +26,47 @@ class OutputsMixIn:
         return self._bed.loose_thickness()
 
     @property
+    def outlet_discharge(self):
+        """Discharge (m3/s) of ``"water"`` and ``"soil"`` across the outlet section, now.
+
+        The outlet section is the line a kernel support (``2H``) inside the
+        open boundaries, and the discharge the SPH flux of the particles
+        across it (:mod:`landlab_debris.physics.outlet`), measured at the
+        end of the last sub-step; zero on a grid without open boundaries.
+        """
+        soil, water = self._solver.section_discharge
+        return {"water": water, "soil": soil}
+
+    @property
+    def outlet_discharged_volume(self):
+        """Volumes (m3) of ``"water"`` and ``"soil"`` discharged across the outlet section.
+
+        The time integral of :attr:`outlet_discharge` over every sub-step since
+        the component was created: it rises smoothly as particles cross the
+        section, where ``budget.water.outflow`` (what left the grid) jumps by a
+        particle at a time. Over a long run the two agree, less the rain that
+        falls between the section and the outlets.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> from landlab_debris import DebrisFlowParticles
+        >>> grid = RasterModelGrid((12, 42), xy_spacing=5.0)
+        >>> _ = grid.add_field("topographic__elevation", 0.1 * (205.0 - grid.x_of_node),
+        ...                    at="node")
+        >>> _ = grid.add_zeros("soil__depth", at="node")
+        >>> grid.set_closed_boundaries_at_grid_edges(False, True, True, True)
+        >>> flow = DebrisFlowParticles(grid, manning_n=0.05, rainfall_intensity=91.0,
+        ...                            diffusion_coefficient=0.0, particle_height=0.5)
+        >>> flow.run_one_step(900.0)
+        >>> out = flow.outlet_discharged_volume["water"]
+        >>> bool(0.8 < out / flow.budget.water.outflow < 1.2)
+        True
+        """
+        s = self._solver
+        return {"water": s.discharged_water, "soil": s.discharged_soil}
+
+    @property
     def particles(self):
         """Read-only views of the particles: x, y, vx, vy, volume, depth, c, moving."""
         return self._solver.particles.views()

@@ -28,7 +28,13 @@ themselves are made in :mod:`.cf` (the ensembles' datasets share them).
 
 Budget variables are named ``<material>_<term>``, e.g. ``soil_moving``,
 ``soil_bed``, ``soil_outflow``, ``water_relative_error``; the terms are those
-of :class:`~landlab_debris.solver.budget.VolumeBudget`.
+of :class:`~landlab_debris.solver.budget.VolumeBudget`. Next to the outflow,
+``water_discharged`` and ``soil_discharged`` are the volumes (m3) discharged
+through the outlet section since the start
+(:attr:`DebrisFlowParticles.outlet_discharged_volume`): they rise smoothly
+where the outflow jumps by a particle at a time, and
+:func:`~landlab_debris.io.summary.outlet_hydrograph` draws the hydrograph from
+them.
 """
 
 import dataclasses
@@ -77,6 +83,14 @@ _BUDGET_DOC = {
     "deposited": "cumulative volume deposited on the bed",
     "imbalance": "moving + bed + outflow - (initial_bed + added + external)",
     "relative_error": "|imbalance| relative to everything that entered the stores",
+}
+
+#: The outlet-section volumes recorded next to the budget, with their long names.
+_SECTION_DOC = {
+    f"{material}_discharged": f"{material} volume discharged through the outlet section "
+                              "(the line a kernel support inside the open boundaries) since "
+                              "the start: the SPH flux across it, integrated over every sub-step"
+    for material in ("soil", "water")
 }
 
 
@@ -147,6 +161,7 @@ class Recorder:
         self._snapshots = {name: [] for name in self._fields}
         self._particles = []
         self._budget = {f"{m}_{t}": [] for m in ("soil", "water") for t in _BUDGET_TERMS}
+        self._section = {name: [] for name in _SECTION_DOC}
 
     @property
     def fields(self):
@@ -177,6 +192,8 @@ class Recorder:
             part = getattr(budget, material)
             for term in _BUDGET_TERMS:
                 self._budget[f"{material}_{term}"].append(float(getattr(part, term)))
+        for material, volume in flow.outlet_discharged_volume.items():
+            self._section[f"{material}_discharged"].append(float(volume))
 
     def run(self, duration, interval=None, progress=None, until_rest=False, speed=None,
             rain=None):
@@ -295,6 +312,9 @@ class Recorder:
             units = "1" if term == "relative_error" else "m3"
             data[key] = ("time", np.array(values, dtype=float),
                          {"units": units, "long_name": f"{material} {_BUDGET_DOC[term]}"})
+        for key, values in self._section.items():
+            data[key] = ("time", np.array(values, dtype=float),
+                         {"units": "m3", "long_name": _SECTION_DOC[key]})
         data.update(map_variables(grid, self._crs))
         attrs = global_attributes("Debris-flow run recorded by landlab_debris", "recorded")
         attrs["component"] = type(flow).__name__

@@ -49,20 +49,29 @@ SLOPE_ZONES = {
 
 
 def outlet_hydrograph(dataset):
-    """Discharge of water and of soil through the open boundaries, between snapshots.
+    """Discharge of water and of soil through the outlets, between snapshots.
+
+    The discharge is the mean over each interval of the one measured across
+    the outlet section (``water_discharged`` and ``soil_discharged``: the
+    SPH flux across the line a kernel support inside the open boundaries,
+    :attr:`DebrisFlowParticles.outlet_discharged_volume`), which rises
+    smoothly as particles cross it. A dataset without them (recorded without
+    this measure) gives the volume that left (``water_outflow``, ``soil_outflow``)
+    over each interval instead: that jumps by a particle at a time.
 
     Parameters
     ----------
     dataset : xarray.Dataset
-        A recorded run (:func:`landlab_debris.io.run_and_record`) with the
-        budget terms ``water_outflow`` and ``soil_outflow`` (m3 since the start).
+        A recorded run (:func:`landlab_debris.io.run_and_record`) with
+        ``water_discharged`` and ``soil_discharged``, or the budget terms
+        ``water_outflow`` and ``soil_outflow`` (m3 since the start).
 
     Returns
     -------
     dict
         ``time`` (s, the end of each interval between snapshots),
         ``water_discharge`` and ``soil_discharge`` (m3/s, the mean over the
-        interval: the volume that left divided by its length).
+        interval: the volume discharged divided by its length).
 
     Examples
     --------
@@ -73,10 +82,15 @@ def outlet_hydrograph(dataset):
     >>> q = outlet_hydrograph(ds)
     >>> q["time"].tolist(), q["water_discharge"].tolist(), q["soil_discharge"].tolist()
     ([5.0, 10.0], [2.0, 6.0], [0.0, 1.0])
+    >>> ds["water_discharged"] = ("time", [0.0, 15.0, 35.0])
+    >>> ds["soil_discharged"] = ("time", [0.0, 1.0, 4.0])
+    >>> outlet_hydrograph(ds)["water_discharge"].tolist()
+    [3.0, 4.0]
     """
     t = _seconds(dataset["time"].values)
-    water = np.asarray(dataset["water_outflow"].values, dtype=float)
-    soil = np.asarray(dataset["soil_outflow"].values, dtype=float)
+    term = "discharged" if "water_discharged" in dataset else "outflow"
+    water = np.asarray(dataset[f"water_{term}"].values, dtype=float)
+    soil = np.asarray(dataset[f"soil_{term}"].values, dtype=float)
     span = np.diff(t)
     keep = span > 0.0
     return {"time": t[1:][keep], "water_discharge": np.diff(water)[keep] / span[keep],

@@ -14,7 +14,9 @@ One sub-step (docs/model.md Section 9):
    towards what they can carry (:mod:`.bed`);
 7. the node maxima of depth and speed are raised, particles that left are
    tallied, particles held at rest for the settle time join the bed as
-   saturated soil, and their other water runs on (:mod:`.bed`).
+   saturated soil, and their other water runs on (:mod:`.bed`);
+8. where the grid has outlets, the discharge across the outlet section
+   (:mod:`.section`).
 
 The solver works on plain arrays handed to it by the component: the surface
 elevation, the bed thickness and the per-node parameters, all updated in place.
@@ -48,9 +50,10 @@ from .particles import (
     ParticleSet,
 )
 from .relax import Relaxation
+from .section import OutletSection
 
 
-class ParticleSolver(BedExchange, Relaxation):
+class ParticleSolver(BedExchange, Relaxation, OutletSection):
     """Particles moving over a raster whose bed they may join.
 
     Parameters
@@ -82,6 +85,7 @@ class ParticleSolver(BedExchange, Relaxation):
         self.entrained_water = 0.0
         self.mixing_substeps = 0
         self.taken_back_soil = 0.0  # soil of deposits taken back into the flow (m3)
+        self.start_section()
         self._met = None
         self.scratch = np.zeros((SCRATCH_ROWS, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
@@ -344,6 +348,7 @@ class ParticleSolver(BedExchange, Relaxation):
             carry_depth(p.data[DEPTH], self.scratch_row(n, 3), self.scratch_row(n, 4), n, dt)
         self.take_back(arrays, bed)
         self.settle(arrays, bed, ph.settle_time, arrays.clock[0] + dt)
+        self.measure_section(dt, arrays.node_code)
         arrays.clock[0] += dt
         self.substeps += 1
         self.particle_steps += n
@@ -357,7 +362,7 @@ class ParticleSolver(BedExchange, Relaxation):
         columns.
         """
         for name in ("outflow_soil", "outflow_water", "deposited_soil", "deposited_water",
-                     "entrained_soil", "entrained_water"):
+                     "entrained_soil", "entrained_water", "discharged_soil", "discharged_water"):
             if not math.isfinite(getattr(self, name)):
                 return self.particles.n
         with self.kernel_threads(self.particles.n, heavy=False):
@@ -398,7 +403,8 @@ class ParticleSolver(BedExchange, Relaxation):
     STATE_COUNTERS = {"substeps": int, "particle_steps": int, "mixing_substeps": int,
                       "outflow_soil": float, "outflow_water": float,
                       "deposited_soil": float, "deposited_water": float,
-                      "entrained_soil": float, "entrained_water": float}
+                      "entrained_soil": float, "entrained_water": float,
+                      "discharged_soil": float, "discharged_water": float}
 
     def save_state(self):
         """The solver's state: copies of the live particles and the budget counters.
