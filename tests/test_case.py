@@ -482,12 +482,13 @@ def test_rain_case_summary_has_a_hydrograph_and_no_nan(tmp_path):
     assert len(q["time"]) == len(q["water_discharge"]) == len(q["soil_discharge"]) == 10
     assert record["peak_water_discharge"] == max(q["water_discharge"]) > 0.0
     assert record["time_to_peak"] == q["time"][int(np.argmax(q["water_discharge"]))]
-    # the hydrograph integrates to what left the grid
+    # the hydrograph integrates to what was discharged through the outlet section
     spans = np.diff([0.0] + q["time"])
+    discharged = case.flow.outlet_discharged_volume
     assert np.sum(np.array(q["water_discharge"]) * spans) == pytest.approx(
-        case.flow.budget.water.outflow, rel=1e-9)
+        discharged["water"], rel=1e-9)
     assert np.sum(np.array(q["soil_discharge"]) * spans) == pytest.approx(
-        case.flow.budget.soil.outflow, rel=1e-9)
+        discharged["soil"], rel=1e-9)
     zones = record["by_zone"]
     assert sum(z["eroded"] for z in zones.values()) == pytest.approx(
         summary["eroded_volume"], rel=1e-9)

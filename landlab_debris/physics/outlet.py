@@ -167,11 +167,10 @@ def section_discharge(data, n, start, items, smoothing_length, raster):
     q_water = 0.0
     for i in prange(n):
         dist, nx, ny = _to_nearest_outlet(x[i], y[i], start, items, raster)
-        # zero beyond the band (and for a particle over no candidate: dist inf)
-        flux = (vx[i] * nx + vy[i] * ny) * section_weight(line - min(dist, 2.0 * line),
-                                                          smoothing_length)
-        q_soil += soil[i] * flux
-        q_water += (volume[i] - soil[i]) * flux
+        if dist < 2.0 * line:  # in the band (over no candidate, dist is inf)
+            flux = (vx[i] * nx + vy[i] * ny) * section_weight(line - dist, smoothing_length)
+            q_soil += soil[i] * flux
+            q_water += (volume[i] - soil[i]) * flux
     return q_soil, q_water
 
 

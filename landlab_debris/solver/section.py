@@ -45,9 +45,9 @@ class OutletSection:
         if section is None:
             return
         p = self.particles
-        with self.kernel_threads(p.n, heavy=False):
-            soil, water = section_discharge(p.data, p.n, section[0], section[1],
-                                            self.physics.smoothing_length, self.geometry.raster)
+        # a light loop: the sub-step's own thread count (ParticleSolver.caller_threads)
+        soil, water = section_discharge(p.data, p.n, section[0], section[1],
+                                        self.physics.smoothing_length, self.geometry.raster)
         self.section_discharge = (float(soil), float(water))
         self.discharged_soil += soil * dt
         self.discharged_water += water * dt
