@@ -26,6 +26,7 @@ swings between 10 and 17 m3, against 0.32 m3 of rain on the plane every
 expected failure until the flow itself is steady.
 """
 
+import copy
 import math
 
 import numpy as np
@@ -178,3 +179,21 @@ def test_the_discharged_volume_is_what_left_less_the_rain_below_the_section(plan
     assert float(ds["water_discharged"][-1]) == pytest.approx(out * (1.0 - 2.0 * h / LENGTH),
                                                               rel=0.02)
     assert flow.budget.relative_error < 1e-12
+
+
+def test_a_saved_state_keeps_the_discharged_volumes_and_an_older_one_takes_the_outflow(plane):
+    _, _, _, flow = plane
+    state = flow.save_state()
+    assert state["solver"]["discharged_water"] == flow.outlet_discharged_volume["water"] > 0.0
+    before = dict(flow.outlet_discharged_volume)
+    older = copy.deepcopy(state)  # as saved before the section was measured
+    for material in ("soil", "water"):
+        del older["solver"][f"discharged_{material}"]
+    flow.restore_state(older)
+    assert flow.outlet_discharged_volume == {"water": flow.budget.water.outflow,
+                                             "soil": flow.budget.soil.outflow}
+    del older["solver"]["outflow_water"]
+    with pytest.raises(ValueError, match="outflow_water is missing"):
+        flow.restore_state(older)
+    flow.restore_state(state)
+    assert flow.outlet_discharged_volume == before

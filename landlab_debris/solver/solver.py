@@ -431,6 +431,12 @@ class ParticleSolver(BedExchange, Relaxation, OutletSection):
         from .checks import require_state
 
         quantities = self.particles.data.shape[0]
+        if hasattr(state, "keys") and "discharged_water" not in state:
+            # saved before the outlet section was measured: what passed it is
+            # taken as what left (they differ by the water near the outlets)
+            state = dict(state)
+            for material in ("soil", "water"):
+                state.setdefault(f"discharged_{material}", state.get(f"outflow_{material}"))
         checked = require_state(state, "solver",
                                 {"particle_data": (quantities, None),
                                  "particle_state": (None,)}, self.STATE_COUNTERS)
