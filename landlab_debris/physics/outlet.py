@@ -104,6 +104,8 @@ def section_candidates(node_code, nrows, ncols, dx, band):
     return start, outlets[order].astype(np.int64)
 
 
+# Not inline="always": inlined, its own loop over the candidates breaks numba's
+# reduction of the discharge in section_discharge ("unexpected cycle in lookup()").
 @njit(cache=True)
 def _to_nearest_outlet(px, py, start, items, raster):
     """Distance (m) and unit direction from a point to the nearest candidate outlet cell."""
