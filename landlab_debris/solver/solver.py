@@ -17,10 +17,13 @@ One sub-step (docs/model.md Section 9):
 7. the node maxima of depth and speed are raised (:mod:`.physics.records`),
    particles that left are tallied, and particles whose body of flow
    (:mod:`.physics.bodies`) has been still for the settle time join the bed
-   as saturated soil, their other water running on (:mod:`.physics.deposition`).
+   as saturated soil, their other water running on (:mod:`.physics.deposition`);
+8. where the grid has outlets, the discharge across the outlet section
+   (:mod:`.section`).
 
-:mod:`.bed_exchange` and :mod:`.relax` are parts of the solver: the
-exchange with the bed, and the relaxation of a seeded batch.
+:mod:`.bed_exchange`, :mod:`.relax` and :mod:`.section` are parts of the
+solver: the exchange with the bed, the relaxation of a seeded batch and the
+outlet section.
 
 The solver works on plain arrays handed to it by the component: the surface
 elevation, the bed thickness and the per-node parameters, all updated in place.
@@ -53,9 +56,10 @@ from .particles import (
     ParticleSet,
 )
 from .relax import Relaxation
+from .section import OutletSection
 
 
-class ParticleSolver(BedExchange, Relaxation):
+class ParticleSolver(BedExchange, Relaxation, OutletSection):
     """Particles moving over a raster whose bed they may join.
 
     Parameters
@@ -87,6 +91,7 @@ class ParticleSolver(BedExchange, Relaxation):
         self.entrained_water = 0.0
         self.mixing_substeps = 0
         self.taken_back_soil = 0.0  # soil of deposits taken back into the flow (m3)
+        self.start_section()
         self._met = None
         self.scratch = np.zeros((SCRATCH_ROWS, 0))
         self.cell_work = np.zeros((2, 0), dtype=np.int64)
@@ -349,6 +354,7 @@ class ParticleSolver(BedExchange, Relaxation):
             carry_depth(p.data[DEPTH], self.scratch_row(n, 3), self.scratch_row(n, 4), n, dt)
         self.take_back(arrays, bed)
         self.settle(arrays, bed, ph.settle_time, arrays.clock[0] + dt)
+        self.measure_section(dt, arrays.node_code)
         arrays.clock[0] += dt
         self.substeps += 1
         self.particle_steps += n
@@ -362,7 +368,7 @@ class ParticleSolver(BedExchange, Relaxation):
         columns.
         """
         for name in ("outflow_soil", "outflow_water", "deposited_soil", "deposited_water",
-                     "entrained_soil", "entrained_water"):
+                     "entrained_soil", "entrained_water", "discharged_soil", "discharged_water"):
             if not math.isfinite(getattr(self, name)):
                 return self.particles.n
         with self.kernel_threads(self.particles.n, heavy=False):
@@ -403,7 +409,8 @@ class ParticleSolver(BedExchange, Relaxation):
     STATE_COUNTERS = {"substeps": int, "particle_steps": int, "mixing_substeps": int,
                       "outflow_soil": float, "outflow_water": float,
                       "deposited_soil": float, "deposited_water": float,
-                      "entrained_soil": float, "entrained_water": float}
+                      "entrained_soil": float, "entrained_water": float,
+                      "discharged_soil": float, "discharged_water": float}
 
     def save_state(self):
         """The solver's state: copies of the live particles and the budget counters.
@@ -430,6 +437,12 @@ class ParticleSolver(BedExchange, Relaxation):
         from .checks import require_state
 
         quantities = self.particles.data.shape[0]
+        if hasattr(state, "keys") and "discharged_water" not in state:
+            # saved before the outlet section was measured: what passed it is
+            # taken as what left (they differ by the water near the outlets)
+            state = dict(state)
+            for material in ("soil", "water"):
+                state.setdefault(f"discharged_{material}", state.get(f"outflow_{material}"))
         checked = require_state(state, "solver",
                                 {"particle_data": (quantities, None),
                                  "particle_state": (None,)}, self.STATE_COUNTERS)
