@@ -37,7 +37,7 @@ from landlab_debris import DebrisFlowParticles
 from landlab_debris.io import run_and_record
 from landlab_debris.io.summary import outlet_hydrograph
 from landlab_debris.physics.bundles import N_QUANTITIES, SOIL, VOLUME, VX, VY, X, Y, Raster
-from landlab_debris.physics.outlet import section_candidates, section_discharge
+from landlab_debris.physics.outlet import section_candidates, section_discharge, uncrossed_share
 from landlab_debris.physics.terrain import OUTLET, WALL
 
 SLOPE, MANNING, INTENSITY = 0.1, 0.05, 91.0
@@ -48,9 +48,10 @@ END = 2800.0
 WINDOW = (1000.0, 2800.0)
 
 
-def _crossing(speed, angle, dt, volume=2.0, soil=0.5, smoothing=1.0):
+def _crossing(speed, angle, dt, volume=2.0, soil=0.5, smoothing=1.0, offset=6.0):
     """Volume (m3) counted as one particle runs at ``speed`` (m/s), ``angle`` (rad)
-    from the normal, across the section of an open east edge, in steps of ``dt``."""
+    from the normal, across the section of an open east edge, in steps of ``dt``,
+    from ``offset`` smoothing lengths before the outlet's face."""
     nrows, ncols, dx = 12, 16, 1.0
     code = np.zeros(nrows * ncols, dtype=np.int8)
     code[ncols - 1::ncols] = OUTLET
@@ -61,7 +62,7 @@ def _crossing(speed, angle, dt, volume=2.0, soil=0.5, smoothing=1.0):
     data = np.zeros((N_QUANTITIES, 1))
     data[VOLUME, 0], data[SOIL, 0] = volume, soil
     data[VX, 0], data[VY, 0] = speed * math.cos(angle), speed * math.sin(angle)
-    data[X, 0], data[Y, 0] = face - 6.0 * smoothing, 3.0 if angle >= 0.0 else 9.0
+    data[X, 0], data[Y, 0] = face - offset * smoothing, 3.0 if angle >= 0.0 else 9.0
     counted = np.zeros(2)
     while data[X, 0] < face:  # it leaves once in the outlet's cell
         data[X, 0] += data[VX, 0] * dt
@@ -80,6 +81,15 @@ def test_a_particle_crossing_the_section_counts_its_volume_once(speed, angle, dt
     soil, water = _crossing(speed, angle, dt)
     assert soil == pytest.approx(0.5, rel=1e-4)
     assert water == pytest.approx(1.5, rel=1e-4)
+
+
+@pytest.mark.parametrize("offset", [0.5, 1.0, 2.0, 3.0, 3.9])
+def test_water_entering_inside_the_band_is_counted_whole_with_its_credit(offset):
+    """Rain that enters the flow inside the band crosses only part of the kernel on
+    its way out; the credit it gets as it falls (uncrossed_share) is the rest."""
+    volume = 2.0
+    counted = _crossing(1.0, 0.0, 0.001, volume=volume, soil=0.0, offset=offset)
+    assert counted[1] + volume * uncrossed_share(offset, 1.0) == pytest.approx(volume, abs=5e-3)
 
 
 def test_the_section_sees_nothing_beyond_a_kernel_support_or_without_outlets():
@@ -152,32 +162,31 @@ def test_the_hydrograph_of_a_raining_plane_rises_without_pulses(plane):
     assert largest_step(q, rain_on_plane()) <= 0.05
 
 
-def test_the_steady_discharge_is_the_rain_above_the_section(plane):
-    """Rain falls on the whole plane but only what falls above the section crosses
-    it: the section lies 2H = 10 m inside the foot of the 200 m plane, so the
-    steady discharge is 0.95 of the rain. The water below the section swings
-    between 4 and 11 m3 as the surges pass (1000 to 2800 s), up to 6 % of the
-    108 m3 that cross in 30 minutes, but over a window this long the swings
-    at its two ends nearly cancel (as for the outflow of
-    tests/test_rain_runoff.py, within 1 %): measured 0.942, so 3 %, which
-    still tells a section 2H inside (0.95) from one at the foot (1.00)."""
-    _, q, _, flow = plane
-    h = flow._physics.smoothing_length
+def test_the_steady_discharge_is_the_rain(plane):
+    """Rain falls on the whole plane; what falls above the section crosses it,
+    what falls inside its band (2H = 10 m at the foot of the 200 m plane, 5 %
+    of it) is counted as it falls, for the share of the kernel it will not
+    cross (physics.outlet.uncrossed_share), so the steady discharge is all the
+    rain. The water below the section swings between 4 and 11 m3 as the surges
+    pass (1000 to 2800 s), up to 6 % of the 108 m3 that cross in 30 minutes,
+    but over a window this long the swings at its two ends nearly cancel (as
+    for the outflow of tests/test_rain_runoff.py, within 1 %): measured 0.992
+    of the rain (0.942 without the band's rain), so 3 %, which tells the two
+    apart."""
+    _, q, _, _ = plane
     keep = (q["time"] > WINDOW[0]) & (q["time"] <= WINDOW[1])
     mean = float(np.mean(q["water_discharge"][keep]))
-    assert mean == pytest.approx(rain_on_plane() * (LENGTH - 2.0 * h) / LENGTH, rel=0.03)
+    assert mean == pytest.approx(rain_on_plane(), rel=0.03)
 
 
-def test_the_discharged_volume_is_what_left_less_the_rain_below_the_section(plane):
+def test_the_discharged_volume_is_what_left(plane):
     """The time integral of the measured discharge against the budget's outflow
-    since the start: the outflow less the rain below the section (a share 2H / L
-    of it), to the water held below the section at the end (4 to 11 m3 of the
-    623 m3 out, under 2 %; measured 0.952 of the outflow against 0.95)."""
+    since the start, to the water held below the section at the end (4 to 11 m3
+    of the 623 m3 out, under 2 %; measured 1.0085 of the outflow, 0.952 without
+    the band's rain)."""
     ds, _, _, flow = plane
-    h = flow._physics.smoothing_length
     out = float(ds["water_outflow"][-1])
-    assert float(ds["water_discharged"][-1]) == pytest.approx(out * (1.0 - 2.0 * h / LENGTH),
-                                                              rel=0.02)
+    assert float(ds["water_discharged"][-1]) == pytest.approx(out, rel=0.02)
     assert flow.budget.relative_error < 1e-12
 
 

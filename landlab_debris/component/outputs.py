@@ -44,8 +44,9 @@ class OutputsMixIn:
         The time integral of :attr:`outlet_discharge` over every sub-step since
         the component was created: it rises smoothly as particles cross the
         section, where ``budget.water.outflow`` (what left the grid) jumps by a
-        particle at a time. Over a long run the two agree, less the rain that
-        falls between the section and the outlets.
+        particle at a time. Rain that falls inside the section's band is
+        counted as it falls, for the share of the line it will not cross, so
+        over a long run the two agree.
 
         Examples
         --------

@@ -49,7 +49,23 @@ class RainfallMixIn:
         >>> round(flow.budget.water.pending, 6)    # 19 mm on each of 9 core cells
         0.171
         """
+        # Water placed at once, as the surface_water__depth field places it, is
+        # counted by the outlet section only as it crosses (no band credit).
         self._added_water += self._rain.add(depth)
+
+    def _rain_falls(self, duration, flux=None):
+        """Rain falls on the cells for ``duration`` s (:meth:`.rain.Rain.fall`); returns the
+        volume (m3). Where the grid has outlets, the outlet section counts at once the
+        share of it that falls inside its band and will leave without crossing its line
+        (:meth:`.section.OutletSection.credit_rain`): as it falls, so that its count
+        follows the rain, not the cells' hold-back."""
+        counted = self._solver.outlet_section(self._node_code) is not None
+        before = self._rain.pending_depth.copy() if counted else None
+        volume = self._rain.fall(duration, flux)
+        if counted and volume > 0.0:
+            fallen = (self._rain.pending_depth - before) * self._rain.cell_area
+            self._solver.credit_rain(fallen, self._node_code)
+        return volume
 
     def _seed_rain(self, release=False):
         """The rain on the cells joins the flow (:meth:`.rain.Rain.join`).

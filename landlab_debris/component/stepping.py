@@ -82,7 +82,7 @@ class SteppingMixIn:
         def rain_until(t):
             nonlocal fallen_until
             if t > fallen_until:
-                self._added_water += self._rain.fall(t - fallen_until, flux)
+                self._added_water += self._rain_falls(t - fallen_until, flux)
                 fallen_until = t
 
         # A rain time that the last call's flow reached after that call's

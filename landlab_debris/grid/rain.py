@@ -123,6 +123,18 @@ class Rain:
         return self._particle_depth
 
     @property
+    def pending_depth(self):
+        """Rain held on each cell (m of runoff) that has not yet joined the flow, read-only."""
+        view = self._pending.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def cell_area(self):
+        """Area of a cell (m2)."""
+        return self._area
+
+    @property
     def pending_volume(self):
         """Rain on the cells (m3) not yet turned into particles."""
         return float(self._pending.sum() * self._area)

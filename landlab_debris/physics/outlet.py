@@ -18,8 +18,10 @@ normalised to integrate to 1 across the line (:func:`section_weight`). A
 particle crossing the band ``0 < phi < 4H`` at any speed so adds exactly its
 volume to the time integral of ``Q``, spread over its crossing; the kernel
 vanishes at the outlet face, so it has been counted whole when it leaves.
-Rain that falls between the line and the outlets does not cross the line
-(a share ``2H`` over the length of the slope of the rain on a plane).
+Water that enters the flow inside the band (rain) is counted, when it
+enters, for the share of the kernel it will not cross on its way out
+(:func:`uncrossed_share`, :func:`node_uncrossed_shares`): the rain that falls
+between the line and the outlets is discharged too, as it is on its way out.
 
 The lines are set up once per set of node codes (:func:`section_candidates`:
 each interior node within reach of an outlet lists the outlet nodes near it),
@@ -102,6 +104,47 @@ def section_candidates(node_code, nrows, ncols, dx, band):
     start = np.zeros(nrows * ncols + 1, dtype=np.int64)
     np.cumsum(counts, out=start[1:])
     return start, outlets[order].astype(np.int64)
+
+
+@njit(cache=True, inline="always")
+def uncrossed_share(phi, smoothing_length):
+    """The share of the section's kernel that water entering at ``phi`` (m) from the
+    nearest outlet cell has still to cross, ``C(2H - phi)``: 1 at the outlet face,
+    1/2 on the line, 0 beyond ``4H``; ``C`` is the kernel's cumulative integral.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> [round(uncrossed_share(phi, 1.0), 12) for phi in (0.0, 2.0, 4.0, 9.0)]
+    [1.0, 0.5, 0.0, 0.0]
+    >>> d = np.linspace(-2.0, 1.0, 30001)   # the kernel from -2H to 2H - phi, phi = 1
+    >>> w = np.array([section_weight(v, 1.0) for v in d])
+    >>> bool(abs(np.sum(w) * (d[1] - d[0]) - uncrossed_share(1.0, 1.0)) < 1e-4)
+    True
+    """
+    a = 2.0 * smoothing_length - phi  # where on the kernel's axis the water enters
+    q = min(abs(a) / smoothing_length, 2.0)
+    u = 0.5 * q
+    # the integral of w from 0 to |a|: 5/4 (u - 2 u^3 + 2 u^4 - 3/5 u^5), 1/2 at u = 1
+    half = 1.25 * u * (1.0 - u * u * (2.0 - 2.0 * u + 0.6 * u * u))
+    return 0.5 + half if a >= 0.0 else 0.5 - half
+
+
+@njit(cache=True)
+def node_uncrossed_shares(start, items, smoothing_length, raster, out):
+    """:func:`uncrossed_share` at every node's centre (0 where no outlet is within reach).
+
+    Rain falls on a node's cell and enters the flow there (:mod:`.rainfall`),
+    so a node's share is what of the rain falling there the section has yet to
+    count (:meth:`landlab_debris.solver.section.OutletSection.credit_rain`).
+    """
+    x0, y0, dx, nrows, ncols = raster
+    for k in range(nrows * ncols):
+        out[k] = 0.0
+        if start[k + 1] > start[k]:
+            dist, _, _ = _to_nearest_outlet(x0 + (k % ncols) * dx, y0 + (k // ncols) * dx,
+                                            start, items, raster)
+            out[k] = uncrossed_share(dist, smoothing_length)
 
 
 # Not inline="always": inlined, its own loop over the candidates breaks numba's

@@ -11,7 +11,9 @@ are set up once per set of node codes, and a grid without outlets does no
 work.
 """
 
-from ..physics.outlet import section_candidates, section_discharge
+import numpy as np
+
+from ..physics.outlet import node_uncrossed_shares, section_candidates, section_discharge
 from ..physics.terrain import OUTLET
 
 
@@ -34,8 +36,12 @@ class OutletSection:
             geo = self.geometry
             self._section = None
             if (node_code == OUTLET).any():
-                self._section = section_candidates(node_code, geo.nrows, geo.ncols, geo.dx,
-                                                   4.0 * self.physics.smoothing_length)
+                start, items = section_candidates(node_code, geo.nrows, geo.ncols, geo.dx,
+                                                  4.0 * self.physics.smoothing_length)
+                shares = np.zeros(geo.nrows * geo.ncols)
+                node_uncrossed_shares(start, items, self.physics.smoothing_length,
+                                      geo.raster, shares)
+                self._section = (start, items, shares)
             self._section_code = node_code
         return self._section
 
@@ -51,6 +57,15 @@ class OutletSection:
         self.section_discharge = (float(soil), float(water))
         self.discharged_soil += soil * dt
         self.discharged_water += water * dt
+
+    def credit_rain(self, volume_at_nodes, node_code):
+        """Count the rain falling at the nodes (m3 each) for what of the section it
+        will not cross: rain that falls inside the band leaves without crossing the
+        line, or crosses only part of its kernel
+        (:func:`.physics.outlet.uncrossed_share`)."""
+        section = self.outlet_section(node_code)
+        if section is not None:
+            self.discharged_water += float(np.dot(section[2], volume_at_nodes))
 
 
 __all__ = ["OutletSection"]
