@@ -48,13 +48,15 @@ def test_dam_break_follows_ritter(particle_spacing, particle_height):
 def test_the_front_at_the_defaults_converges_over_a_factor_4_in_particle_spacing():
     """Issue 22: the 0.1 h0 contour within 5 % at three resolutions, a factor 4 apart.
 
-    At the component's defaults (particle height included), h0 = 1 m in a 3 m
-    wide, 50 m channel, t = 4 s: the front has run 1.051 c0 t = 13.2 m, which
-    is 26, 53 and 105 particle spacings at d0 = h0/2, h0/4 and h0/8. Measured
-    (20 Dec 2026): +2.7 %, +0.5 %, -0.5 %, the dam depth 0.434-0.440 h0, the
-    mean error 0.019, 0.012, 0.008 h0 (it falls with d0: that is what could
-    fail). The contour's error is set by the front's run in particle spacings,
-    d0 / (c0 t): at d0 = h0 and t = 4 s, or d0 = h0/2 and t = 2 s (13 spacings),
+    At the component's defaults (particle height included), h0 = 1 m behind a
+    dam 15 m from the upstream wall of a 45 x 2 m channel, t = 4 s (the
+    rarefaction reaches that wall at 4.8 s): the front has run 1.051 c0 t =
+    13.2 m, which is 26, 53 and 105 particle spacings at d0 = h0/2, h0/4 and
+    h0/8. Measured (20 Dec 2026): +0.5 %, +0.4 %, -0.7 %, the dam depth
+    0.437-0.440 h0, the mean error 0.018, 0.013, 0.008 h0 (it falls with d0:
+    that is what could fail); in a 3 m wide channel +2.7 %, +0.5 %, -0.5 %.
+    The contour's error is set by the front's run in particle spacings, d0 /
+    (c0 t): at d0 = h0 and t = 4 s, or d0 = h0/2 and t = 2 s (13 spacings),
     it is +7.7 %, and benchmarks/bench_dam_break.py's d0 = h0 case (14
     spacings) +5.6 %: a front needs some 25 particle spacings of run before
     the kernel's smoothing of it is within 5 %.
@@ -62,7 +64,7 @@ def test_the_front_at_the_defaults_converges_over_a_factor_4_in_particle_spacing
     t = 4.0
     errors = []
     for d0 in (0.5, 0.25, 0.125):
-        xi, (depth,), flow = dam_break(d0, None, (t,), reservoir=20, length=50, width=3,
+        xi, (depth,), flow = dam_break(d0, None, (t,), reservoir=15, length=45, width=2,
                                        h_res=1.0, dx=d0, diffusion_coefficient=0.0)
         contour_error, dam_depth, mean_error = ritter_errors(xi, depth, t, 1.0)
         errors.append(mean_error)
