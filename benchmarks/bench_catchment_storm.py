@@ -46,8 +46,6 @@ import os
 import sys
 import time
 
-import numpy as np
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_scaling  # noqa: E402  (the machine header shared by the benchmarks)
 

@@ -59,7 +59,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from landlab import LinkStatus, NodeStatus, RasterModelGrid
+from landlab import NodeStatus, RasterModelGrid
 
 from landlab_debris.io.rasters import NODATA, grid_from_dem, read_raster
 

@@ -20,7 +20,7 @@ from pyproj import CRS
 
 from landlab_debris import DebrisFlowParticles
 from landlab_debris.workflows.case import load_case, run_case
-from landlab_debris.io.rasters import NODATA, grid_from_dem, read_raster, write_raster
+from landlab_debris.io.rasters import NODATA, grid_from_dem, read_raster
 from landlab_debris.grid.rain import MM_PER_HR
 
 from test_case import run_cli

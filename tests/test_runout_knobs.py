@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from landlab import RasterModelGrid
 
 from cases import plane_onto_flat, release
 from landlab_debris import DebrisFlowParticles
@@ -43,7 +42,6 @@ def test_a_deposit_hit_by_a_second_block_is_set_moving_again():
     assert at_rest and flow.number_of_particles == 0
     front_a = _front(grid)
     assert front_a < 40.0  # A stopped on the fan
-    deposit_a = grid.at_node["debris_flow__deposit_thickness"].copy()
     soil_a = float(flow.budget.soil.bed)
     taken_a = flow._solver.taken_back_soil
 
