@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from landlab import RasterModelGrid  # noqa: F401  (the doctest of contour_runout uses it)
 
 from cases import plane_onto_flat, release
 from landlab_debris import DebrisFlowParticles
