@@ -167,3 +167,28 @@ def hillside_with_film(film, gradient, **kwargs):
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes] = film
     return grid, DebrisFlowParticles(grid, critical_slope=0.15, **kwargs)
+
+
+#: The raining plane of the runoff tests (tests/test_rain_runoff.py,
+#: tests/test_outlet_section.py): gradient, Manning n, rain (mm/hr: 5 mm takes
+#: 197.8 s, so with the rain added every 5 s a cell releases 5.06 mm at every
+#: 200 s, clear of round-off in the sums of the rain), length and width (m).
+RAIN_SLOPE, RAIN_MANNING, RAIN_INTENSITY = 0.1, 0.05, 91.0
+RAIN_LENGTH, RAIN_WIDTH = 200.0, 50.0
+
+
+def raining_plane_flow(dx, rain_particle_depth=0.005, courant_number=COURANT):
+    """The plane under steady rain, its foot (x = 0) open, with ``dx`` cells: the component.
+
+    Water only (no soil, no mixing), ``particle_height`` 0.5 m.
+    """
+    grid = RasterModelGrid((int(RAIN_WIDTH / dx) + 2, int(RAIN_LENGTH / dx) + 2),
+                           xy_spacing=dx)
+    grid.add_field("topographic__elevation",
+                   RAIN_SLOPE * (grid.x_of_node.max() - grid.x_of_node), at="node")
+    grid.add_zeros("soil__depth", at="node")
+    grid.set_closed_boundaries_at_grid_edges(False, True, True, True)  # the foot is open
+    return DebrisFlowParticles(grid, manning_n=RAIN_MANNING, rainfall_intensity=RAIN_INTENSITY,
+                               rain_particle_depth=rain_particle_depth,
+                               diffusion_coefficient=0.0, courant_number=courant_number,
+                               particle_height=0.5)

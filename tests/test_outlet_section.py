@@ -31,17 +31,15 @@ import math
 
 import numpy as np
 import pytest
-from landlab import RasterModelGrid
 
-from landlab_debris import DebrisFlowParticles
+from cases import RAIN_INTENSITY, RAIN_LENGTH, RAIN_WIDTH, raining_plane_flow
 from landlab_debris.io import run_and_record
 from landlab_debris.io.summary import outlet_hydrograph
 from landlab_debris.physics.bundles import N_QUANTITIES, SOIL, VOLUME, VX, VY, X, Y, Raster
 from landlab_debris.physics.outlet import section_candidates, section_discharge, uncrossed_share
 from landlab_debris.physics.terrain import OUTLET, WALL
 
-SLOPE, MANNING, INTENSITY = 0.1, 0.05, 91.0
-LENGTH, WIDTH, DX = 200.0, 50.0, 5.0
+INTENSITY, LENGTH, WIDTH, DX = RAIN_INTENSITY, RAIN_LENGTH, RAIN_WIDTH, 5.0
 END = 2800.0
 #: The steady window of tests/test_rain_runoff.py: from well after the time
 #: of concentration, 30 minutes.
@@ -111,14 +109,7 @@ def test_the_section_sees_nothing_beyond_a_kernel_support_or_without_outlets():
 @pytest.fixture(scope="module")
 def plane():
     """The raining plane recorded every 5 s, its hydrographs and the component."""
-    grid = RasterModelGrid((int(WIDTH / DX) + 2, int(LENGTH / DX) + 2), xy_spacing=DX)
-    grid.add_field("topographic__elevation", SLOPE * (grid.x_of_node.max() - grid.x_of_node),
-                   at="node")
-    grid.add_zeros("soil__depth", at="node")
-    grid.set_closed_boundaries_at_grid_edges(False, True, True, True)  # the foot is open
-    flow = DebrisFlowParticles(grid, manning_n=MANNING, rainfall_intensity=INTENSITY,
-                               rain_particle_depth=0.005, diffusion_coefficient=0.0,
-                               particle_height=0.5)
+    flow = raining_plane_flow(DX)
     ds = run_and_record(flow, END, 5.0, fields=["topographic__elevation"], progress=False)
     by_count = outlet_hydrograph(ds.drop_vars(["water_discharged", "soil_discharged"]))
     return ds, outlet_hydrograph(ds), by_count, flow

@@ -20,18 +20,20 @@ import math
 
 import numpy as np
 import pytest
-from landlab import RasterModelGrid
 
-from cases import COURANT, HALF_COURANT
-from landlab_debris import DebrisFlowParticles
+from cases import (
+    COURANT,
+    HALF_COURANT,
+    RAIN_INTENSITY,
+    RAIN_LENGTH,
+    RAIN_MANNING,
+    RAIN_SLOPE,
+    RAIN_WIDTH,
+    raining_plane_flow,
+)
 
-SLOPE = 0.1
-MANNING = 0.05
-#: mm/hr: 5 mm of rain takes 197.8 s, so with the rain added every 5 s a cell
-#: releases 5.06 mm at every 200 s (and 2.5 mm at every 100 s), clear of
-#: round-off in the sums of the rain.
-INTENSITY = 91.0
-LENGTH, WIDTH = 200.0, 50.0
+SLOPE, MANNING, INTENSITY = RAIN_SLOPE, RAIN_MANNING, RAIN_INTENSITY
+LENGTH, WIDTH = RAIN_LENGTH, RAIN_WIDTH
 #: The mean is taken from well after the time of concentration (about 550 s
 #: after the first films start at 200 s), over 30 minutes.
 WINDOW = (1000.0, 2800.0)
@@ -40,14 +42,7 @@ WINDOW = (1000.0, 2800.0)
 def raining_plane(dx, depth, courant):
     """Rain on the plane: the water on it (m3) every 5 s of the window, the outflow (m3)
     at its start and every 5 s after, and the component."""
-    grid = RasterModelGrid((int(WIDTH / dx) + 2, int(LENGTH / dx) + 2), xy_spacing=dx)
-    grid.add_field("topographic__elevation", SLOPE * (grid.x_of_node.max() - grid.x_of_node),
-                   at="node")
-    grid.add_zeros("soil__depth", at="node")
-    grid.set_closed_boundaries_at_grid_edges(False, True, True, True)  # the foot is open
-    flow = DebrisFlowParticles(grid, manning_n=MANNING, rainfall_intensity=INTENSITY,
-                               rain_particle_depth=depth, diffusion_coefficient=0.0,
-                               courant_number=courant, particle_height=0.5)
+    flow = raining_plane_flow(dx, depth, courant)
     flow.run_one_step(WINDOW[0])
     on_plane, outflow = [], [flow.budget.water.outflow]
     while flow.time < WINDOW[1] - 1e-9:
