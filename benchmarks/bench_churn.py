@@ -23,6 +23,7 @@ for a net bed loss of 9.2-9.7 m3 (11-12x); before the moving c_eq, 160 for 9.3
 (17x).
 """
 
+import argparse
 import sys
 import time
 from pathlib import Path
@@ -53,7 +54,7 @@ def watch_loose_erosion(eroded_loose):
     BedExchange._exchange_by_shear = watched
 
 
-def rain_on_hugo_site():
+def rain_on_hugo_site(runoff_model="particles"):
     """The test's run; returns the grid, the component and the D8 drainage area and slope."""
     grid, _ = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")
     FlowAccumulator(grid, flow_director="D8",
@@ -63,7 +64,7 @@ def rain_on_hugo_site():
     soil = grid.add_zeros("soil__depth", at="node")
     soil[grid.core_nodes] = 1.0
     grid.at_node["topographic__elevation"][grid.core_nodes] += 1.0
-    flow = DebrisFlowParticles(grid, rainfall_intensity=50.0)
+    flow = DebrisFlowParticles(grid, rainfall_intensity=50.0, runoff_model=runoff_model)
     for minute in range(60):
         if minute == 30:
             flow.rainfall_intensity = 0.0
@@ -71,12 +72,16 @@ def rain_on_hugo_site():
     return grid, flow, area, slope
 
 
-def main():
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--runoff-model", choices=("particles", "grid"), default="particles",
+                        help="where the runoff flows (DebrisFlowParticles runoff_model)")
+    args = parser.parse_args(argv)
     start = time.process_time()
     shape = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")[0].shape
     eroded_loose = np.zeros(shape[0] * shape[1])
     watch_loose_erosion(eroded_loose)
-    grid, flow, area, slope = rain_on_hugo_site()
+    grid, flow, area, slope = rain_on_hugo_site(args.runoff_model)
     cpu = time.process_time() - start
     budget = flow.budget
     cell = grid.dx ** 2
@@ -85,7 +90,8 @@ def main():
     peak = grid.at_node["debris_flow__max_flow_depth"]
     net = budget.soil.initial_bed - budget.soil.bed
     local = np.minimum(eroded, deposited)
-    print(f"hugo_site, 1 m of soil, 50 mm/hr 30 min + 30 min ({cpu:.0f} s CPU)")
+    print(f"hugo_site, 1 m of soil, 50 mm/hr 30 min + 30 min, runoff_model "
+          f"{args.runoff_model!r} ({cpu:.0f} s CPU)")
     print(f"soil: entrained {budget.soil.entrained:.1f} m3, net bed loss {net:.2f} m3, "
           f"gross / net {budget.soil.entrained / net:.1f}; out {budget.soil.outflow:.2f}, "
           f"still moving {budget.soil.moving:.2f}")

@@ -202,6 +202,7 @@ def table(name, make_grid, storm, manning_n, args):
 
     ours = run_particles(make_grid()[0], storm, manning_n=manning_n, interval=args.interval,
                          particle_height=args.particle_height, progress=progress,
+                         runoff_model=args.runoff_model,
                          max_wall=args.max_wall)
     d = storm.duration
     records = (reference, defaults, ours)
@@ -263,6 +264,8 @@ def main(argv=None):
     parser.add_argument("--total", type=float, default=1800.0, help="time simulated (s)")
     parser.add_argument("--manning-n", type=float, default=0.05)
     parser.add_argument("--particle-height", type=float, default=0.05)
+    parser.add_argument("--runoff-model", choices=("particles", "grid"), default="particles",
+                        help="where our runoff flows (DebrisFlowParticles runoff_model)")
     parser.add_argument("--interval", type=float, default=30.0,
                         help="recording interval of the hydrograph (s)")
     parser.add_argument("--boundaries", choices=("watershed", "open"), default="watershed")

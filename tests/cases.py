@@ -177,10 +177,12 @@ RAIN_SLOPE, RAIN_MANNING, RAIN_INTENSITY = 0.1, 0.05, 91.0
 RAIN_LENGTH, RAIN_WIDTH = 200.0, 50.0
 
 
-def raining_plane_flow(dx, rain_particle_depth=0.005, courant_number=COURANT):
-    """The plane under steady rain, its foot (x = 0) open, with ``dx`` cells: the component.
+def raining_plane_flow(dx, rain_particle_depth=0.005, courant_number=COURANT, **keywords):
+    """The plane under steady rain, its foot (the right edge, x max) open, with ``dx`` cells:
+    the component.
 
-    Water only (no soil, no mixing), ``particle_height`` 0.5 m.
+    Water only (no soil, no mixing), ``particle_height`` 0.5 m; ``keywords``
+    go to the component.
     """
     grid = RasterModelGrid((int(RAIN_WIDTH / dx) + 2, int(RAIN_LENGTH / dx) + 2),
                            xy_spacing=dx)
@@ -191,4 +193,4 @@ def raining_plane_flow(dx, rain_particle_depth=0.005, courant_number=COURANT):
     return DebrisFlowParticles(grid, manning_n=RAIN_MANNING, rainfall_intensity=RAIN_INTENSITY,
                                rain_particle_depth=rain_particle_depth,
                                diffusion_coefficient=0.0, courant_number=courant_number,
-                               particle_height=0.5)
+                               particle_height=0.5, **keywords)

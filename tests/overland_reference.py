@@ -468,7 +468,8 @@ def run_particles(grid, storm, *, manning_n, interval=30.0, progress=None, max_w
         volume_out.append(water.outflow)
         p = flow.particles
         fast = np.hypot(p["vx"], p["vy"]) > STILL_SPEED
-        moving.append(float(p["volume"][fast].sum()) / rain_volume)
+        sheet = flow.runoff_depth[flow.runoff_speed > STILL_SPEED].sum() * area
+        moving.append((float(p["volume"][fast].sum()) + sheet) / rain_volume)
         counts.append(flow.number_of_particles)
         pending.append(water.pending)
         wall = time.perf_counter() - start

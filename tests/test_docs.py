@@ -137,6 +137,8 @@ def _none_defaults(flow, grid):
                             PARTICLE_HEIGHT_FRACTION == 0.25
                             and flow.particle_height == DEFAULT_PARTICLE_HEIGHT),
         "smoothing_length": ('`"variable"`', flow.smoothing_length == "variable"),
+        "runoff_handover_depth": ("None: never by its depth alone",
+                                  flow.runoff_handover_depth is None),
     }
 
 

@@ -107,7 +107,8 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
               courant_number, pressure_model, hydraulic_radius, gravity_model, kernel_support,
               smoothing_length, yield_exponent, settle_time, relaxation_steps, seed_jitter,
               seed, arrival_depth, erosion_law="shear", erosion_coefficient=0.0,
-              bed_critical_shear_stress=0.0):
+              bed_critical_shear_stress=0.0, runoff_model="particles",
+              runoff_handover_depth=None):
     """Check the keyword arguments of :class:`.DebrisFlowParticles`, then its input fields.
 
     The parameters are those of the component (its docstring describes them;
@@ -128,7 +129,8 @@ def configure(grid, *, manning_n, critical_slope, bed_critical_slope, bed_satura
                   kernel_support, smoothing_length, yield_exponent, settle_time),
         **_seeding(relaxation_steps, seed_jitter, seed, arrival_depth),
     }
-    rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth)
+    rain = Rain(grid, rainfall_intensity, runoff_coefficient, rain_particle_depth,
+                model=runoff_model, handover_depth=runoff_handover_depth)
     _check_input_fields(grid)
     return Configuration(
         physics=_physics(checked),

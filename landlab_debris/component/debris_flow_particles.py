@@ -1,17 +1,10 @@
 """The Landlab component: fields in, particles stepped, fields out.
 
-It orchestrates and holds no physics: the kernels are in :mod:`.physics`, the
-particle stepping in :mod:`.solver`, the bed bookkeeping in :mod:`.bed`. The
-class is thin over its parts: the field table (``_info``) is :mod:`.fields`,
-the parameter checks :mod:`.config`, the seeding of the source fields
-:mod:`.sources`. Its methods and properties come from mix-ins, one job each,
-as Landlab's grids take theirs: the parameters from :mod:`.parameters`, the
-inputs and the budget from :mod:`.inputs`, the rain from :mod:`.rainfall`, the
-clock and the sub-stepping from :mod:`.stepping`, the output fields from
-:mod:`.outputs`, the events from :mod:`.events`, ``save_state`` and
-``restore_state`` from :mod:`.snapshot`, ``save`` and ``load`` from
-:mod:`.state`.
-"""
+A thin class over its parts (the kernels in :mod:`.physics`, the stepping in
+:mod:`.solver`, fields, checks and seeding in :mod:`.grid`), whose methods come
+from mix-ins, one job each: :mod:`.parameters`, :mod:`.inputs` (and the budget),
+:mod:`.rainfall`, :mod:`.stepping`, :mod:`.outputs`, :mod:`.events`,
+:mod:`.snapshot` and :mod:`.state`."""
 
 import inspect
 
@@ -155,6 +148,17 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
         (``budget.water.pending``) at any time. Smaller: dry cells start
         their films sooner, as more and smaller particles (the run costs
         more).
+    runoff_model : {"particles", "grid"}, optional
+        Where runoff flows until it is part of the particles' flow: it waits
+        on its cell as above (default), or (``"grid"``) flows at once as a
+        sheet on the nodes (Landlab's ``OverlandFlow`` scheme, without its
+        Froude cap), drains and ponds there, and becomes particles, with its
+        volume and momentum, where they wet it or where it holds
+        ``rain_particle_depth`` over loose deposit or a bed it would erode
+        (docs/model.md Section 8).
+    runoff_handover_depth : float, optional
+        Depth (m) at which the sheet becomes particles anywhere; None
+        (default): never by depth alone.
     diffusion_coefficient : float, optional
         Soil-water mixing coefficient D (m2/s); the default is the field value
         of a follow-up study with this model. It sets the mixing between
@@ -363,6 +367,8 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
         rainfall_intensity=0.0,
         runoff_coefficient=1.0,
         rain_particle_depth=0.005,
+        runoff_model="particles",
+        runoff_handover_depth=None,
         diffusion_coefficient=0.004,
         max_concentration=0.6,
         critical_slope_relation="linear",
@@ -395,6 +401,7 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
             bed_critical_slope=bed_critical_slope, bed_saturation=bed_saturation,
             bed_layer_thickness=bed_layer_thickness, rainfall_intensity=rainfall_intensity,
             runoff_coefficient=runoff_coefficient, rain_particle_depth=rain_particle_depth,
+            runoff_model=runoff_model, runoff_handover_depth=runoff_handover_depth,
             diffusion_coefficient=diffusion_coefficient, max_concentration=max_concentration,
             critical_slope_relation=critical_slope_relation, particle_spacing=particle_spacing,
             particle_height=particle_height, water_density=water_density,

@@ -23,6 +23,12 @@ from ..grid.validate import require_number
 #: (tests/test_rest_and_motion.py), runoff still draining runs at 0.05 m/s and
 #: more (the speed by which the runoff tests count water as moving).
 STILL_WATER_SPEED = 0.01
+#: Share of the water that entered the model (``budget.water.added``) that the
+#: grid's sheet of runoff may still run faster than :data:`STILL_WATER_SPEED`
+#: and count as still: a draining film's recession has no end (its speed falls
+#: as its depth to the power 2/3), so the sheet is still once what moves is a
+#: trickle; ponds in pits are still.
+STILL_SHEET_SHARE = 0.01
 
 
 class RestRun(NamedTuple):
@@ -41,12 +47,25 @@ class EventsMixIn:
         any water is faster than :data:`STILL_WATER_SPEED`.
 
         Water slower than that counts as still: it has no yield to stop it,
-        and a pond in a pit stays as particles.
+        and a pond in a pit stays as particles. The grid's sheet of runoff
+        (``runoff_model="grid"``) moves while more than
+        :data:`STILL_SHEET_SHARE` of the water that entered runs faster
+        than :data:`STILL_WATER_SPEED` in it.
         """
+        if self._sheet_moves():
+            return True
         p = self._solver.particles
         if p.n == 0:
             return False
         return bool(still_or_moving(p.row(SOIL), p.row(VX), p.row(VY), p.n, STILL_WATER_SPEED))
+
+    def _sheet_moves(self):
+        """Whether the grid's sheet of runoff still moves (:attr:`is_moving`)."""
+        if self._rain.sheet is None or not self._rain.sheet_holds_water:
+            return False
+        fast = self.runoff_speed > STILL_WATER_SPEED
+        moving = float(self._rain.pending_depth[fast].sum()) * self._rain.cell_area
+        return moving > STILL_SHEET_SHARE * self._added_water
 
     @property
     def moving_volume(self):
@@ -148,11 +167,11 @@ class EventsMixIn:
 
     def at_rest(self, speed=None):
         """Whether the flow is at rest: nothing moving (:attr:`is_moving`), or no particle
-        faster than ``speed`` (m/s)."""
+        faster than ``speed`` (m/s) and the grid's sheet still (:attr:`is_moving`)."""
         if not self.is_moving:
             return True
         if speed is None:
             return False
         p = self._solver.particles.views()
-        return bool(np.all(np.hypot(p["vx"], p["vy"]) <= speed))
+        return bool(np.all(np.hypot(p["vx"], p["vy"]) <= speed)) and not self._sheet_moves()
 

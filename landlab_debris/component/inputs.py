@@ -47,7 +47,7 @@ class InputsMixIn:
         water = VolumeBudget(
             moving=s.particles.water_volume,
             bed=self._bed.water_volume(),
-            outflow=s.outflow_water,
+            outflow=s.outflow_water + self._sheet_outflow(),
             initial_bed=self._initial_bed_water,
             added=self._added_water,
             external=self._external_water,
@@ -58,6 +58,10 @@ class InputsMixIn:
         )
         return Budget(soil=soil, water=water)
 
+
+    def _sheet_outflow(self):
+        """Water (m3) that left through the open boundaries as the grid's sheet of runoff."""
+        return 0.0 if self._rain.sheet is None else self._rain.sheet.outflow
 
     def _take_inputs(self, flux):
         """What enters at the start of a call, after every check has passed.
@@ -75,7 +79,12 @@ class InputsMixIn:
         for name in (RELEASE, WATER):
             if name in grid.at_node:
                 self._seed(name)
-        if self._rain.take_poured() or (self._rain.holds_back and not self._rain.falls(flux)):
+        stopped = self._rain.holds_back and not self._rain.falls(flux)
+        if self._rain.sheet is not None:
+            # the grid's sheet drains on its own: only a cumulative rainfall
+            # is handed over at once, where the particles need it
+            stopped = False
+        if self._rain.take_poured() or stopped:
             # a cumulative rainfall (add_rainfall) fell before this call, or
             # the rain has stopped: what the cells hold back enters now
             self._seed_rain(release=not self._rain.falls(flux))

@@ -32,9 +32,13 @@ class OutputsMixIn:
         The outlet section is the line a kernel support (``2H``) inside the
         open boundaries, and the discharge the SPH flux of the particles
         across it (:mod:`landlab_debris.physics.outlet`), measured at the
-        end of the last sub-step; zero on a grid without open boundaries.
+        end of the last sub-step; zero on a grid without open boundaries. With
+        ``runoff_model="grid"``, the water adds the grid's sheet that left
+        through the open boundaries, at its mean rate over the last 5 s.
         """
         soil, water = self._solver.section_discharge
+        if self._rain.sheet is not None:
+            water += self._rain.sheet.outflow_rate
         return {"water": water, "soil": soil}
 
     @property

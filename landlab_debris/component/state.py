@@ -47,7 +47,8 @@ _PARTS = ("solver", "bed", "rain")
 _NAMES = {("solver", "particle_data"): "particle__data",
           ("solver", "particle_state"): "particle__state"}
 _DIMS = {"particle__data": ("quantity", "particle"), "particle__state": ("particle",),
-         "clock": ("one",)}
+         "clock": ("one",), "rain__sheet_flux_x": ("x_face",),
+         "rain__sheet_flux_y": ("y_face",)}
 
 
 class SaveAndLoadMixIn:
@@ -163,7 +164,8 @@ def state_dataset(flow):
         for key, value in state[part].items():
             _put(_NAMES.get((part, key), f"{part}__{key}"), value, data_vars, attrs)
     for key, value in state["parameters"].items():
-        _put(f"parameter__{key}", value, data_vars, attrs)
+        if value is not None:  # (a keyword left at None is None again on load)
+            _put(f"parameter__{key}", value, data_vars, attrs)
     for key, value in state["counters"].items():
         attrs[f"component__{key}"] = float(value)
     for name in _grid_fields(flow):

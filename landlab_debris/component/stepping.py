@@ -70,7 +70,8 @@ class SteppingMixIn:
         ``end``. A non-finite state stops the component (:meth:`_stop`)
         with the fields of ``last_good``.
         """
-        raining = self._rain.falls(flux)
+        # the rain's times also advance the grid's sheet of runoff while it holds water
+        raining = self._rain.falls(flux) or self._rain.sheet_holds_water
         tolerance = TIME_TOLERANCE * max(1.0, abs(end))
         now = self._event_start + self._clock[0]
         # Rain falls in the calls' time, at each call's intensity: what has
@@ -90,7 +91,7 @@ class SteppingMixIn:
         due = math.floor((now + tolerance) / RAIN_INTERVAL) * RAIN_INTERVAL
         if raining and self._time + tolerance < due <= end + tolerance:
             rain_until(due)
-            self._seed_rain()
+            self._seed_rain(at=due)
         while now < end - tolerance:
             tick = math.inf
             if raining:
@@ -105,7 +106,7 @@ class SteppingMixIn:
             now = self._event_start + self._clock[0]
             if raining and now >= tick - tolerance and tick <= end + tolerance:
                 rain_until(tick)
-                self._seed_rain()
+                self._seed_rain(at=tick)
             # (a rain time after ``end`` that the flow has reached: the next call's)
         if self._solver.particles.n == 0:
             # nothing left to run on: the clock waits at the end of the call

@@ -39,7 +39,8 @@ import numpy as np
 
 from ..solver.particles import DEPTH, VOLUME, VX, VY
 from ..physics.rainfall import halves_fit, join_runoff, wet_depth_at_nodes
-from .validate import node_parameter, require_number
+from .runoff import Sheet
+from .validate import node_parameter, require_choice, require_number
 
 #: mm/hr to m/s.
 MM_PER_HR = 1e-3 / 3600.0
@@ -66,6 +67,14 @@ class Rain:
         Fraction of the rain that runs off (0 to 1), scalar or per node.
     particle_depth : float
         Depth of rain (m) a cell gathers before it becomes water particles.
+    model : {"particles", "grid"}, optional
+        Where the runoff goes: onto its cell, to wait there until it becomes
+        particles, or onto the grid's :class:`.runoff.Sheet`, to flow there
+        until it is handed over (``"grid"``; the pending depth is then the
+        sheet's depth).
+    handover_depth : float, optional
+        Depth (m) at which the sheet becomes particles wherever it is
+        (``"grid"`` only); None: never by its depth alone.
 
     Examples
     --------
@@ -83,7 +92,8 @@ class Rain:
     ([5, 6], [0.006, 0.006], 0.0)
     """
 
-    def __init__(self, grid, intensity, runoff_coefficient, particle_depth):
+    def __init__(self, grid, intensity, runoff_coefficient, particle_depth, model="particles",
+                 handover_depth=None):
         self._grid = grid
         self._core = grid.core_nodes
         self._area = grid.dx * grid.dy
@@ -95,6 +105,12 @@ class Rain:
                                               low_open=True)
         self._pending = np.zeros(grid.number_of_nodes)
         self._wet_depth = np.zeros(grid.number_of_nodes)  # work array of join()
+        self._still = None  # zero velocities of rain that waited on its cell (join())
+        self._model = require_choice("runoff_model", model, {"particles", "grid"})
+        self._handover_depth = None if handover_depth is None else require_number(
+            "runoff_handover_depth", handover_depth, low=0.0, low_open=True)
+        #: the runoff on the grid (runoff_model "grid"), or None
+        self.sheet = Sheet(self._pending, grid.shape) if self._model == "grid" else None
         self._any_pending = False  # nothing to scan for until rain has fallen
         self._poured = False  # a cumulative rainfall waits to be seeded
 
@@ -128,6 +144,22 @@ class Rain:
         view = self._pending.view()
         view.flags.writeable = False
         return view
+
+    @property
+    def model(self):
+        """Where the runoff goes: ``"particles"`` or ``"grid"`` (the sheet)."""
+        return self._model
+
+    @property
+    def handover_depth(self):
+        """Depth (m) at which the sheet becomes particles wherever it is (None: never by
+        its depth alone)."""
+        return self._handover_depth
+
+    @property
+    def sheet_holds_water(self):
+        """Whether the sheet (``"grid"`` runoff) holds any water to route."""
+        return self.sheet is not None and self._any_pending and bool(self._pending.any())
 
     @property
     def cell_area(self):
@@ -260,11 +292,25 @@ class Rain:
         if volume == 0.0:
             return 0.0
         before = data[VOLUME, :n].copy()
-        join_runoff(data, n, wet, joined, self._area, geometry.raster)
+        vx, vy = self._runoff_velocity(covered, geometry)
+        join_runoff(data, n, wet, joined, self._area, geometry.raster, vx, vy)
         self._pending[covered] = 0.0
         self.split_grown(particles, np.flatnonzero(data[VOLUME, :n] > before), geometry,
                          node_code, nominal_volume)
         return volume
+
+    def _runoff_velocity(self, covered, geometry):
+        """Velocity (m/s, per node) of the runoff that joins at the ``covered`` nodes: the
+        sheet's, or none for rain that waited on its cell."""
+        if self.sheet is None:
+            if self._still is None:
+                self._still = np.zeros(self._pending.size)
+            return self._still, self._still
+        vx = np.zeros(self._pending.size)
+        vy = np.zeros(self._pending.size)
+        nodes = np.flatnonzero(covered)
+        vx[nodes], vy[nodes] = self.sheet.velocity_at(nodes, geometry.raster)
+        return vx, vy
 
     def split_grown(self, particles, grown, geometry, node_code, nominal_volume):
         """Split the particles of ``grown`` that the rain made too large, in two.
@@ -314,12 +360,17 @@ class Rain:
     # -- saved state (landlab_debris.component.state) -----------------------------------
     def save_state(self):
         """The rain's state: the depth (m) each node holds back, and whether a
-        cumulative rainfall (:meth:`add`) waits to be seeded.
+        cumulative rainfall (:meth:`add`) waits to be seeded; with the grid's
+        sheet, its state (:meth:`.runoff.Sheet.save_state`) under ``sheet_``.
 
         The intensity and the runoff coefficient are parameters of the
         component, saved with them.
         """
-        return {"pending": self._pending.copy(), "poured": self._poured}
+        state = {"pending": self._pending.copy(), "poured": self._poured}
+        if self.sheet is not None:
+            state.update({f"sheet_{key}": value
+                          for key, value in self.sheet.save_state().items()})
+        return state
 
     def restore_state(self, state):
         """Set the rain from a dict of :meth:`save_state`, checked before anything changes.
@@ -333,5 +384,8 @@ class Rain:
             checked.update(require_state(state, "rain", numbers={"poured": bool}))
         if np.any(checked["pending"] < 0.0):
             raise ValueError("rain state: pending is negative")
+        if self.sheet is not None:
+            self.sheet.restore_state({key[len("sheet_"):]: value for key, value in state.items()
+                                      if key.startswith("sheet_")})
         self.restore_pending(checked["pending"])
         self._poured = checked.get("poured", False)

@@ -84,14 +84,16 @@ def wet_depth_at_nodes(data, n, raster, out):
 
 
 @njit(parallel=True, cache=True)
-def join_runoff(data, n, wet_depth, runoff, cell_area, raster):
+def join_runoff(data, n, wet_depth, runoff, cell_area, raster, runoff_vx, runoff_vy):
     """The runoff ``runoff`` (m per node) of the wet nodes into the first ``n`` particles.
 
     ``wet_depth`` is :func:`wet_depth_at_nodes` of the same particles, on
     nodes of ``cell_area`` (m2) of the :class:`.bundles.Raster` ``raster``. Each
     particle gains its share of the runoff of the nodes it wets (module
-    docstring); its momentum is kept. Returns nothing: the caller zeroes the
-    runoff of the wet nodes, which has all joined.
+    docstring), and the momentum that share brings: ``runoff_vx`` and
+    ``runoff_vy`` (m/s per node) are the runoff's velocity, zero for rain,
+    which keeps the particle's momentum as it is. Returns nothing: the caller
+    zeroes the runoff of the wet nodes, which has all joined.
 
     Examples
     --------
@@ -101,7 +103,7 @@ def join_runoff(data, n, wet_depth, runoff, cell_area, raster):
     >>> data[X], data[Y], data[VX], data[VOLUME] = [1.0, 1.5], 1.0, [1.0, 0.0], [1.0, 3.0]
     >>> depth, runoff, raster = np.zeros(9), np.full(9, 0.01), Raster(0.0, 0.0, 1.0, 3, 3)
     >>> wet_depth_at_nodes(data, 2, raster, depth)
-    >>> join_runoff(data, 2, depth, runoff, 1.0, raster)
+    >>> join_runoff(data, 2, depth, runoff, 1.0, raster, np.zeros(9), np.zeros(9))
     >>> round(float(data[VOLUME].sum()), 12)      # the nine wet nodes' 0.01 m each joined
     4.09
     >>> bool(data[VX, 0] * data[VOLUME, 0] == 1.0)    # momentum kept
@@ -116,16 +118,22 @@ def join_runoff(data, n, wet_depth, runoff, cell_area, raster):
     for j in prange(n):
         row_lo, row_hi, col_lo, col_hi = _reach(x[j], y[j], x0, y0, dx, nrows, ncols)
         gained = 0.0
+        momentum_x = 0.0
+        momentum_y = 0.0
         for row in range(row_lo, row_hi):
             for col in range(col_lo, col_hi):
                 k = row * ncols + col
                 if runoff[k] > 0.0 and wet_depth[k] > 0.0:
                     r = math.hypot(x0 + col * dx - x[j], y0 + row * dx - y[j])
-                    gained += runoff[k] * cell_area * volume[j] * wendland(r, dx) / wet_depth[k]
+                    share = runoff[k] * cell_area * volume[j] * wendland(r, dx) / wet_depth[k]
+                    gained += share
+                    momentum_x += share * runoff_vx[k]
+                    momentum_y += share * runoff_vy[k]
         if gained > 0.0:
-            keep = volume[j] / (volume[j] + gained)
-            vx[j] *= keep
-            vy[j] *= keep
+            total = volume[j] + gained
+            keep = volume[j] / total
+            vx[j] = vx[j] * keep + momentum_x / total
+            vy[j] = vy[j] * keep + momentum_y / total
             volume[j] += gained
 
 
