@@ -128,7 +128,7 @@ class RunoffRecord:
         Rain that fell on the core cells over the whole storm (m3).
     on_grid : float
         Water on the grid at the end (m3): for ``OverlandFlow`` the depth on the
-        core cells less the initial film; for ours moving + bed + pending.
+        core cells less the initial film; for ours moving + bed + pending + runoff.
     imbalance : float
         ``on_grid + volume_out[-1] - rain_volume - adjustment`` (m3): round-off.
     adjustment : float
@@ -480,7 +480,7 @@ def run_particles(grid, storm, *, manning_n, interval=30.0, progress=None, max_w
             break
     wall = time.perf_counter() - start
     water = flow.budget.water
-    on_grid = water.moving + water.bed + water.pending
+    on_grid = water.moving + water.bed + water.pending + water.runoff
     times, volume_out = np.array(times), np.array(volume_out)
     discharge = np.diff(np.concatenate(([0.0], volume_out))) / np.diff(
         np.concatenate(([0.0], times)))

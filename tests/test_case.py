@@ -444,7 +444,9 @@ def test_rain_table(tmp_path):
     case = load_case(tmp_path / "case.toml")
     np.testing.assert_array_equal(case.flow.rainfall_intensity[case.grid.core_nodes], 36.0)
     cells = len(case.grid.core_nodes) * case.grid.dx * case.grid.dy
-    assert case.flow.budget.water.pending == pytest.approx(0.005 * cells, rel=1e-12)
+    # the cumulative start is on the ground: on the grid's sheet of runoff
+    water = case.flow.budget.water
+    assert water.pending + water.runoff == pytest.approx(0.005 * cells, rel=1e-12)
     summary = run_case(case)
     rain = 0.5 * (10.0 + 36.0 * 4.0 / 3600.0) * 1e-3 * cells
     assert summary["water_added"] == pytest.approx(rain + 0.4 * summary["released_volume"])

@@ -281,7 +281,7 @@ def test_prj_beside_a_tiff(tmp_path):
 
 # -- rain schedules ----------------------------------------------------------------
 def rain_case(folder, rain, run="duration = 130.0\ninterval = 20.0"):
-    # rain becomes water particles from 0.2 mm on a cell: the rain flows too
+    # rain flows on the grid's sheet (or, as particles, from 0.2 mm on a cell)
     path = write_case(folder, release_value="0.0", run=run,
                       flow=FAST + "rain_particle_depth = 0.0002\n",
                       extra="rasters = false\nnetcdf = false\n" + rain)
@@ -308,7 +308,9 @@ def test_hyetograph_adds_its_integral(tmp_path):
     integral = (30.0 * 20.0 + 45.0 * 80.0 + 30.0 * 0.0 + 25.0 * 40.0) * MM_PER_HR
     added = water_added_by(case, 130.0)
     assert added == pytest.approx(0.5 * integral * core_area(case), rel=1e-12)
-    assert case.flow.budget.water.moving + case.flow.budget.water.outflow > 0.1 * added
+    water = case.flow.budget.water
+    assert water.moving + water.runoff + water.outflow > 0.1 * added  # it flows, not waits
+    assert water.outflow > 0.0
 
 
 def test_rain_for_a_duration(tmp_path):

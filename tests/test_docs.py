@@ -34,7 +34,7 @@ def test_every_document_cited_exists():
 def test_model_chapter_keeps_its_section_numbers():
     text = (ROOT / "docs" / "model.md").read_text()
     numbers = re.findall(r"^##+ (\d+[ab]?)\. ", text, flags=re.MULTILINE)
-    assert numbers == ["1", "2", "3", "4", "5", "6", "6a", "6b", "7", "8", "9", "10",
+    assert numbers == ["1", "2", "3", "4", "5", "6", "6a", "6b", "7", "8", "8a", "9", "10",
                        "11"]
 
 

@@ -117,7 +117,8 @@ def test_the_hydrograph_rises_without_pulses():
     print(f"largest 5-s step {steps.max():.4f} of the rain; final rate {rates[-1]:.4f}")
     assert rates[-1] == pytest.approx(1.0, abs=0.01)
     assert steps.max() < 0.05
-    assert flow.budget.water.pending == pytest.approx(
+    assert flow.budget.water.pending == 0.0  # nothing is held back: it is runoff
+    assert flow.budget.water.runoff == pytest.approx(
         flow.budget.water.added - flow.budget.water.outflow, rel=1e-12)
 
 
@@ -133,7 +134,7 @@ def test_the_plane_holds_the_kinematic_waves_water_at_equilibrium():
     i = RAIN_INTENSITY * MM_PER_HR
     # the cell-centred plane: rain falls on the core nodes, x = dx .. L from the top
     storage = RAIN_WIDTH * (i * RAIN_MANNING / np.sqrt(RAIN_SLOPE)) ** 0.6 * RAIN_LENGTH ** 1.6 / 1.6
-    assert flow.budget.water.pending == pytest.approx(storage, rel=0.03)
+    assert flow.budget.water.runoff == pytest.approx(storage, rel=0.03)
 
 
 @pytest.mark.parametrize("call", [5.0, 37.0, 300.0])

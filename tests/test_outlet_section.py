@@ -23,7 +23,9 @@ What is left is the flow's own: the sheet reaches the foot in surges (the
 same 0.3 in both measures over a minute; the water within 4H of the foot
 swings between 10 and 17 m3, against 0.32 m3 of rain on the plane every
 5 s), which a measure of the discharge must show. The issue's bound of 5 % is kept as a strict
-expected failure until the flow itself is steady.
+expected failure for the rain's particles (``runoff_model="particles"``, which these tests
+run); the grid's sheet of runoff, the default since 20 Dec 2026, meets it
+(tests/test_grid_runoff.py::test_the_hydrograph_rises_without_pulses).
 """
 
 import copy
@@ -109,7 +111,7 @@ def test_the_section_sees_nothing_beyond_a_kernel_support_or_without_outlets():
 @pytest.fixture(scope="module")
 def plane():
     """The raining plane recorded every 5 s, its hydrographs and the component."""
-    flow = raining_plane_flow(DX)
+    flow = raining_plane_flow(DX, runoff_model="particles")
     ds = run_and_record(flow, END, 5.0, fields=["topographic__elevation"], progress=False)
     by_count = outlet_hydrograph(ds.drop_vars(["water_discharged", "soil_discharged"]))
     return ds, outlet_hydrograph(ds), by_count, flow

@@ -12,17 +12,20 @@ from landlab_debris.workflows.loose_deposit import settle_loose_deposit, steepes
 def rain_in(grid, flow):
     """Every volume store of the water budget, and what rain brought (m3)."""
     b = flow.budget.water
-    return b.moving + b.bed + b.outflow + b.pending - b.initial_bed, b.added
+    return b.moving + b.bed + b.outflow + b.pending + b.runoff - b.initial_bed, b.added
 
 
+@pytest.mark.parametrize("model", ["particles", "grid"])
 @pytest.mark.parametrize("how", ["constant", "field", "hyetograph", "runoff"])
-def test_rain_in_is_water_out_plus_pending(how):
-    """Rain in = water in particles + bed + outflow + pending, to 1e-9."""
+def test_rain_in_is_water_out_plus_pending(how, model):
+    """Rain in = water in particles + bed + outflow + pending (or on the grid's sheet), to
+    1e-9."""
     grid = plane((10, 20), 0.2, dx=2.0, open_foot=True)
     core = grid.core_nodes
     runoff = np.where(grid.x_of_node > 20.0, 0.3, 1.0) if how == "runoff" else 1.0
     flow = DebrisFlowParticles(grid, rainfall_intensity=97.0 if how != "field" else 0.0,
-                               runoff_coefficient=runoff, particle_height=0.01)
+                               runoff_coefficient=runoff, particle_height=0.01,
+                               runoff_model=model)
     if how == "field":
         grid.add_field("rainfall__flux", 60.0 + 4.0 * grid.y_of_node, at="node")
     expected = 0.0
@@ -38,16 +41,19 @@ def test_rain_in_is_water_out_plus_pending(how):
         flow.run_one_step(30.0)
         stored, added = rain_in(grid, flow)
         assert stored == pytest.approx(added, rel=1e-9), k
-        largest_pending = max(largest_pending, flow.budget.water.pending)
+        largest_pending = max(largest_pending,
+                              flow.budget.water.pending + flow.budget.water.runoff)
     assert added == pytest.approx(expected, rel=1e-12)
     assert flow.budget.relative_error < 1e-9
-    assert largest_pending > 0.0  # rain gathered on the cells before it made particles
+    # rain gathered on the cells before it made particles, or ran on the grid
+    assert largest_pending > 0.0
     assert flow.budget.water.outflow > 0.0  # and some has run off the plane
 
 
 def test_a_cumulative_rainfall_is_one_call():
     grid = plane((8, 12), 0.1, dx=2.0, open_foot=True)
-    flow = DebrisFlowParticles(grid, particle_height=0.01, runoff_coefficient=0.5)
+    flow = DebrisFlowParticles(grid, particle_height=0.01, runoff_coefficient=0.5,
+                               runoff_model="particles")
     flow.add_rainfall(38.0)
     cells = grid.core_nodes.size * grid.dx * grid.dy
     assert flow.budget.water.pending == pytest.approx(0.019 * cells, rel=1e-12)
@@ -71,7 +77,7 @@ def test_rain_enters_in_event_time_whatever_the_calls(calls):
     """
     grid = flat_grid((8, 8), dx=2.0)
     flow = DebrisFlowParticles(grid, rainfall_intensity=97.0, rain_particle_depth=0.001,
-                               particle_height=0.01)
+                               particle_height=0.01, runoff_model="particles")
     for dt in calls:
         flow.run_one_step(dt)
     cells = grid.core_nodes.size * grid.dx * grid.dy
@@ -97,23 +103,28 @@ def test_a_storm_runs_off_the_same_in_short_and_long_calls():
     assert outflow[1] == pytest.approx(outflow[0], rel=0.02)
 
 
+@pytest.mark.parametrize("model", ["particles", "grid"])
 @pytest.mark.parametrize("runoff", [1.0, 0.4])
-def test_rain_on_a_closed_basin_makes_a_lake_at_rest(runoff):
-    """Depth = rain x runoff coefficient (within one threshold depth), and at rest."""
+def test_rain_on_a_closed_basin_makes_a_lake_at_rest(runoff, model):
+    """Depth = rain x runoff coefficient (within one threshold depth), and at rest: as
+    particles, or as the grid's sheet (where it is exact: a flat sheet does not move)."""
     grid = flat_grid((14, 14), dx=2.0)
     flow = DebrisFlowParticles(grid, rainfall_intensity=90.0, runoff_coefficient=runoff,
-                               particle_height=0.02, rain_particle_depth=0.005)
+                               particle_height=0.02, rain_particle_depth=0.005,
+                               runoff_model=model)
     for _ in range(20):
         flow.run_one_step(60.0)  # 20 minutes of 90 mm/hr: 30 mm of rain
     flow.rainfall_intensity = 0.0
     for _ in range(6):
         flow.run_one_step(10.0)
     rain = 0.030 * runoff
-    depth = grid.at_node["debris_flow__flow_depth"][grid.core_nodes]
+    depth = (grid.at_node["debris_flow__flow_depth"] + flow.runoff_depth)[grid.core_nodes]
     assert np.mean(depth) == pytest.approx(rain, abs=0.005)
     assert np.all(np.abs(depth - rain) < 0.1 * rain + 0.005)
     p = flow.particles
-    assert np.max(np.hypot(p["vx"], p["vy"])) < 1e-2
+    assert p["vx"].size == 0 or np.max(np.hypot(p["vx"], p["vy"])) < 1e-2
+    assert flow.runoff_speed.max() < 1e-2
+    assert not flow.is_moving
     assert flow.budget.relative_error < 1e-9
 
 

@@ -1,5 +1,8 @@
 """Rain joins the flow as it falls, is released when it stops, and still water is still.
 
+These are the rules of ``runoff_model="particles"``, where runoff waits on its cell until
+it joins the particles (the grid's sheet: tests/test_grid_runoff.py).
+
 Rain on a wet cell (one the flow covers on the grid's kernel) joins the
 particles there at the next rain tick; a dry cell holds back at most
 ``rain_particle_depth``; when the rain stops, whatever is held back enters the
@@ -26,7 +29,7 @@ def raining_plane(dx=5.0, shape=(12, 42), gradient=0.1):
     grid = plane(shape, gradient, dx=dx, open_foot=True)
     flow = DebrisFlowParticles(grid, manning_n=0.05, rainfall_intensity=INTENSITY,
                                rain_particle_depth=HOLD_BACK, diffusion_coefficient=0.0,
-                               particle_height=0.05)
+                               particle_height=0.05, runoff_model="particles")
     return grid, flow
 
 

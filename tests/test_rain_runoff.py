@@ -42,7 +42,7 @@ WINDOW = (1000.0, 2800.0)
 def raining_plane(dx, depth, courant):
     """Rain on the plane: the water on it (m3) every 5 s of the window, the outflow (m3)
     at its start and every 5 s after, and the component."""
-    flow = raining_plane_flow(dx, depth, courant)
+    flow = raining_plane_flow(dx, depth, courant, runoff_model="particles")
     flow.run_one_step(WINDOW[0])
     on_plane, outflow = [], [flow.budget.water.outflow]
     while flow.time < WINDOW[1] - 1e-9:

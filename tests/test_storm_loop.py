@@ -6,10 +6,11 @@ storms in a row, as a landscape-evolution loop would give it: each 10 minutes
 of 50 mm/hr and 20 minutes of drainage, in calls of 30 s. Before rain joined
 the flow as it fell, the water left on the grid piled up from storm to storm
 and each storm took longer than the last (5.5, 28.6 and 56.3 s for three).
-The work of each storm is measured by its sub-steps times its mean number of
-particles (the particle-steps, which the wall time follows on an unloaded
-machine and which do not depend on the machine's load), and its CPU time is
-printed beside it.
+The work of each storm is measured by its particle-steps (sub-steps times
+particles) plus the node-steps of the grid's sheet of runoff (its steps
+times the nodes; the default ``runoff_model="grid"`` carries this water-only
+storm on the grid), which the wall time follows on an unloaded machine and
+which do not depend on the machine's load; its CPU time is printed beside it.
 """
 
 import time
@@ -37,7 +38,7 @@ def test_each_storm_of_a_loop_costs_about_what_the_first_did():
                                diffusion_coefficient=0.0)
     work, lines = [], []
     for storm in range(STORMS):
-        steps0, psteps0 = flow.number_of_substeps, flow.particle_steps
+        steps0, psteps0, sheet0 = flow.number_of_substeps, flow.particle_steps, flow.runoff_steps
         out0, added0 = flow.budget.water.outflow, flow.budget.water.added
         cpu = time.process_time()
         flow.rainfall_intensity = INTENSITY
@@ -46,12 +47,14 @@ def test_each_storm_of_a_loop_costs_about_what_the_first_did():
         flow.rainfall_intensity = 0.0
         for _ in range(DRAIN_CALLS):
             flow.run_one_step(CALL)
-        work.append(flow.particle_steps - psteps0)
+        work.append(flow.particle_steps - psteps0
+                    + (flow.runoff_steps - sheet0) * grid.number_of_nodes)
         water = flow.budget.water
         lines.append(f"storm {storm + 1}: {time.process_time() - cpu:5.1f} s CPU, "
-                     f"{flow.number_of_substeps - steps0} sub-steps, {work[-1]} particle-steps, "
+                     f"{flow.number_of_substeps - steps0} sub-steps, {flow.runoff_steps - sheet0} steps "
+                     f"of the sheet, {work[-1]} particle- and node-steps, "
                      f"{(water.outflow - out0) / (water.added - added0):.2f} of its rain out, "
-                     f"{water.moving + water.pending:.0f} m3 left on the grid")
+                     f"{water.moving + water.pending + water.runoff:.0f} m3 left on the grid")
     print("\n".join(lines))
     ratios = np.array(work) / work[0]
     assert ratios.max() <= COST_RATIO, lines

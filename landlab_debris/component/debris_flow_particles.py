@@ -367,7 +367,7 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
         rainfall_intensity=0.0,
         runoff_coefficient=1.0,
         rain_particle_depth=0.005,
-        runoff_model="particles",
+        runoff_model="grid",
         runoff_handover_depth=None,
         diffusion_coefficient=0.004,
         max_concentration=0.6,

@@ -54,7 +54,8 @@ class InputsMixIn:
             released=self._released_water,
             entrained=s.entrained_water,
             deposited=s.deposited_water,
-            pending=self._rain.pending_volume,
+            pending=self._rain.pending_volume if self._rain.sheet is None else 0.0,
+            runoff=0.0 if self._rain.sheet is None else self._rain.pending_volume,
         )
         return Budget(soil=soil, water=water)
 

@@ -50,6 +50,11 @@ class RainfallMixIn:
         return self._rain.pending_depth
 
     @property
+    def runoff_steps(self):
+        """Steps the grid's sheet of runoff has taken so far (0 with ``"particles"``)."""
+        return 0 if self._rain.sheet is None else self._rain.sheet.steps
+
+    @property
     def runoff_speed(self):
         """Speed (m/s) of the grid's sheet of runoff at each node (zero where it is dry, and
         everywhere with ``runoff_model="particles"``, whose runoff waits on its cell)."""
@@ -65,7 +70,9 @@ class RainfallMixIn:
 
         It runs off (times the runoff coefficient) onto the core nodes and
         enters the flow at the next :meth:`run_one_step`, as the paper's
-        follow-up study started its flows from 38 mm of cumulative rain.
+        follow-up study started its flows from 38 mm of cumulative rain: onto
+        the grid's sheet of runoff (``budget.water.runoff``), or, with
+        ``runoff_model="particles"``, onto the cells, pending until then.
 
         Examples
         --------
@@ -76,7 +83,7 @@ class RainfallMixIn:
         >>> _ = grid.add_zeros("soil__depth", at="node")
         >>> flow = DebrisFlowParticles(grid, runoff_coefficient=0.5)
         >>> flow.add_rainfall(38.0)
-        >>> round(flow.budget.water.pending, 6)    # 19 mm on each of 9 core cells
+        >>> round(flow.budget.water.runoff, 6)     # 19 mm on each of 9 core cells
         0.171
         """
         # Water placed at once, as the surface_water__depth field places it, is

@@ -76,12 +76,14 @@ _BUDGET_DOC = {
     "initial_bed": "volume in the bed when the component was created",
     "added": "volume that entered from outside (surface water, rain, water saturating "
              "released soil)",
-    "pending": "rain on the cells not yet turned into particles",
+    "pending": "rain held back on the cells, not yet turned into particles",
+    "runoff": "volume flowing on the grid as the sheet of runoff",
     "external": "net change of the bed made by other components",
     "released": "cumulative volume released from the bed",
     "entrained": "cumulative volume entrained from the bed",
     "deposited": "cumulative volume deposited on the bed",
-    "imbalance": "moving + bed + outflow - (initial_bed + added + external)",
+    "imbalance": "moving + bed + outflow + pending + runoff - (initial_bed + added + "
+                 "external)",
     "relative_error": "|imbalance| relative to everything that entered the stores",
 }
 

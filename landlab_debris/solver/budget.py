@@ -2,7 +2,7 @@
 
 For each of soil and water (m3)::
 
-    moving + bed + outflow + pending == initial_bed + added + external
+    moving + bed + outflow + pending + runoff == initial_bed + added + external
 
 ``released``, ``entrained`` and ``deposited`` are the cumulative transfers
 between the bed and the flow; they appear on neither side because they move
@@ -33,7 +33,10 @@ class VolumeBudget:
     external : float
         Net change of the bed made by other components between calls.
     pending : float
-        Rain on the cells not yet turned into particles (water only).
+        Rain held back on the cells, not yet turned into particles (water only).
+    runoff : float
+        Water flowing on the grid as the sheet of runoff (``runoff_model="grid"``;
+        water only): part of the flow, not held back.
     released, entrained, deposited : float
         Cumulative transfers bed -> flow (release, entrainment) and flow -> bed.
         ``released`` is all that a release set moving, the water that
@@ -50,11 +53,12 @@ class VolumeBudget:
     entrained: float
     deposited: float
     pending: float = 0.0
+    runoff: float = 0.0
 
     @property
     def imbalance(self):
         """What the stores hold beyond what came in (m3); zero to round-off."""
-        stores = self.moving + self.bed + self.outflow + self.pending
+        stores = self.moving + self.bed + self.outflow + self.pending + self.runoff
         return stores - (self.initial_bed + self.added + self.external)
 
     @property

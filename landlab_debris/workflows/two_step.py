@@ -64,9 +64,13 @@ ZHOUQU = {
 #: a bed gentler than its critical slope while it can dilute the top layer,
 #: docs/model.md Section 6a) and the hillsides, not the loose deposit, feed
 #: the flow; 3.0 leaves them nearly alone, so that the loose deposit of step
-#: 1 is the source.
+#: 1 is the source. ``runoff_model`` "particles": the workflow's figures were
+#: measured with it; with the grid's sheet (the component's default) the soil
+#: the small catchment of tests/test_two_step.py delivers scatters over three
+#: seeds by 42 % (830, 937 and 570 m3, against 5-9 %), and under the shear law
+#: without the stand-in by 7 % (719, 726, 678 m3; 20 Dec 2026).
 DEFAULTS = {"critical_slope": 0.15, "bed_critical_slope": 3.0, "manning_n": 0.1,
-            "erosion_law": "mixing"}
+            "erosion_law": "mixing", "runoff_model": "particles"}
 
 
 def _node_mask(grid, mask, name):
