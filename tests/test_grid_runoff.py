@@ -8,6 +8,8 @@ wave's analytic hydrograph on planes, to exact volume and momentum at the
 hand-over, to rest in a pit, and to the same answer whatever the calls.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -306,3 +308,57 @@ def test_bad_runoff_keywords_are_refused(keywords, match):
     grid = plane_grid(0.1, 10.0)
     with pytest.raises(ValueError, match=match):
         DebrisFlowParticles(grid, **keywords)
+
+
+HUGO = Path(__file__).resolve().parent.parent / "examples" / "hugo_site" / "hugo_site.asc"
+
+
+@pytest.mark.slow
+def test_a_weak_storm_on_a_real_dem_drains_as_overland_flow_does():
+    """hugo_site (10 m cells, its watershed outlet), 10 mm/hr for 40 minutes, watched for
+    80, against Landlab's ``OverlandFlow`` on the same grid, n and rain: volume out at the
+    storm's end and at twice its length, and the peak, within 10 %.
+
+    Measured: 0.1003 / 0.4122 of the rain and 0.306 m3/s, against 0.0972 / 0.4113 and
+    0.305 m3/s (OverlandFlow at theta 1, alpha 0.35, ``steep_slopes``). In intense storms
+    the two part where the Froude cap of ``steep_slopes`` binds (docs/model.md Section 8a:
+    60 mm/hr for 10 minutes, out at 20 minutes 0.204 against 0.160, peak 1.33 against 0.84
+    m3/s), where the sheet follows the analytic kinematic wave and ``OverlandFlow`` lags it
+    (test_the_sheet_follows_the_kinematic_wave_on_a_steep_plane).
+    """
+    from overland_reference import Storm, dem_grid, run_overland_flow, run_particles
+
+    storm = Storm(10.0, 2400.0, 4800.0)
+    ours = run_particles(dem_grid(HUGO)[0], storm, manning_n=0.05, interval=60.0)
+    reference = run_overland_flow(dem_grid(HUGO)[0], storm, mannings_n=0.05, interval=60.0)
+    for t in (storm.duration, 2.0 * storm.duration):
+        assert ours.outflow_fraction_at(t) == pytest.approx(reference.outflow_fraction_at(t),
+                                                            rel=0.10), t
+    assert ours.peak_discharge == pytest.approx(reference.peak_discharge, rel=0.10)
+    assert ours.extra["particles"].max() == 0  # bare rock: all of it on the grid
+    assert abs(ours.imbalance) < 1e-9 * ours.rain_volume
+
+
+@pytest.mark.slow
+def test_an_intense_storm_on_a_real_dem_does_not_depend_on_the_sheets_step():
+    """hugo_site, 60 mm/hr for 10 minutes, watched for 20: half the sheet's step moves the
+    volume out at 10 and 20 minutes and the peak by < 2 % (measured 0.7, 0.3 and 0.0 %)."""
+    from overland_reference import dem_grid
+
+    def run(step_factor):
+        grid = dem_grid(HUGO)[0]
+        grid.add_zeros("soil__depth", at="node")
+        flow = DebrisFlowParticles(grid, manning_n=0.05, rainfall_intensity=60.0,
+                                   diffusion_coefficient=0.0)
+        flow._rain.sheet.step_factor = step_factor
+        out = []
+        for minute in range(20):
+            flow.rainfall_intensity = 60.0 if minute < 10 else 0.0
+            flow.run_one_step(60.0)
+            out.append(flow.budget.water.outflow)
+        out = np.array(out)
+        return np.array([out[9], out[19], np.diff(out, prepend=0.0).max()])
+
+    coarse, fine = run(STEP_FACTOR), run(STEP_FACTOR / 2)
+    print(f"hugo_site, 60 mm/hr: out at 10, 20 min and peak minute {coarse} / half step {fine}")
+    np.testing.assert_allclose(fine, coarse, rtol=0.02)
