@@ -342,7 +342,7 @@ def test_a_weak_storm_on_a_real_dem_drains_as_overland_flow_does():
 @pytest.mark.slow
 def test_an_intense_storm_on_a_real_dem_does_not_depend_on_the_sheets_step():
     """hugo_site, 60 mm/hr for 10 minutes, watched for 20: half the sheet's step moves the
-    volume out at 10 and 20 minutes and the peak by < 2 % (measured 0.7, 0.3 and 0.0 %)."""
+    volume out at 10 and 20 minutes and the peak by < 2 % (measured 0.4, 0.1 and 0.0 %)."""
     from overland_reference import dem_grid
 
     def run(step_factor):
