@@ -12,9 +12,9 @@ reached 4.5e-3 to 0.45 m/s after 60 s, and 2.7e-3 to 6.5 m/s after 10
 minutes. The bound is the issue's 1e-3 m/s, on the fastest particle, not the
 median. Not covered (they fail): 4 particles per cell over 5 % and 20 % (the
 deep end holds 7.6 and more per cell, where the relaxation of a seeded layer
-stalls, Section 9) and a lake whose shoreline lies inside the domain (a bowl:
-the kernel depth smears the shoreline over a support, and the relaxation,
-confined to the seeded cells, releases it out of balance).
+stalls, Section 9). A lake whose shoreline lies inside the domain (a bowl,
+:func:`bowl_lake`) is not at rest either: its tests below hold the speeds it
+reaches today, and the issue's bound is kept as an expected failure.
 """
 
 import numpy as np
@@ -37,6 +37,30 @@ def tilted_lake(gradient, per_cell, shape=(20, 20), **kw):
     core = grid.core_nodes
     water[core] = z[core].max() + 1.0 - z[core]
     flow = DebrisFlowParticles(grid, particle_height=1.0 / per_cell, manning_n=0.03,
+                               pressure_model="balanced", **kw)
+    return grid, flow, float(water.sum())  # 1 m2 cells
+
+
+def bowl_lake(per_cell, shape=(20, 20), curvature=0.01, level=0.5, **kw):
+    """A lake in a closed box over the bowl ``z = curvature r**2``, its surface at ``level``.
+
+    ``r`` from the centre of the box; the shoreline is the circle ``r =
+    sqrt(level / curvature)`` (7.07 m), 1.4 cells inside the core nodes at its
+    nearest. ``surface_water__depth`` is ``level - z`` where positive, seeded
+    by the component itself (one particle at least per wet cell, ``per_cell``
+    at the deepest: ``particle_height = level / per_cell``).
+    """
+    grid = RasterModelGrid(shape, xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    centre_x = 0.5 * (shape[1] - 1)
+    centre_y = 0.5 * (shape[0] - 1)
+    z = curvature * ((grid.x_of_node - centre_x) ** 2 + (grid.y_of_node - centre_y) ** 2)
+    grid.add_field("topographic__elevation", z, at="node")
+    grid.add_zeros("soil__depth", at="node")
+    water = grid.add_zeros("surface_water__depth", at="node")
+    core = grid.core_nodes
+    water[core] = np.maximum(level - z[core], 0.0)
+    flow = DebrisFlowParticles(grid, particle_height=level / per_cell, manning_n=0.03,
                                pressure_model="balanced", **kw)
     return grid, flow, float(water.sum())  # 1 m2 cells
 
@@ -111,3 +135,40 @@ def test_the_balanced_dam_break_on_an_incline_follows_mangeney(balanced):
     """
     for found, exact in balanced[0].mangeney_contour(1.0, 1.0, 30.0, (3.0, 4.0)):
         assert found == pytest.approx(exact, rel=0.05)
+
+
+#: Largest speed (m/s) the bowl's lake reaches today, after a minute and after
+#: ten (:func:`test_the_bowl_keeps_its_water_and_the_speeds_it_reaches`).
+BOWL_REACHED = {60.0: 0.5, 600.0: 0.75}
+
+
+@pytest.mark.parametrize("duration", [60.0, pytest.param(600.0, marks=pytest.mark.slow)],
+                         ids=["a minute", "ten minutes"])
+@pytest.mark.parametrize("per_cell", [1, 2, 4])
+def test_the_bowl_keeps_its_water_and_the_speeds_it_reaches(per_cell, duration):
+    """A lake whose shoreline lies inside the box: volume exact, and the bound reached.
+
+    Not at rest (docs/model.md Section 3, "A shoreline inside the domain"):
+    measured on 20 Dec 2026 (fixed smoothing length, the default seed),
+    largest speed after 60 s at 1 / 2 / 4 particles per cell 0.17 / 0.41 /
+    0.22 m/s (medians 0.033 / 0.066 / 0.057), after 10 minutes 0.35 / 0.42 /
+    0.57 (0.080 / 0.089 / 0.11); with ``pressure_model="sph"`` 0.68 / 0.40 /
+    0.40 and 0.88 / 0.70 / 0.40. The bounds are those figures with a margin
+    (``BOWL_REACHED``): a guard against the rim getting worse, not the
+    issue's 1e-3 m/s, which :func:`test_the_bowl_is_still` keeps.
+    """
+    grid, flow, volume = bowl_lake(per_cell)
+    flow.run_one_step(duration)
+    assert flow.particles["volume"].sum() == pytest.approx(volume, rel=1e-12)
+    assert flow.budget.water.outflow == 0.0
+    assert largest_speed(flow) < BOWL_REACHED[duration]
+
+
+@pytest.mark.xfail(strict=True, reason="issue 21: the shoreline of the bowl is not balanced "
+                   "(docs/model.md Section 3): 0.17 / 0.41 / 0.22 m/s after 60 s")
+@pytest.mark.parametrize("per_cell", [1, 2, 4])
+def test_the_bowl_is_still(per_cell):
+    """The issue's bound over the bowl, after a minute: an expected failure until it holds."""
+    grid, flow, _ = bowl_lake(per_cell)
+    flow.run_one_step(60.0)
+    assert largest_speed(flow) < STILL
