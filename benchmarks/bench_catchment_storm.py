@@ -81,22 +81,27 @@ def main(argv=None):
     flow.run_one_step(1.0)  # warm-up: compile or load the kernels
 
     print(f"{'t (min)':>8} {'wall s':>8} {'cpu s':>8} {'substeps':>9} {'particles':>10} "
-          f"{'ns/p-step':>10} {'on grid m3':>11} {'out/rain':>9}")
+          f"{'ns/p-step':>10} {'sheet steps':>11} {'ns/node-step':>12} {'moving m3':>10} "
+          f"{'sheet m3':>9} {'out/rain':>9}")
     total_wall = 0.0
     while flow.time < args.duration - 1e-9:
         dt = min(args.interval, args.duration - flow.time)
-        steps0, psteps0 = flow.number_of_substeps, flow.particle_steps
+        steps0, psteps0, sheet0 = flow.number_of_substeps, flow.particle_steps, flow.runoff_steps
         wall0, cpu0 = time.perf_counter(), time.process_time()
         flow.run_one_step(dt)
         wall = time.perf_counter() - wall0
         cpu = time.process_time() - cpu0
         total_wall += wall
         psteps = flow.particle_steps - psteps0
+        sheet_steps = flow.runoff_steps - sheet0
         water = flow.budget.water
+        per_pstep = f"{1e9 * wall / psteps:10.0f}" if psteps else f"{'-':>10}"
+        per_node = (f"{1e9 * wall / (sheet_steps * grid.number_of_nodes):12.1f}" if sheet_steps
+                    else f"{'-':>12}")
         print(f"{flow.time / 60:8.1f} {wall:8.1f} {cpu:8.1f} "
               f"{flow.number_of_substeps - steps0:9d} {flow.number_of_particles:10d} "
-              f"{1e9 * wall / max(psteps, 1):10.0f} {water.moving:11.0f} "
-              f"{water.outflow / max(water.added, 1e-30):9.3f}", flush=True)
+              f"{per_pstep} {sheet_steps:11d} {per_node} {water.moving:10.0f} "
+              f"{water.runoff:9.0f} {water.outflow / max(water.added, 1e-30):9.3f}", flush=True)
         if args.max_wall is not None and total_wall > args.max_wall:
             print(f"stopped: {total_wall:.0f} s of wall time passed --max-wall")
             break

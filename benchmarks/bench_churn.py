@@ -54,7 +54,7 @@ def watch_loose_erosion(eroded_loose):
     BedExchange._exchange_by_shear = watched
 
 
-def rain_on_hugo_site(runoff_model="particles"):
+def rain_on_hugo_site(runoff_model="grid"):
     """The test's run; returns the grid, the component and the D8 drainage area and slope."""
     grid, _ = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")
     FlowAccumulator(grid, flow_director="D8",
@@ -74,7 +74,7 @@ def rain_on_hugo_site(runoff_model="particles"):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--runoff-model", choices=("particles", "grid"), default="particles",
+    parser.add_argument("--runoff-model", choices=("particles", "grid"), default="grid",
                         help="where the runoff flows (DebrisFlowParticles runoff_model)")
     args = parser.parse_args(argv)
     start = time.process_time()

@@ -264,7 +264,7 @@ def main(argv=None):
     parser.add_argument("--total", type=float, default=1800.0, help="time simulated (s)")
     parser.add_argument("--manning-n", type=float, default=0.05)
     parser.add_argument("--particle-height", type=float, default=0.05)
-    parser.add_argument("--runoff-model", choices=("particles", "grid"), default="particles",
+    parser.add_argument("--runoff-model", choices=("particles", "grid"), default="grid",
                         help="where our runoff flows (DebrisFlowParticles runoff_model)")
     parser.add_argument("--interval", type=float, default=30.0,
                         help="recording interval of the hydrograph (s)")

@@ -158,14 +158,15 @@ class RainfallMixIn:
 
     def _sheet_erodes(self, surface, raster):
         """Node mask: where the sheet would take up its bed (:func:`.grid.runoff.erodes`),
-        evaluated on the nodes that hold at least the hold-back depth."""
+        evaluated on the nodes that hold at least the hold-back depth; nowhere when the
+        bed exchange is off (``diffusion_coefficient`` 0: the particles would not either)."""
         rain = self._rain
         depth = rain.pending_depth
         mask = np.zeros(depth.size, dtype=bool)
-        nodes = np.flatnonzero(depth >= rain.particle_depth)
-        if nodes.size == 0:
-            return mask
         ph = self._solver.physics
+        nodes = np.flatnonzero(depth >= rain.particle_depth)
+        if nodes.size == 0 or ph.diffusion <= 0.0:
+            return mask
         vx, vy = rain.sheet.velocity_at(nodes, raster)
         exchange = {"law": self._options["erosion_law"]}
         if exchange["law"] == "shear":

@@ -49,8 +49,9 @@ equations for 2-D flood modeling. Water Resources Research 48, W05528.
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
+from .lanes import cube_root
 from .terrain import OUTLET, WALL
 
 #: Fraction of the time the fastest signal takes to cross a cell that one step
@@ -70,18 +71,29 @@ LONGEST_STEP = 5.0
 
 @njit(cache=True, inline="always")
 def _face(q, depth_a, depth_b, bed_a, bed_b, manning, dx, dt, grav_accel):
-    """New discharge (m2/s) across a face from node a to node b, and its flowing depth."""
+    """New discharge (m2/s) across a face from node a to node b."""
     surface_a = bed_a + depth_a
     surface_b = bed_b + depth_b
     flowing = max(surface_a, surface_b) - max(bed_a, bed_b)
     if flowing <= DRY_DEPTH:
-        return 0.0, 0.0
+        return 0.0
     gradient = (surface_b - surface_a) / dx
-    drag = grav_accel * dt * manning * manning * abs(q) / flowing ** (7.0 / 3.0)
-    return (q - grav_accel * flowing * dt * gradient) / (1.0 + drag), flowing
+    # flowing ** (7/3), without pow
+    drag = grav_accel * dt * manning * manning * abs(q) / (flowing * flowing
+                                                           * cube_root(flowing))
+    return (q - grav_accel * flowing * dt * gradient) / (1.0 + drag)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _signal(depth_a, depth_b, bed_a, bed_b, q, grav_accel):
+    """``sqrt(g h_f) + |q| / h_f`` across a face (m/s), 0 where it is dry."""
+    flowing = max(bed_a + depth_a, bed_b + depth_b) - max(bed_a, bed_b)
+    if flowing <= DRY_DEPTH:
+        return 0.0
+    return math.sqrt(grav_accel * flowing) + abs(q) / flowing
+
+
+@njit(parallel=True, cache=True)
 def sheet_step(depth, bed, flux_x, flux_y, manning, node_code, raster, dt, grav_accel, limit):
     """Advance the sheet by one step of ``dt`` (s); returns the volume (m3) that left and
     the fastest signal speed (m/s) on the faces afterwards.
@@ -90,7 +102,9 @@ def sheet_step(depth, bed, flux_x, flux_y, manning, node_code, raster, dt, grav_
     docstring) are updated in place; ``bed`` is the bed elevation (m) and
     ``manning`` Manning's n of each node, ``node_code`` its code
     (:mod:`.terrain`), ``raster`` the :class:`.bundles.Raster`, ``limit`` a
-    work array of one value per node.
+    work array of one value per node. Each loop runs over the rows in
+    parallel and gathers what it writes from the faces or nodes around it,
+    so the result does not depend on the threads.
 
     Examples
     --------
@@ -111,57 +125,57 @@ def sheet_step(depth, bed, flux_x, flux_y, manning, node_code, raster, dt, grav_
     nrows = raster.nrows
     ncols = raster.ncols
     # the faces' new discharges, from the depths at the start of the step
-    for row in range(nrows):
+    for row in prange(nrows):
         for col in range(ncols - 1):
             a = row * ncols + col
             f = row * (ncols - 1) + col
             if node_code[a] == WALL or node_code[a + 1] == WALL:
                 flux_x[f] = 0.0
-                continue
-            flux_x[f] = _face(flux_x[f], depth[a], depth[a + 1], bed[a], bed[a + 1],
-                              0.5 * (manning[a] + manning[a + 1]), dx, dt, grav_accel)[0]
-    for row in range(nrows - 1):
-        for col in range(ncols):
-            a = row * ncols + col
-            b = a + ncols
-            if node_code[a] == WALL or node_code[b] == WALL:
-                flux_y[a] = 0.0
-                continue
-            flux_y[a] = _face(flux_y[a], depth[a], depth[b], bed[a], bed[b],
-                              0.5 * (manning[a] + manning[b]), dx, dt, grav_accel)[0]
+            else:
+                flux_x[f] = _face(flux_x[f], depth[a], depth[a + 1], bed[a], bed[a + 1],
+                                  0.5 * (manning[a] + manning[a + 1]), dx, dt, grav_accel)
+        if row < nrows - 1:
+            for col in range(ncols):
+                a = row * ncols + col
+                b = a + ncols
+                if node_code[a] == WALL or node_code[b] == WALL:
+                    flux_y[a] = 0.0
+                else:
+                    flux_y[a] = _face(flux_y[a], depth[a], depth[b], bed[a], bed[b],
+                                      0.5 * (manning[a] + manning[b]), dx, dt, grav_accel)
     _limit_to_what_nodes_hold(depth, flux_x, flux_y, nrows, ncols, dt / dx, limit)
     return _apply_fluxes(depth, bed, flux_x, flux_y, node_code, raster, dt, grav_accel)
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _limit_to_what_nodes_hold(depth, flux_x, flux_y, nrows, ncols, dt_over_dx, limit):
     """Scale each face's discharge so that no node gives more than it holds in a step."""
-    limit[:] = 0.0  # first the depth each node would give
-    for row in range(nrows):
-        for col in range(ncols - 1):
-            a = row * ncols + col
-            q = flux_x[row * (ncols - 1) + col]
-            limit[a if q > 0.0 else a + 1] += abs(q) * dt_over_dx
-    for row in range(nrows - 1):
+    for row in prange(nrows):
         for col in range(ncols):
-            a = row * ncols + col
-            q = flux_y[a]
-            limit[a if q > 0.0 else a + ncols] += abs(q) * dt_over_dx
-    for k in range(depth.size):
-        given = limit[k]
-        limit[k] = depth[k] / given if given > depth[k] else 1.0
-    for row in range(nrows):
+            k = row * ncols + col
+            given = 0.0  # the depth the node would give through its four faces
+            if col > 0:
+                given += max(-flux_x[row * (ncols - 1) + col - 1], 0.0)
+            if col < ncols - 1:
+                given += max(flux_x[row * (ncols - 1) + col], 0.0)
+            if row > 0:
+                given += max(-flux_y[k - ncols], 0.0)
+            if row < nrows - 1:
+                given += max(flux_y[k], 0.0)
+            given *= dt_over_dx
+            limit[k] = depth[k] / given if given > depth[k] else 1.0
+    for row in prange(nrows):
         for col in range(ncols - 1):
             a = row * ncols + col
             f = row * (ncols - 1) + col
             flux_x[f] *= limit[a if flux_x[f] > 0.0 else a + 1]
-    for row in range(nrows - 1):
-        for col in range(ncols):
-            a = row * ncols + col
-            flux_y[a] *= limit[a if flux_y[a] > 0.0 else a + ncols]
+        if row < nrows - 1:
+            for col in range(ncols):
+                a = row * ncols + col
+                flux_y[a] *= limit[a if flux_y[a] > 0.0 else a + ncols]
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _apply_fluxes(depth, bed, flux_x, flux_y, node_code, raster, dt, grav_accel):
     """The depths after the faces' discharges; the open nodes' water leaves. Returns the
     volume that left (m3) and the fastest signal speed (m/s) on the faces."""
@@ -169,54 +183,52 @@ def _apply_fluxes(depth, bed, flux_x, flux_y, node_code, raster, dt, grav_accel)
     nrows = raster.nrows
     ncols = raster.ncols
     step = dt / dx
-    fastest = 0.0
-    for row in range(nrows):
-        for col in range(ncols - 1):
-            a = row * ncols + col
-            q = flux_x[row * (ncols - 1) + col]
-            if q != 0.0:
-                depth[a] -= q * step
-                depth[a + 1] += q * step
-    for row in range(nrows - 1):
+    left_in_row = np.zeros(nrows)
+    for row in prange(nrows):
         for col in range(ncols):
-            a = row * ncols + col
-            q = flux_y[a]
-            if q != 0.0:
-                depth[a] -= q * step
-                depth[a + ncols] += q * step
-    left = 0.0
-    for k in range(depth.size):
-        if depth[k] < 0.0:
-            depth[k] = 0.0  # round-off of a node the limiter emptied
-        if node_code[k] == OUTLET and depth[k] > 0.0:
-            left += depth[k]
-            depth[k] = 0.0
-        elif node_code[k] == WALL:
-            depth[k] = 0.0
+            k = row * ncols + col
+            change = 0.0
+            if col > 0:
+                change += flux_x[row * (ncols - 1) + col - 1]
+            if col < ncols - 1:
+                change -= flux_x[row * (ncols - 1) + col]
+            if row > 0:
+                change += flux_y[k - ncols]
+            if row < nrows - 1:
+                change -= flux_y[k]
+            h = depth[k] + change * step
+            if h < 0.0:
+                h = 0.0  # round-off of a node the limiter emptied
+            if node_code[k] == OUTLET:
+                left_in_row[row] += h
+                h = 0.0
+            elif node_code[k] == WALL:
+                h = 0.0
+            depth[k] = h
     fastest = _fastest_signal(depth, bed, flux_x, flux_y, nrows, ncols, grav_accel)
+    left = 0.0
+    for row in range(nrows):
+        left += left_in_row[row]
     return left * dx * dx, fastest
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _fastest_signal(depth, bed, flux_x, flux_y, nrows, ncols, grav_accel):
     """Largest ``sqrt(g h_f) + |q| / h_f`` over the faces (m/s)."""
-    fastest = 0.0
-    for row in range(nrows):
+    in_row = np.zeros(nrows)
+    for row in prange(nrows):
+        fastest = 0.0
         for col in range(ncols - 1):
             a = row * ncols + col
-            flowing = (max(bed[a] + depth[a], bed[a + 1] + depth[a + 1])
-                       - max(bed[a], bed[a + 1]))
-            if flowing > DRY_DEPTH:
-                q = abs(flux_x[row * (ncols - 1) + col])
-                fastest = max(fastest, math.sqrt(grav_accel * flowing) + q / flowing)
-    for row in range(nrows - 1):
-        for col in range(ncols):
-            a = row * ncols + col
-            b = a + ncols
-            flowing = max(bed[a] + depth[a], bed[b] + depth[b]) - max(bed[a], bed[b])
-            if flowing > DRY_DEPTH:
-                fastest = max(fastest, math.sqrt(grav_accel * flowing) + abs(flux_y[a]) / flowing)
-    return fastest
+            fastest = max(fastest, _signal(depth[a], depth[a + 1], bed[a], bed[a + 1],
+                                           flux_x[row * (ncols - 1) + col], grav_accel))
+        if row < nrows - 1:
+            for col in range(ncols):
+                a = row * ncols + col
+                fastest = max(fastest, _signal(depth[a], depth[a + ncols], bed[a],
+                                               bed[a + ncols], flux_y[a], grav_accel))
+        in_row[row] = fastest
+    return in_row.max()
 
 
 @njit(cache=True)
