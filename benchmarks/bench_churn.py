@@ -18,9 +18,9 @@ watching the loose layer across each call of the shear exchange (a wrapper of
 ``BedExchange._exchange_by_shear``: the one place this script reaches inside).
 
 Run: ``.venv/bin/python benchmarks/bench_churn.py`` (1.5-3 min on one core).
-Measured 20 Dec 2026 (docs/model.md Section 6b): 108-110 m3 of soil entrained
-for a net bed loss of 9.2-9.7 m3 (11-12x); before the moving c_eq, 160 for 9.3
-(17x).
+Measured 20 Dec 2026 (docs/model.md Section 6b): 108.2 m3 of soil entrained
+for a net bed loss of 9.72 m3 (11.1x), the same bit for bit on one and two
+threads; before the moving c_eq, 160 for 9.3 (17x).
 """
 
 import sys
@@ -31,7 +31,9 @@ import numpy as np
 from scipy.ndimage import binary_dilation
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
+# this checkout's package, not that of an editable install elsewhere (a
+# script's folder, not the working directory, heads sys.path)
+sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 from landlab.components import FlowAccumulator  # noqa: E402
 
 from landlab_debris import DebrisFlowParticles  # noqa: E402

@@ -68,3 +68,82 @@ def test_run_after_run_is_bitwise_equal():
     namespace = {}
     exec(compile(CASE, "case", "exec"), namespace)
     _assert_bitwise(namespace["run"](), namespace["run"]())
+
+
+STAMPED = textwrap.dedent("""
+    import os
+    from landlab_debris.physics.kernel_cache import stamp_caches_by_package
+
+    if os.environ.get("STAMP") == "1":
+        stamp_caches_by_package(os.path.dirname(__file__))
+""")
+CALLER = textwrap.dedent("""
+    from numba import njit
+
+    from .callee import rate
+
+
+    @njit(cache=True)
+    def twice_the_rate():
+        return 2.0 * rate()
+""")
+
+
+def _twice_the_rate(tmp_path, stamp):
+    """What a cached kernel of a two-module package returns, in a new process."""
+    env = dict(os.environ, STAMP=str(int(stamp)),
+               PYTHONPATH=os.pathsep.join([str(tmp_path), str(ROOT),
+                                           os.environ.get("PYTHONPATH", "")]))
+    env.pop("NUMBA_CACHE_DIR", None)  # the cache beside the sources, as in a checkout
+    out = subprocess.run([sys.executable, "-c", "from kernels.caller import twice_the_rate; "
+                          "print(twice_the_rate())"], check=True, env=env, cwd=tmp_path,
+                         capture_output=True, text=True, timeout=300)
+    return float(out.stdout.split()[-1])
+
+
+def _write_kernels(tmp_path, rate):
+    package = tmp_path / "kernels"
+    package.mkdir(exist_ok=True)
+    (package / "__init__.py").write_text(STAMPED)
+    (package / "caller.py").write_text(CALLER)
+    (package / "callee.py").write_text(
+        f"from numba import njit\n\n\n@njit(cache=True)\ndef rate():\n    return {rate}\n")
+
+
+def test_a_cached_kernel_follows_an_edit_of_the_module_it_calls(tmp_path):
+    """After an edit to a callee's module, its caller's cached code is not used (issue 23).
+
+    numba alone keys a kernel's cache on its own file, so the caller kept
+    the callee's old code: the same sources gave 11.1 and 11.9 on hugo_site,
+    by the history of the cache (physics/kernel_cache.py). Here the callee's
+    rate goes from 1 to 3 while the caller's file stays as it was; the
+    package stamp of :func:`.kernel_cache.stamp_caches_by_package` (which
+    physics/__init__.py sets for the model's kernels) must recompile the
+    caller. Without it this gives 2.0 twice (measured, numba 0.68).
+    """
+    _write_kernels(tmp_path, 1.0)
+    assert _twice_the_rate(tmp_path, stamp=True) == 2.0
+    assert _twice_the_rate(tmp_path, stamp=True) == 2.0  # from the cache
+    _write_kernels(tmp_path, 3.0)
+    assert _twice_the_rate(tmp_path, stamp=True) == 6.0
+
+
+def test_every_kernel_of_the_model_is_cached_under_the_package_stamp():
+    """Each cached numba kernel of physics/ is stamped by the whole package's sources."""
+    import importlib
+    import pkgutil
+
+    from numba.core.registry import CPUDispatcher
+
+    import landlab_debris.physics as physics
+    from landlab_debris.physics.kernel_cache import package_stamp
+
+    stamp = ("package", package_stamp(Path(physics.__file__).parent))
+    kernels = 0
+    for module in pkgutil.iter_modules(physics.__path__):
+        for value in vars(importlib.import_module(f"{physics.__name__}.{module.name}")).values():
+            if isinstance(value, CPUDispatcher) and value._cache is not None and \
+                    getattr(value._cache, "_cache_file", None) is not None:
+                kernels += 1
+                assert value._cache._cache_file._source_stamp == stamp, value
+    assert kernels > 40

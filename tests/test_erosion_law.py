@@ -294,9 +294,10 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     And the erosion lies in the channels: within one node of a node of
     drainage area 5,000 m2 or more (a channel's flow is two or three nodes
     wide; D8 gives its area to one of them). Measured 20 Dec 2026
-    (benchmarks/bench_churn.py): 108-110 m3 of soil entrained for a net bed
-    loss of 9.2-9.7 m3, 11-12 times (two runs of the same setup gave 11.1
-    and 11.9, a difference not traced), against 160 for 9.3 (17 times) before c_eq became what
+    (benchmarks/bench_churn.py): 108.2 m3 of soil entrained for a net bed
+    loss of 9.72 m3, 11.1 times, bit for bit on one and two threads (the
+    11.9 once quoted beside it was a stale numba cache:
+    physics/kernel_cache.py), against 160 for 9.3 (17 times) before c_eq became what
     a flow can carry and keep moving (issue 23); 98 % of the erosion within
     one node of the channels (97 % before), 27 % on the channel nodes
     themselves (36 %). The test holds 13 times, what is measured now, not

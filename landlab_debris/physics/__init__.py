@@ -15,7 +15,8 @@
 - :mod:`.bodies`: bodies of flow, whose particles settle together;
 - :mod:`.deposition`: particles joining the bed, a deposit met by the flow;
 - :mod:`.records`: the event's maxima and arrival at the nodes;
-- :mod:`.lanes`: scalar functions with a vector form (maximum, cube root).
+- :mod:`.lanes`: scalar functions with a vector form (maximum, cube root);
+- :mod:`.kernel_cache`: numba's cache of the kernels, stale after an edit to any of them.
 
 The small functions that the pair loop calls for every candidate (the
 kernel, the paper's force, the exchange coefficient, the cell tests), and
@@ -31,3 +32,12 @@ same revision compiled afresh, 15 Dec 2026), and which cache one had
 decided it. The move, which does not run in vector lanes, was still 12 %
 faster with its callees inlined.
 """
+
+import os as _os
+
+from .kernel_cache import stamp_caches_by_package as _stamp_caches_by_package
+
+# Before any kernel is defined: an edit to any kernel's module recompiles
+# every kernel, so that none runs a stale copy of a function it calls
+# (numba alone watches only a kernel's own file; :mod:`.kernel_cache`).
+_stamp_caches_by_package(_os.path.dirname(__file__))
