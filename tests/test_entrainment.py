@@ -255,9 +255,10 @@ def test_uptake_does_not_depend_on_the_particle_size(dx, d0, courant, reference_
     4 m3/s of water for 30 s on a 0.25 channel of 2 m loose soil
     (critical_slope 0.7, so c_eq = 0.214 and at most 0.27 m3 of soil per m3
     of water). The reference is d0 = dx = 2 m at the default courant (measured
-    0.1884 m3/m3; +3.8 %, -2.3 %, -0.05 % and -0.2 % in the four cases here,
-    and the same to 0.1 % at seeds 1-3 of the seeding jitter, so the
-    differences are the particle size's, not noise). The model asks for 15 %
+    0.1892 m3/m3 on 20 Dec 2026; +3.8 %, -2.7 %, -0.6 % and -0.7 % in the four
+    cases here, and the same to 0.6 % at seeds 0-2 of the seeding jitter, so
+    the differences are the particle size's, not noise; 0.1884 and +3.8 %,
+    -2.3 %, -0.05 %, -0.2 % on 15 Dec). The model asks for 15 %
     (docs/model.md Section 10, check 11); 6 % keeps 1.6x the largest measured
     difference. The first build took up 4x more per halving of d0.
     """

@@ -149,25 +149,34 @@ def channel_uptake(dx, d0, courant):
     return per_water
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("dx, d0, courant", [(2.0, 1.0, COURANT), (2.0, 2.0, HALF_COURANT)],
-                         ids=["d0=dx/2", "half-step"])
-def test_channel_uptake_does_not_depend_on_the_particle_size(dx, d0, courant):
-    """4 m3/s of water over 2 m of loose soil on a 0.25 channel: the same uptake within 25 %.
+@pytest.fixture(scope="module")
+def channel_reference():
+    """The loose channel's uptake at d0 = dx = 2 m and the default step."""
+    return channel_uptake(2.0, 2.0, COURANT)
 
-    Measured 0.1809 m3 of soil per m3 of water at d0 = dx = 2 m; +14.6 % at
-    d0 = dx/2, +11.6 % at half the step, +5.2 % at d0 = dx = 1 m, -2.9 % at
-    4 m; with deposition by bodies of flow (issue 22) merged in, 0.1665 at
-    d0 = dx and +22 % at d0 = dx/2 (20 Dec 2026). The issue asks 10 %: not
-    met yet. The flow takes up its bed as far
-    as c_eq of each node's steepest descent allows, and the scarps it cuts
-    into the channel's loose soil, steeper than the channel, are resolved
-    differently (the flume above, whose bed is scoured through, converges
-    within 3 %).
+
+@pytest.mark.parametrize("dx, d0, courant", [(2.0, 1.0, COURANT), (2.0, 2.0, HALF_COURANT),
+                                              (2.0, 1.0, HALF_COURANT), (1.0, 1.0, COURANT)],
+                         ids=["d0=dx/2", "half-step", "d0=dx/2,half-step", "d0=dx=1"])
+def test_channel_uptake_does_not_depend_on_the_particle_size(channel_reference, dx, d0,
+                                                             courant):
+    """4 m3/s of water over 2 m of loose soil on a 0.25 channel: the same uptake within 10 %.
+
+    The issue's bound, at two particle sizes and two steps. Measured 20 Dec
+    2026: 0.1599 m3 of soil per m3 of water at d0 = dx = 2 m; -2.5 % at
+    d0 = dx/2, +0.6 % at half the step, +2.3 % at both, -4.3 % at d0 = dx = 1 m
+    (seeds 0-2 of the seeding jitter: within 1.7 % of one another in each
+    case), so 10 % is 2.3 times the largest difference. It was +22 % at
+    d0 = dx/2 (+1 % to +32 % over three seeds) while c_eq was Takahashi's
+    i_cr^-1(S), the load of a flow at rest: a flow loaded to it stalled under
+    its yield, settled where it took the soil up and was taken up again, a
+    churn whose outcome the particle size and the seed decided; c_eq as the
+    load a moving flow keeps (less its drag slope) made it converge. At
+    d0 = dx = 4 m (four nodes across the channel) it is -17 %: the grid's,
+    not the particle size's.
     """
-    reference = channel_uptake(2.0, 2.0, COURANT)
-    assert 0.05 < reference <= 0.214 / (1.0 - 0.214)  # a real uptake, within the capacity
-    assert channel_uptake(dx, d0, courant) == pytest.approx(reference, rel=0.25)
+    assert 0.05 < channel_reference <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
+    assert channel_uptake(dx, d0, courant) == pytest.approx(channel_reference, rel=0.10)
 
 
 @pytest.mark.parametrize("film", [0.005, 0.02])
