@@ -172,8 +172,10 @@ def test_channel_uptake_does_not_depend_on_the_particle_size(channel_reference, 
     its yield, settled where it took the soil up and was taken up again, a
     churn whose outcome the particle size and the seed decided; c_eq as the
     load a moving flow keeps (less its drag slope) made it converge. At
-    d0 = dx = 4 m (four nodes across the channel) it is -17 %: the grid's,
-    not the particle size's.
+    d0 = dx = 4 m (four nodes across the channel) it is -17 %: particles
+    that come to rest lay half the soil taken up back on the bed (16.6 of
+    32.5 m3, against 0.5 of 19.7 m3 at 2 m), the rest rule's share at that
+    resolution, not the exchange's.
     """
     assert 0.05 < channel_reference <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
     assert channel_uptake(dx, d0, courant) == pytest.approx(channel_reference, rel=0.10)
