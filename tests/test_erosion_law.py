@@ -149,25 +149,36 @@ def channel_uptake(dx, d0, courant):
     return per_water
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("dx, d0, courant", [(2.0, 1.0, COURANT), (2.0, 2.0, HALF_COURANT)],
-                         ids=["d0=dx/2", "half-step"])
-def test_channel_uptake_does_not_depend_on_the_particle_size(dx, d0, courant):
-    """4 m3/s of water over 2 m of loose soil on a 0.25 channel: the same uptake within 25 %.
+@pytest.fixture(scope="module")
+def channel_reference():
+    """The loose channel's uptake at d0 = dx = 2 m and the default step."""
+    return channel_uptake(2.0, 2.0, COURANT)
 
-    Measured 0.1809 m3 of soil per m3 of water at d0 = dx = 2 m; +14.6 % at
-    d0 = dx/2, +11.6 % at half the step, +5.2 % at d0 = dx = 1 m, -2.9 % at
-    4 m; with deposition by bodies of flow (issue 22) merged in, 0.1665 at
-    d0 = dx and +22 % at d0 = dx/2 (20 Dec 2026). The issue asks 10 %: not
-    met yet. The flow takes up its bed as far
-    as c_eq of each node's steepest descent allows, and the scarps it cuts
-    into the channel's loose soil, steeper than the channel, are resolved
-    differently (the flume above, whose bed is scoured through, converges
-    within 3 %).
+
+@pytest.mark.parametrize("dx, d0, courant", [(2.0, 1.0, COURANT), (2.0, 2.0, HALF_COURANT),
+                                              (2.0, 1.0, HALF_COURANT), (1.0, 1.0, COURANT)],
+                         ids=["d0=dx/2", "half-step", "d0=dx/2,half-step", "d0=dx=1"])
+def test_channel_uptake_does_not_depend_on_the_particle_size(channel_reference, dx, d0,
+                                                             courant):
+    """4 m3/s of water over 2 m of loose soil on a 0.25 channel: the same uptake within 10 %.
+
+    The issue's bound, at two particle sizes and two steps. Measured 20 Dec
+    2026: 0.1599 m3 of soil per m3 of water at d0 = dx = 2 m; -2.5 % at
+    d0 = dx/2, +0.6 % at half the step, +2.3 % at both, -4.3 % at d0 = dx = 1 m
+    (seeds 0-2 of the seeding jitter: within 1.7 % of one another in each
+    case), so 10 % is 2.3 times the largest difference. It was +22 % at
+    d0 = dx/2 (+1 % to +32 % over three seeds) while c_eq was Takahashi's
+    i_cr^-1(S), the load of a flow at rest: a flow loaded to it stalled under
+    its yield, settled where it took the soil up and was taken up again, a
+    churn whose outcome the particle size and the seed decided; c_eq as the
+    load a moving flow keeps (less its drag slope) made it converge. At
+    d0 = dx = 4 m (four nodes across the channel) it is -17 %: particles
+    that come to rest lay half the soil taken up back on the bed (16.6 of
+    32.5 m3, against 0.5 of 19.7 m3 at 2 m), the rest rule's share at that
+    resolution, not the exchange's.
     """
-    reference = channel_uptake(2.0, 2.0, COURANT)
-    assert 0.05 < reference <= 0.214 / (1.0 - 0.214)  # a real uptake, within the capacity
-    assert channel_uptake(dx, d0, courant) == pytest.approx(reference, rel=0.25)
+    assert 0.05 < channel_reference <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
+    assert channel_uptake(dx, d0, courant) == pytest.approx(channel_reference, rel=0.10)
 
 
 @pytest.mark.parametrize("film", [0.005, 0.02])
@@ -294,9 +305,10 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     And the erosion lies in the channels: within one node of a node of
     drainage area 5,000 m2 or more (a channel's flow is two or three nodes
     wide; D8 gives its area to one of them). Measured 20 Dec 2026
-    (benchmarks/bench_churn.py): 108-110 m3 of soil entrained for a net bed
-    loss of 9.2-9.7 m3, 11-12 times (two runs of the same setup gave 11.1
-    and 11.9, a difference not traced), against 160 for 9.3 (17 times) before c_eq became what
+    (benchmarks/bench_churn.py): 108.2 m3 of soil entrained for a net bed
+    loss of 9.72 m3, 11.1 times, bit for bit on one and two threads (the
+    11.9 once quoted beside it was a stale numba cache:
+    physics/kernel_cache.py), against 160 for 9.3 (17 times) before c_eq became what
     a flow can carry and keep moving (issue 23); 98 % of the erosion within
     one node of the channels (97 % before), 27 % on the channel nodes
     themselves (36 %). The test holds 13 times, what is measured now, not
