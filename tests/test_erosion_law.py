@@ -304,17 +304,20 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
 
     And the erosion lies in the channels: within one node of a node of
     drainage area 5,000 m2 or more (a channel's flow is two or three nodes
-    wide; D8 gives its area to one of them). Measured 20 Dec 2026
-    (benchmarks/bench_churn.py): 108.2 m3 of soil entrained for a net bed
-    loss of 9.72 m3, 11.1 times, bit for bit on one and two threads (the
-    11.9 once quoted beside it was a stale numba cache:
-    physics/kernel_cache.py), against 160 for 9.3 (17 times) before c_eq became what
-    a flow can carry and keep moving (issue 23); 98 % of the erosion within
-    one node of the channels (97 % before), 27 % on the channel nodes
-    themselves (36 %). The test holds 13 times, what is measured now, not
-    the issue's aim (1.5): the rest of the churn is the DEM's whole-metre
-    terraces, the flow laying soil on the flats and taking it up below the
-    next riser (docs/model.md Section 6b).
+    wide; D8 gives its area to one of them), and most of it on those nodes.
+    Measured 20 Dec 2026 (benchmarks/bench_churn.py), with the runoff on the
+    grid (the default ``runoff_model="grid"``: the hillslopes' films stay a
+    sheet, which their shear cannot make erode): 227.5 m3 of soil entrained
+    for a net bed loss of 46.6 m3 (4.9 times; 46.1 m3 of soil left through
+    the outlet), 100 % of the erosion within one node of the channels, 62 %
+    on the channel nodes themselves. With the rain's particles
+    (``runoff_model="particles"``): 108.2 m3 for 9.72 (11.1 times), 98 %
+    and 27 %; before c_eq became what a flow can carry and keep moving, 160
+    for 9.3 (17 times). The test holds 6 times, not the issue's aim (1.5):
+    the rest is local churn in the channels (174 of the 379 m3 the bed lost
+    and regained), where the DEM's whole-metre terraces make the flow lay
+    soil on the flats and take it up below the next riser (docs/model.md
+    Section 6b).
     """
     grid, flow, area = rain_on_hugo_site("shear")
     budget = flow.budget
@@ -325,8 +328,10 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     assert lost[hillslope].sum() <= 0.01 * hillslope.sum()
     net = budget.soil.initial_bed - budget.soil.bed
     assert net > 0.0
-    assert budget.soil.entrained <= 13.0 * net
+    assert budget.soil.entrained <= 6.0 * net
     eroded = grid.at_node["debris_flow__erosion_depth"]
-    near = binary_dilation((area >= 5000.0).reshape(grid.shape), np.ones((3, 3))).ravel()
-    assert eroded[near].sum() > 0.9 * eroded.sum()
+    channel = area >= 5000.0
+    near = binary_dilation(channel.reshape(grid.shape), np.ones((3, 3))).ravel()
+    assert eroded[near].sum() > 0.95 * eroded.sum()
+    assert eroded[channel].sum() > 0.5 * eroded.sum()
     assert budget.relative_error < 1e-9
