@@ -253,11 +253,11 @@ def test_ponded_water_in_a_pit_comes_to_rest_and_the_run_says_so():
     """Rain on a closed bowl drains into a pond whose surface is flat and still.
 
     10 minutes of 60 mm/hr, then :meth:`run_until_rest` (the sheet is still
-    once less than 1 % of the rain runs faster than 1 cm/s): it reports rest
-    after 29 minutes; 10 minutes on, the pond (deeper than 1 mm) is level to
-    0.3 mm and its deep part (> 0.1 m) moves at 1.2e-3 m/s at most, fed by the
-    films that still drain off the bowl's sides; every m3 of the rain is on
-    the grid.
+    once less than 5 % of the rain runs faster than 5 cm/s): it reports rest
+    within the hour; 39 minutes after the rain, the pond (deeper than 1 mm) is
+    level to 0.3 mm and its deep part (> 0.1 m) moves at 1.2e-3 m/s at most,
+    fed by the films that still drain off the bowl's sides; every m3 of the
+    rain is on the grid.
     """
     grid = bowl_grid()
     flow = DebrisFlowParticles(grid, manning_n=MANNING, rainfall_intensity=60.0,
@@ -267,7 +267,8 @@ def test_ponded_water_in_a_pit_comes_to_rest_and_the_run_says_so():
     flow.rainfall_intensity = 0.0
     elapsed, at_rest = flow.run_until_rest(3600.0, dt=60.0)
     assert at_rest and elapsed < 3600.0
-    flow.run_one_step(600.0)
+    if flow.time < 600.0 + 39 * 60.0:
+        flow.run_one_step(600.0 + 39 * 60.0 - flow.time)
     depth = flow.runoff_depth
     pond = depth > 1e-3
     surface = grid.at_node["topographic__elevation"] + depth
@@ -362,3 +363,29 @@ def test_an_intense_storm_on_a_real_dem_does_not_depend_on_the_sheets_step():
     coarse, fine = run(STEP_FACTOR), run(STEP_FACTOR / 2)
     print(f"hugo_site, 60 mm/hr: out at 10, 20 min and peak minute {coarse} / half step {fine}")
     np.testing.assert_allclose(fine, coarse, rtol=0.02)
+
+
+@pytest.mark.slow
+def test_runoff_on_a_real_dem_comes_to_rest_and_the_run_says_so():
+    """hugo_site, 50 mm/hr for 10 minutes, then :meth:`run_until_rest`: it reports rest once
+    less than 5 % of the rain runs faster than 5 cm/s (issue 21's measure of still
+    runoff), 65 minutes after the rain (measured; ``OverlandFlow`` has 31 % of the rain
+    faster than that 20 minutes after it, we 29 %); what is left lies in the DEM's pits and
+    films, every m3 of the rain accounted for."""
+    from overland_reference import STILL_SPEED, dem_grid
+
+    grid = dem_grid(HUGO)[0]
+    grid.add_zeros("soil__depth", at="node")
+    flow = DebrisFlowParticles(grid, manning_n=0.05, rainfall_intensity=50.0,
+                               diffusion_coefficient=0.0)
+    flow.run_one_step(600.0)
+    flow.rainfall_intensity = 0.0
+    elapsed, at_rest = flow.run_until_rest(7200.0, dt=60.0)
+    water = flow.budget.water
+    fast = flow.runoff_depth[flow.runoff_speed > STILL_SPEED].sum() * grid.dx ** 2
+    print(f"hugo_site at rest after {elapsed:.0f} s: {fast / water.added:.3f} of the rain "
+          f"faster than {STILL_SPEED} m/s, {water.outflow / water.added:.3f} out")
+    assert at_rest and 1800.0 < elapsed < 7200.0
+    assert fast < 0.05 * water.added
+    assert water.runoff > 0.0 and flow.number_of_particles == 0
+    assert flow.budget.relative_error < 1e-12

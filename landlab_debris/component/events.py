@@ -23,12 +23,16 @@ from ..grid.validate import require_number
 #: (tests/test_rest_and_motion.py), runoff still draining runs at 0.05 m/s and
 #: more (the speed by which the runoff tests count water as moving).
 STILL_WATER_SPEED = 0.01
-#: Share of the water that entered the model (``budget.water.added``) that the
-#: grid's sheet of runoff may still run faster than :data:`STILL_WATER_SPEED`
-#: and count as still: a draining film's recession has no end (its speed falls
-#: as its depth to the power 2/3), so the sheet is still once what moves is a
-#: trickle; ponds in pits are still.
-STILL_SHEET_SHARE = 0.01
+#: The grid's sheet of runoff counts as still once less than
+#: :data:`STILL_SHEET_SHARE` of the water that entered the model
+#: (``budget.water.added``) runs faster than :data:`STILL_SHEET_SPEED` (m/s) in
+#: it: issue 21's measure of still runoff, by which ``OverlandFlow``'s water
+#: is judged too. A draining film's recession has no end (its speed falls as
+#: its depth to the power 2/3: on hugo_site 1 % of a 10-minute storm still runs
+#: faster than 1 cm/s three hours later), so a sheet whose moving part is a
+#: trickle is still; ponds in pits are still.
+STILL_SHEET_SHARE = 0.05
+STILL_SHEET_SPEED = 0.05
 
 
 class RestRun(NamedTuple):
@@ -50,7 +54,7 @@ class EventsMixIn:
         and a pond in a pit stays as particles. The grid's sheet of runoff
         (``runoff_model="grid"``) moves while more than
         :data:`STILL_SHEET_SHARE` of the water that entered runs faster
-        than :data:`STILL_WATER_SPEED` in it.
+        than :data:`STILL_SHEET_SPEED` in it.
         """
         if self._sheet_moves():
             return True
@@ -63,7 +67,7 @@ class EventsMixIn:
         """Whether the grid's sheet of runoff still moves (:attr:`is_moving`)."""
         if self._rain.sheet is None or not self._rain.sheet_holds_water:
             return False
-        fast = self.runoff_speed > STILL_WATER_SPEED
+        fast = self.runoff_speed > STILL_SHEET_SPEED
         moving = float(self._rain.pending_depth[fast].sum()) * self._rain.cell_area
         return moving > STILL_SHEET_SHARE * self._added_water
 
