@@ -389,3 +389,29 @@ def test_runoff_on_a_real_dem_comes_to_rest_and_the_run_says_so():
     assert fast < 0.05 * water.added
     assert water.runoff > 0.0 and flow.number_of_particles == 0
     assert flow.budget.relative_error < 1e-12
+
+
+@pytest.mark.slow
+def test_the_tilted_v_catchment_drains_as_overland_flow_does():
+    """The tilted V-catchment of the overland-flow benchmarks (two 800 x 1000 m planes at
+    0.05 into a 20 m channel at 0.02, n 0.015 and 0.15, 10.8 mm/hr for 90 minutes,
+    watched for 3 hours): volume out at the storm's end and at twice its length within
+    15 % of ``OverlandFlow``'s and its peak within 1 % of the equilibrium discharge, the
+    rain on the whole catchment (4.86 m3/s).
+
+    Measured: 0.661 / 0.968 of the rain against 0.599 / 0.963 (1.10 / 1.005), peak
+    4.8598 against 4.8595 m3/s.
+    """
+    from overland_reference import TILTED_V_STORM, run_overland_flow, run_particles, tilted_v_grid
+
+    grid, _, manning = tilted_v_grid()
+    ours = run_particles(grid, TILTED_V_STORM, manning_n=manning, interval=60.0)
+    reference = run_overland_flow(tilted_v_grid()[0], TILTED_V_STORM, mannings_n=manning,
+                                  interval=60.0)
+    storm = TILTED_V_STORM
+    for t in (storm.duration, 2.0 * storm.duration):
+        assert ours.outflow_fraction_at(t) == pytest.approx(reference.outflow_fraction_at(t),
+                                                            rel=0.15), t
+    equilibrium = storm.intensity * MM_PER_HR * grid.number_of_core_nodes * grid.dx ** 2
+    assert ours.peak_discharge == pytest.approx(equilibrium, rel=0.01)
+    assert abs(ours.imbalance) < 1e-9 * ours.rain_volume
