@@ -415,3 +415,22 @@ def test_the_tilted_v_catchment_drains_as_overland_flow_does():
     equilibrium = storm.intensity * MM_PER_HR * grid.number_of_core_nodes * grid.dx ** 2
     assert ours.peak_discharge == pytest.approx(equilibrium, rel=0.01)
     assert abs(ours.imbalance) < 1e-9 * ours.rain_volume
+
+
+def test_a_dry_spell_does_not_carry_the_next_rain_ahead():
+    """A cumulative rainfall after a day without water flows as it would at the start.
+
+    The sheet is routed from the last rain time on; while it holds no water nothing is
+    routed, so water that lands on it after a dry spell starts from then (the same, to
+    the bit, as on a new component), not a day ahead.
+    """
+    first = DebrisFlowParticles(plane_grid(0.1, 10.0), manning_n=MANNING)
+    first.add_rainfall(10.0)
+    first.run_one_step(600.0)
+    later = DebrisFlowParticles(plane_grid(0.1, 10.0), manning_n=MANNING)
+    later.run_one_step(86400.0)
+    later.add_rainfall(10.0)
+    later.run_one_step(600.0)
+    assert later.runoff_steps == first.runoff_steps > 0
+    np.testing.assert_array_equal(later.runoff_depth, first.runoff_depth)
+    assert later.budget.water.outflow == first.budget.water.outflow

@@ -64,6 +64,7 @@ class Sheet:
         #: fraction of a cell's crossing time that one step of the sheet lasts
         self.step_factor = STEP_FACTOR
         self.time = 0.0  # s: the sheet has been routed until then
+        self.dry = not depth.any()  # whether it held no water at the end of its last routing
         self.outflow = 0.0  # m3 that left through open boundaries
         self.outflow_rate = 0.0  # m3/s over the last routing
         self.steps = 0
@@ -71,6 +72,12 @@ class Sheet:
     def route(self, until, bed, manning, node_code, raster, grav_accel):
         """Advance the sheet from :attr:`time` to ``until`` (s) over the bed elevation
         ``bed`` (m); returns the volume (m3) that left through the open boundaries."""
+        if self.dry:
+            # nothing flowed since the last routing: the water on it now (rain of
+            # the last interval, a cumulative rainfall) starts from here
+            self.time = max(self.time, until)
+            self.dry = not self.depth.any()
+            return 0.0
         duration = until - self.time
         if duration <= 0.0:
             return 0.0
@@ -78,6 +85,7 @@ class Sheet:
                                   node_code, raster, float(duration),
                                   (float(grav_accel), float(self.step_factor)), self._limit)
         self.time = until
+        self.dry = not self.depth.any()
         self.outflow += left
         self.outflow_rate = left / duration
         self.steps += steps
@@ -117,7 +125,7 @@ class Sheet:
     def save_state(self):
         """The faces' discharges and the outflow so far (the depth is the rain's)."""
         return {"flux_x": self.flux_x.copy(), "flux_y": self.flux_y.copy(), "time": self.time,
-                "outflow": self.outflow, "outflow_rate": self.outflow_rate}
+                "dry": self.dry, "outflow": self.outflow, "outflow_rate": self.outflow_rate}
 
     def restore_state(self, state):
         """Set the faces and the outflow from a dict of :meth:`save_state`, checked first."""
@@ -125,11 +133,12 @@ class Sheet:
 
         checked = require_state(state, "rain sheet",
                                 {"flux_x": self.flux_x.shape, "flux_y": self.flux_y.shape},
-                                numbers={"time": float, "outflow": float,
+                                numbers={"time": float, "dry": bool, "outflow": float,
                                          "outflow_rate": float})
         self.flux_x[:] = checked["flux_x"]
         self.flux_y[:] = checked["flux_y"]
         self.time = checked["time"]
+        self.dry = checked["dry"]
         self.outflow = checked["outflow"]
         self.outflow_rate = checked["outflow_rate"]
 
