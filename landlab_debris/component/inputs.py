@@ -80,11 +80,10 @@ class InputsMixIn:
         for name in (RELEASE, WATER):
             if name in grid.at_node:
                 self._seed(name)
-        stopped = self._rain.holds_back and not self._rain.falls(flux)
-        if self._rain.sheet is not None:
-            # the grid's sheet drains on its own: only a cumulative rainfall
-            # is handed over at once, where the particles need it
-            stopped = False
+        # (the grid's sheet drains on its own: only a cumulative rainfall is
+        # handed over at once, where the particles need it)
+        stopped = (self._rain.sheet is None and self._rain.holds_back
+                   and not self._rain.falls(flux))
         if self._rain.take_poured() or stopped:
             # a cumulative rainfall (add_rainfall) fell before this call, or
             # the rain has stopped: what the cells hold back enters now

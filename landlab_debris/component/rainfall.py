@@ -12,6 +12,7 @@ and becomes particles where it gathers, meets loose soil or would erode.
 import numpy as np
 
 from ..grid.runoff import erodes
+from ..physics.shear_rates import critical_shear_stress
 from ..solver.particles import VX, VY, X, Y
 from .parameters import _value
 
@@ -170,10 +171,13 @@ class RainfallMixIn:
         vx, vy = rain.sheet.velocity_at(nodes, raster)
         exchange = {"law": self._options["erosion_law"]}
         if exchange["law"] == "shear":
-            strength = self._bed_critical_shear_stress / self._options["water_density"]
-            layer = (ph.max_concentration * ph.bed_layer_thickness * ph.density_ratio
-                     * ph.grav_accel * self._bed_critical_slope)
-            exchange.update(critical=(strength + layer)[nodes], manning=self._manning_n[nodes],
+            # the in-situ bed's, under clear water (no load: only its top layer's weight)
+            strength = self._bed_critical_shear_stress[nodes] / self._options["water_density"]
+            critical = critical_shear_stress(strength, 0.0, 0.0, 1.0,
+                                             self._bed_critical_slope[nodes], ph.bed_saturation,
+                                             ph.bed_layer_thickness, ph.max_concentration,
+                                             ph.density_ratio, ph.grav_accel)
+            exchange.update(critical=critical, manning=self._manning_n[nodes],
                             grav_accel=ph.grav_accel, coefficient=ph.erosion_coefficient)
             descent = None
         else:

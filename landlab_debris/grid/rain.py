@@ -105,12 +105,13 @@ class Rain:
                                               low_open=True)
         self._pending = np.zeros(grid.number_of_nodes)
         self._wet_depth = np.zeros(grid.number_of_nodes)  # work array of join()
-        self._still = None  # zero velocities of rain that waited on its cell (join())
         self._model = require_choice("runoff_model", model, {"particles", "grid"})
         self._handover_depth = None if handover_depth is None else require_number(
             "runoff_handover_depth", handover_depth, low=0.0, low_open=True)
         #: the runoff on the grid (runoff_model "grid"), or None
         self.sheet = Sheet(self._pending, grid.shape) if self._model == "grid" else None
+        # the velocity of rain that waited on its cell: none (join())
+        self._still = np.zeros(grid.number_of_nodes) if self.sheet is None else None
         self._any_pending = False  # nothing to scan for until rain has fallen
         self._poured = False  # a cumulative rainfall waits to be seeded
 
@@ -303,8 +304,6 @@ class Rain:
         """Velocity (m/s, per node) of the runoff that joins at the ``covered`` nodes: the
         sheet's, or none for rain that waited on its cell."""
         if self.sheet is None:
-            if self._still is None:
-                self._still = np.zeros(self._pending.size)
             return self._still, self._still
         vx = np.zeros(self._pending.size)
         vy = np.zeros(self._pending.size)
