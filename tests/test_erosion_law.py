@@ -307,14 +307,14 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     wide; D8 gives its area to one of them), and most of it on those nodes.
     Measured 20 Dec 2026 (benchmarks/bench_churn.py), with the runoff on the
     grid (the default ``runoff_model="grid"``: the hillslopes' films stay a
-    sheet, which their shear cannot make erode): 227.5 m3 of soil entrained
-    for a net bed loss of 46.6 m3 (4.9 times; 46.1 m3 of soil left through
-    the outlet), 100 % of the erosion within one node of the channels, 62 %
+    sheet, which their shear cannot make erode): 221.8 m3 of soil entrained
+    for a net bed loss of 48.9 m3 (4.5 times; 48.3 m3 of soil left through
+    the outlet), 100 % of the erosion within one node of the channels, 58 %
     on the channel nodes themselves. With the rain's particles
     (``runoff_model="particles"``): 108.2 m3 for 9.72 (11.1 times), 98 %
     and 27 %; before c_eq became what a flow can carry and keep moving, 160
     for 9.3 (17 times). The test holds 6 times, not the issue's aim (1.5):
-    the rest is local churn in the channels (174 of the 379 m3 the bed lost
+    the rest is local churn in the channels (169 of the 370 m3 the bed lost
     and regained), where the DEM's whole-metre terraces make the flow lay
     soil on the flats and take it up below the next riser (docs/model.md
     Section 6b).
