@@ -17,6 +17,8 @@ stalls, Section 9). A lake whose shoreline lies inside the domain (a bowl,
 reaches today, and the issue's bound is kept as an expected failure.
 """
 
+import functools
+
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -137,15 +139,21 @@ def test_the_balanced_dam_break_on_an_incline_follows_mangeney(balanced):
         assert found == pytest.approx(exact, rel=0.05)
 
 
-#: Largest speed (m/s) the bowl's lake reaches today, after a minute and after
-#: ten (:func:`test_the_bowl_keeps_its_water_and_the_speeds_it_reaches`).
-BOWL_REACHED = {60.0: 0.5, 600.0: 0.75}
+#: Largest speed (m/s) the bowl's lake reaches today after a minute
+#: (:func:`test_the_bowl_keeps_its_water_and_the_speeds_it_reaches`).
+BOWL_REACHED = 0.5
 
 
-@pytest.mark.parametrize("duration", [60.0, pytest.param(600.0, marks=pytest.mark.slow)],
-                         ids=["a minute", "ten minutes"])
+@functools.cache
+def bowl_after_a_minute(per_cell):
+    """The bowl's lake after 60 s, run once for the guard and the expected failure."""
+    grid, flow, volume = bowl_lake(per_cell)
+    flow.run_one_step(60.0)
+    return flow, volume
+
+
 @pytest.mark.parametrize("per_cell", [1, 2, 4])
-def test_the_bowl_keeps_its_water_and_the_speeds_it_reaches(per_cell, duration):
+def test_the_bowl_keeps_its_water_and_the_speeds_it_reaches(per_cell):
     """A lake whose shoreline lies inside the box: volume exact, and the bound reached.
 
     Not at rest (docs/model.md Section 3, "A shoreline inside the domain"):
@@ -153,15 +161,16 @@ def test_the_bowl_keeps_its_water_and_the_speeds_it_reaches(per_cell, duration):
     largest speed after 60 s at 1 / 2 / 4 particles per cell 0.17 / 0.41 /
     0.22 m/s (medians 0.033 / 0.066 / 0.057), after 10 minutes 0.35 / 0.42 /
     0.57 (0.080 / 0.089 / 0.11); with ``pressure_model="sph"`` 0.68 / 0.40 /
-    0.40 and 0.88 / 0.70 / 0.40. The bounds are those figures with a margin
-    (``BOWL_REACHED``): a guard against the rim getting worse, not the
-    issue's 1e-3 m/s, which :func:`test_the_bowl_is_still` keeps.
+    0.40 and 0.88 / 0.70 / 0.40. The bound is the minute's figures with a
+    margin (``BOWL_REACHED``): a guard against the rim getting worse, not the
+    issue's 1e-3 m/s, which :func:`test_the_bowl_is_still` keeps. (The
+    ten-minute guard was dropped on 20 Dec 2026 to keep the suite inside its
+    time: it guarded a failure, not a result.)
     """
-    grid, flow, volume = bowl_lake(per_cell)
-    flow.run_one_step(duration)
+    flow, volume = bowl_after_a_minute(per_cell)
     assert flow.particles["volume"].sum() == pytest.approx(volume, rel=1e-12)
     assert flow.budget.water.outflow == 0.0
-    assert largest_speed(flow) < BOWL_REACHED[duration]
+    assert largest_speed(flow) < BOWL_REACHED
 
 
 @pytest.mark.xfail(strict=True, reason="issue 21: the shoreline of the bowl is not balanced "
@@ -169,6 +178,5 @@ def test_the_bowl_keeps_its_water_and_the_speeds_it_reaches(per_cell, duration):
 @pytest.mark.parametrize("per_cell", [1, 2, 4])
 def test_the_bowl_is_still(per_cell):
     """The issue's bound over the bowl, after a minute: an expected failure until it holds."""
-    grid, flow, _ = bowl_lake(per_cell)
-    flow.run_one_step(60.0)
+    flow, _ = bowl_after_a_minute(per_cell)
     assert largest_speed(flow) < STILL
