@@ -136,9 +136,18 @@ def square_layer(nodes, thickness, node_x, node_y, dx, particle_volume, jitter, 
     fx, fy = _cell_sites(count[owner], site)
     spacing = dx / np.sqrt(count[owner])
     shift = jitter * spacing * (2.0 * rng.random((2, owner.size)) - 1.0)
-    x = node_x[owner] - 0.5 * dx + fx * dx + shift[0]
-    y = node_y[owner] - 0.5 * dx + fy * dx + shift[1]
+    # A rank-1 lattice of k sites keeps only dx/(2k) of its cell from the edge,
+    # less than the jitter for k > 11: a shift that would leave the cell is
+    # taken the other way (a particle seeded in a wall cell could never move).
+    x = _jittered(node_x[owner] - 0.5 * dx, fx * dx, shift[0], dx)
+    y = _jittered(node_y[owner] - 0.5 * dx, fy * dx, shift[1], dx)
     return x, y, (volume / count)[owner], nodes[owner]
+
+
+def _jittered(cell_start, site, shift, dx):
+    """``cell_start + site + shift``, or ``- shift`` where that leaves the cell."""
+    inside = (site + shift >= 0.0) & (site + shift < dx)
+    return cell_start + site + np.where(inside, shift, -shift)
 
 
 def _cell_sites(k, j):
