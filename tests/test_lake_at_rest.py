@@ -72,17 +72,43 @@ def largest_speed(flow):
     return float(np.hypot(p["vx"], p["vy"]).max())
 
 
-CASES = [(0.01, 1), (0.01, 2), (0.01, 4), (0.05, 1), (0.05, 2), (0.2, 1), (0.2, 2)]
+CASES = [(g, k) for g in (0.01, 0.05, 0.2) for k in (1, 2, 4)]
+
+
+@functools.cache
+def _lake(gradient, per_cell):
+    grid, flow, volume = tilted_lake(gradient, per_cell)
+    return {"flow": flow, "volume": volume, "speed": {}}
+
+
+def tilted_lake_after(gradient, per_cell, duration):
+    """The lake of :func:`tilted_lake` and its largest speed after ``duration`` s.
+
+    One lake per case, run on from a minute to ten (the relaxation of the
+    deepest, 18 particles per cell, takes longest); the speed at each time is
+    kept when it is reached, whatever order the tests ask in.
+    """
+    lake = _lake(gradient, per_cell)
+    flow = lake["flow"]
+    for time in (60.0, 600.0):
+        if time > duration:
+            break
+        if time not in lake["speed"]:
+            flow.run_one_step(time - flow.time)
+            lake["speed"][time] = largest_speed(flow)
+    return lake, lake["speed"][duration]
 
 
 @pytest.mark.parametrize("duration", [60.0, pytest.param(600.0, marks=pytest.mark.slow)],
                          ids=["a minute", "ten minutes"])
 @pytest.mark.parametrize("gradient, per_cell", CASES)
 def test_tilted_lake_is_still(gradient, per_cell, duration):
-    grid, flow, volume = tilted_lake(gradient, per_cell)
-    flow.run_one_step(duration)
-    assert largest_speed(flow) < STILL
-    assert flow.particles["volume"].sum() == pytest.approx(volume, rel=1e-12)
+    lake, speed = tilted_lake_after(gradient, per_cell, duration)
+    flow = lake["flow"]
+    print(f"lake over {gradient:.0%} at {per_cell} per cell, after {duration:g} s: "
+          f"largest speed {speed:.1e} m/s")
+    assert speed < STILL
+    assert flow.particles["volume"].sum() == pytest.approx(lake["volume"], rel=1e-12)
     assert flow.budget.water.outflow == 0.0
 
 

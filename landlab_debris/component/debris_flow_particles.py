@@ -252,7 +252,7 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
         relax each new batch of particles inside the cells it was seeded in,
         before it joins the flow at rest; it stops earlier once the batch is
         in equilibrium (every pressure acceleration below 3e-6 g; a 20 x 20
-        cell lake takes 850-2,100 steps). Fewer steps cost less and leave
+        cell lake takes 850-5,200 steps). Fewer steps cost less and leave
         a little sloshing (below 500, a lake at 2 or 3 particles per cell
         moves at about 1e-2 m/s). 0 skips the relaxation.
     seed_jitter : float, optional
@@ -385,7 +385,7 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
         smoothing_length=None,
         yield_exponent=0.01,
         settle_time=0.1,
-        relaxation_steps=2000,
+        relaxation_steps=8000,
         seed_jitter=0.15,
         seed=0,
         arrival_depth=0.1,

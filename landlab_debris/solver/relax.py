@@ -7,13 +7,15 @@ batch with the solver's own forces and move, before the batch joins the flow.
 import numpy as np
 
 from ..physics.integrate import fire_turn, subtract_layer_pressure
-from .particles import AX, AY, REST_TIME, VX, VY
+from .particles import AX, AY, REST_TIME, VX, VY, X, Y
 
 FIRE_ALPHA_START = 0.1
 #: Relaxation steps without progress (the largest residual falling below
-#: FIRE_PROGRESS of its best) after which it stops. A lake's relaxation stalls
-#: for up to about 500 steps before it goes on converging.
-FIRE_PATIENCE = 600
+#: FIRE_PROGRESS of its best) after which it stops. A small lake's relaxation
+#: stalls for up to about 500 steps before it goes on converging; a deep one's
+#: (a 20 x 20 box tilted 20 %, 18 particles per cell at its deep end) for up
+#: to 2,500, and it reaches its tolerance after 5,000 steps.
+FIRE_PATIENCE = 4000
 FIRE_PROGRESS = 0.95
 FIRE_DT_GROWTH_LIMIT = 4.0
 #: Courant number of the relaxation's first step, whatever the flow's own: a
@@ -68,11 +70,18 @@ class Relaxation:
         dt = self.time_step(batch, RELAX_COURANT)  # FIRE's own, whatever the flow's
         dt_max = FIRE_DT_GROWTH_LIMIT * dt
         best, best_step = np.inf, 0
+        # FIRE's residual rises and falls by tenfold on its way down: where it
+        # stops short of the tolerance, the packing kept is the best one seen
+        lowest, kept = np.inf, np.empty((2, batch.n))
         for step in range(max_steps):
             uphill, a_max = fire_turn(batch.data[VX], batch.data[VY], batch.data[AX],
                                       batch.data[AY], batch.n, alpha)
             if a_max < tolerance * ph.grav_accel:
                 break
+            if a_max < lowest:
+                lowest = a_max
+                kept[0] = batch.data[X, : batch.n]
+                kept[1] = batch.data[Y, : batch.n]
             if a_max < FIRE_PROGRESS * best:
                 best, best_step = a_max, step
             elif step - best_step > FIRE_PATIENCE:
@@ -90,8 +99,18 @@ class Relaxation:
                     alpha *= 0.99
             self.move(batch, dt, surface, node_code, manning, icr_max, gravity_on=False)
             residual_forces()
+        self._keep_lowest(batch, kept, lowest, residual_forces)
         batch.row(VX)[:] = 0.0
         batch.row(VY)[:] = 0.0
         batch.row(REST_TIME)[:] = 0.0
         batch.state[: batch.n] = 0
         return step + 1
+
+    @staticmethod
+    def _keep_lowest(batch, kept, lowest, residual_forces):
+        """Put the batch back in the packing of the ``lowest`` residual if it has moved on."""
+        last = float(np.hypot(batch.data[AX, : batch.n], batch.data[AY, : batch.n]).max())
+        if np.isfinite(lowest) and lowest < last:
+            batch.data[X, : batch.n] = kept[0]
+            batch.data[Y, : batch.n] = kept[1]
+            residual_forces()
