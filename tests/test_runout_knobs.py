@@ -247,18 +247,20 @@ def delivered_over_seeds():
 
 @pytest.mark.slow
 def test_the_demo_spread_over_seeds_is_small(delivered_over_seeds):
-    """The soil past the mouth over three seeds: spread (max - min) / mean below 12 %.
+    """The soil past the mouth over three seeds: spread (max - min) / mean below 5 %.
 
-    Issue 22 asks for 5 %; measured 8.9 % (821.5, 752.0, 767.7 m3; before
-    issue 22: 715.0, 751.3, 722.0 m3, 5.0 %). Not met: the rain's films
-    carry particles along chaotic paths (docs/parameters.md, Round-off), and
-    this bound only guards against a spread growing further.
+    Issue 22's bound. Measured on 20 Dec 2026: 774.7, 753.0, 765.3 m3 (2.8 %).
+    It was 8.9 % (821.5, 752.0, 767.7) while the relaxation of step 1's release
+    stopped after 600 steps without progress (a standard deviation of 4.0 %
+    over seeds 0-5 then, 1.7 % with 1,500 steps): the release's seeding
+    noise, left in its packing, grew into a different deposit for each seed.
+    The paths stay chaotic (docs/parameters.md, Round-off).
     """
     delivered = delivered_over_seeds
     spread = np.ptp(delivered) / delivered.mean()
     print(f"two-step demo, soil past the mouth over seeds {SEEDS}: {np.round(delivered, 1)} m3, "
           f"mean {delivered.mean():.1f}, spread (max - min) / mean {spread:.1%}")
-    assert spread < 0.12
+    assert spread < 0.05
 
 
 @pytest.mark.slow
@@ -272,16 +274,16 @@ def test_the_demo_does_not_depend_on_the_calls(delivered_over_seeds, call):
 
 @pytest.mark.slow
 def test_the_demo_does_not_depend_on_the_step(delivered_over_seeds):
-    """courant_number 0.2 against the default 0.4: means over three seeds within 6 %.
+    """courant_number 0.2 against the default 0.4: means over three seeds within 3 %.
 
-    Issue 22 asks for 3 %; measured +3.4 % (806.7 against 780.4 m3), inside
-    the seeds' own spread (8.9 %), so the bound is the seeds' scatter of a
-    mean of three (about 9 % / sqrt(3) ~ 5 %) with a little to spare.
+    Issue 22's bound. Measured on 20 Dec 2026: 797.9, 749.3, 767.0 m3, mean
+    771.4 against 764.3 (+0.9 %); +3.4 % before the relaxation's patience
+    (above).
     """
     delivered = np.array([two_step(seed=seed, courant_number=0.2) for seed in SEEDS])
     print(f"courant_number 0.2: {np.round(delivered, 1)} m3, mean {delivered.mean():.1f} "
           f"(0.4: mean {delivered_over_seeds.mean():.1f})")
-    assert delivered.mean() == pytest.approx(delivered_over_seeds.mean(), rel=0.06)
+    assert delivered.mean() == pytest.approx(delivered_over_seeds.mean(), rel=0.03)
 
 
 def test_seed_spread_reports_the_spread_over_seeds_in_one_call():
