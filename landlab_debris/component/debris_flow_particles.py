@@ -432,7 +432,7 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
                         self._physics.max_concentration, config.bed_saturation,
                         loose=grid.at_node[LOOSE].copy())
         self._rain = config.rain
-        self._start_budget()
+        self._start_inputs()
         self._time = 0.0
         self._event_start = 0.0
         self._clock = np.zeros(1)

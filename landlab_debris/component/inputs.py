@@ -1,11 +1,16 @@
 """What enters the flow of :class:`.DebrisFlowParticles`, and the budget that counts it.
 
 At the start of each call the source fields (``debris_flow__release_thickness``,
-``surface_water__depth``) become particles at the core nodes
-(:func:`.sources.take_source`), a change another component made to
-``soil__depth`` is taken in as external, and rain held back on the cells
-enters once it has stopped or after a cumulative rainfall. Each input is
-counted, so that :attr:`InputsMixIn.budget` closes to round-off.
+and ``surface_water__depth`` with ``runoff_model="particles"``) become
+particles at the core nodes (:func:`.sources.take_source`), a change another
+component made to ``soil__depth`` is taken in as external, and rain held back
+on the cells enters once it has stopped or after a cumulative rainfall. With
+``runoff_model="grid"``, ``surface_water__depth`` is the grid's sheet of
+runoff: written at construction and at the end of every call, and what
+another component changed there since (a rise: water added; a fall: water
+removed, e.g. by infiltration) is taken onto the sheet
+(:meth:`InputsMixIn._take_surface_water`). Each input is counted, so that
+:attr:`InputsMixIn.budget` closes to round-off.
 """
 
 from ..grid.fields import RELEASE, WATER
@@ -16,15 +21,22 @@ from ..solver.budget import Budget, VolumeBudget
 class InputsMixIn:
     """The inputs of :class:`.DebrisFlowParticles`: source fields, external change, budget."""
 
-    def _start_budget(self):
-        """Count from the bed as it is now, with nothing added yet."""
+    def _start_inputs(self):
+        """Count from the bed as it is now, with nothing added yet; with the grid's sheet,
+        the water in ``surface_water__depth`` (added if missing) joins it at once."""
         self._initial_bed_soil = self._bed.soil_volume()
         self._initial_bed_water = self._bed.water_volume()
         self._added_water = 0.0
+        self._removed_water = 0.0
         self._external_soil = 0.0
         self._external_water = 0.0
         self._released_soil = 0.0
         self._released_water = 0.0
+        if self._rain.sheet is not None:
+            if WATER not in self._grid.at_node:
+                self._grid.add_zeros(WATER, at="node")
+            self._take_surface_water()
+            self._rain.write_surface_water(self._grid.at_node[WATER])
 
     @property
     def budget(self):
@@ -56,6 +68,7 @@ class InputsMixIn:
             deposited=s.deposited_water,
             pending=self._rain.pending_volume if self._rain.sheet is None else 0.0,
             runoff=0.0 if self._rain.sheet is None else self._rain.pending_volume,
+            removed=self._removed_water,
         )
         return Budget(soil=soil, water=water)
 
@@ -78,7 +91,9 @@ class InputsMixIn:
         self._external_soil += soil_change
         self._external_water += water_change
         for name in (RELEASE, WATER):
-            if name in grid.at_node:
+            if name == WATER and self._rain.sheet is not None:
+                self._take_surface_water()  # (the field is the sheet: no particles)
+            elif name in grid.at_node:
                 self._seed(name)
         # (the grid's sheet drains on its own: only a cumulative rainfall is
         # handed over at once, where the particles need it)
@@ -88,6 +103,14 @@ class InputsMixIn:
             # a cumulative rainfall (add_rainfall) fell before this call, or
             # the rain has stopped: what the cells hold back enters now
             self._seed_rain(release=not self._rain.falls(flux))
+
+    def _take_surface_water(self):
+        """With the grid's sheet: what another component changed in ``surface_water__depth``
+        since it was last written joins the sheet (a rise, ``budget.water.added``) or is
+        taken off it (a fall, ``budget.water.removed``): :meth:`.Rain.take_surface_water`."""
+        added, removed = self._rain.take_surface_water(self._grid.at_node[WATER])
+        self._added_water += added
+        self._removed_water += removed
 
     def _seed(self, name):
         """Turn a source field into particles at core nodes, and zero it there."""

@@ -8,7 +8,7 @@ solver, in the node arrays that :meth:`OutputsMixIn._grid_arrays` hands it.
 
 import numpy as np
 
-from ..grid.fields import LOOSE
+from ..grid.fields import LOOSE, WATER
 from ..grid.raster import flow_at_nodes
 from .parameters import _node_array, _value
 from ..solver.arrays import GridArrays
@@ -83,6 +83,9 @@ class OutputsMixIn:
         fields[LOOSE][:] = self._bed.loose
         flow_at_nodes(self._solver, self._node_code, fields["debris_flow__flow_depth"],
                       fields["debris_flow__speed"], fields["debris_flow__soil_concentration"])
+        if self._rain.sheet is not None:
+            # surface_water__depth is the sheet (the particles' depth is flow_depth's)
+            self._rain.write_surface_water(fields[WATER])
         # The event maps (maxima, arrival) are raised at every sub-step from
         # the particles (.physics.records.raise_event_records), and only there: folding in
         # the node map above at the end of each call made them depend on how

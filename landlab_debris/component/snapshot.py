@@ -20,7 +20,9 @@ class SnapshotMixIn:
     #: Float counters of the component: time, event start and the budget's inputs.
     STATE_COUNTERS = ("time", "event_start", "initial_bed_soil", "initial_bed_water",
                       "added_water", "external_soil", "external_water", "released_soil",
-                      "released_water")
+                      "released_water", "removed_water")
+    #: Counters a state saved before they were kept may lack, and their value then.
+    _NEWER_COUNTERS = {"removed_water": 0.0}
     #: Keyword arguments with no public property of their own name.
     _PARAMETER_GETTERS = {
         "kernel_support": attrgetter("_physics.kernel_support"),
@@ -72,7 +74,7 @@ class SnapshotMixIn:
         for part in ("counters", "clock", "rng", "solver", "bed", "rain"):
             if part not in state:
                 raise ValueError(f"component state: {part} is missing")
-        counters = require_state(state["counters"], "component",
+        counters = require_state({**self._NEWER_COUNTERS, **state["counters"]}, "component",
                                  numbers={name: float for name in self.STATE_COUNTERS})
         clock = require_state(state, "component", {"clock": self._clock.shape})["clock"]
         rng = random_generator(state["rng"])

@@ -110,6 +110,9 @@ class Rain:
             "runoff_handover_depth", handover_depth, low=0.0, low_open=True)
         #: the runoff on the grid (runoff_model "grid"), or None
         self.sheet = Sheet(self._pending, grid.shape) if self._model == "grid" else None
+        # the sheet's depth as last written into surface_water__depth (the
+        # reference against which another component's change is measured)
+        self._written = np.zeros(grid.number_of_nodes) if self.sheet is not None else None
         # the velocity of rain that waited on its cell: none (join())
         self._still = np.zeros(grid.number_of_nodes) if self.sheet is None else None
         self._any_pending = False  # nothing to scan for until rain has fallen
@@ -241,6 +244,55 @@ class Rain:
         self._pending[:] = depth
         self._any_pending = bool(np.any(self._pending > 0.0))
 
+    def take_surface_water(self, field):
+        """What another component changed in ``field`` (``surface_water__depth``) since
+        :meth:`write_surface_water`, taken onto the sheet (``"grid"`` only).
+
+        A rise joins the sheet (water from outside, handed over at once where
+        the particles need it, as a cumulative rainfall is); a fall takes water
+        off it (another component removed it: infiltration, evaporation).
+        Returns the volumes (m3) that joined and that were taken off, counted
+        from the change of the sheet itself so that the budget closes exactly.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
+        >>> rain = Rain(grid, 0.0, 1.0, 0.005, model="grid")
+        >>> field = grid.add_zeros("surface_water__depth", at="node")
+        >>> field[5] = 0.01                         # water poured on by hand
+        >>> rain.take_surface_water(field)
+        (1.0, 0.0)
+        >>> rain.write_surface_water(field)
+        >>> field[5] -= 0.004                       # infiltration took 4 mm
+        >>> added, removed = rain.take_surface_water(field)
+        >>> round(removed, 12), round(rain.pending_volume, 12)
+        (0.4, 0.6)
+        """
+        core = self._core
+        before = self._pending[core]
+        written = self._written[core]
+        given = field[core]
+        # where the sheet is as it was written (no add() since), it is the field
+        # itself, so that the two stay equal to the bit
+        after = np.where(before == written, given, np.maximum(before + (given - written), 0.0))
+        change = after - before
+        if not change.any():
+            return 0.0, 0.0
+        self._pending[core] = after
+        added = float(change[change > 0.0].sum() * self._area)
+        removed = float(-change[change < 0.0].sum() * self._area)
+        if added > 0.0:
+            self._any_pending = True
+            self._poured = True
+        return added, removed
+
+    def write_surface_water(self, field):
+        """Write the sheet's depth into ``field`` (``surface_water__depth``, in place) and
+        keep it as the reference of :meth:`take_surface_water` (``"grid"`` only)."""
+        field[:] = self._pending
+        self._written[:] = self._pending
+
     def ready(self):
         """Nodes whose pending rain reached ``particle_depth``, and that depth (m).
 
@@ -360,13 +412,17 @@ class Rain:
     def save_state(self):
         """The rain's state: the depth (m) each node holds back, and whether a
         cumulative rainfall (:meth:`add`) waits to be seeded; with the grid's
-        sheet, its state (:meth:`.runoff.Sheet.save_state`) under ``sheet_``.
+        sheet, its state (:meth:`.runoff.Sheet.save_state`) under ``sheet_``,
+        and the depth last written into ``surface_water__depth``
+        (``surface_written``), so that a restored run goes on taking in what
+        another component changed there.
 
         The intensity and the runoff coefficient are parameters of the
         component, saved with them.
         """
         state = {"pending": self._pending.copy(), "poured": self._poured}
         if self.sheet is not None:
+            state["surface_written"] = self._written.copy()
             state.update({f"sheet_{key}": value
                           for key, value in self.sheet.save_state().items()})
         return state
@@ -374,17 +430,26 @@ class Rain:
     def restore_state(self, state):
         """Set the rain from a dict of :meth:`save_state`, checked before anything changes.
 
-        ``poured`` may be missing (files saved before it was kept): False.
+        ``poured`` may be missing (files saved before it was kept): False;
+        ``surface_written`` (the sheet as last written into
+        ``surface_water__depth``) too: the pending depth, as it was written
+        at the end of the last call.
         """
         from .validate import require_state
 
         checked = require_state(state, "rain", {"pending": self._pending.shape})
         if "poured" in state:
             checked.update(require_state(state, "rain", numbers={"poured": bool}))
-        if np.any(checked["pending"] < 0.0):
-            raise ValueError("rain state: pending is negative")
+        if self.sheet is not None and "surface_written" in state:
+            checked.update(require_state(state, "rain",
+                                         {"surface_written": self._pending.shape}))
+        for key in ("pending", "surface_written"):
+            if key in checked and np.any(checked[key] < 0.0):
+                raise ValueError(f"rain state: {key} is negative")
         if self.sheet is not None:
             self.sheet.restore_state({key[len("sheet_"):]: value for key, value in state.items()
                                       if key.startswith("sheet_")})
         self.restore_pending(checked["pending"])
         self._poured = checked.get("poured", False)
+        if self.sheet is not None:
+            self._written[:] = checked.get("surface_written", checked["pending"])

@@ -2,7 +2,7 @@
 
 For each of soil and water (m3)::
 
-    moving + bed + outflow + pending + runoff == initial_bed + added + external
+    moving + bed + outflow + pending + runoff == initial_bed + added + external - removed
 
 ``released``, ``entrained`` and ``deposited`` are the cumulative transfers
 between the bed and the flow; they appear on neither side because they move
@@ -27,7 +27,8 @@ class VolumeBudget:
     initial_bed : float
         In the bed when the component was created.
     added : float
-        Entered from outside: ``surface_water__depth``, rain that ran off
+        Entered from outside: ``surface_water__depth`` (with the grid's sheet:
+        what other components raised it by between calls), rain that ran off
         (pending or seeded), and the water that fills the pores of released
         soil (it moves saturated).
     external : float
@@ -37,6 +38,11 @@ class VolumeBudget:
     runoff : float
         Water flowing on the grid as the sheet of runoff (``runoff_model="grid"``;
         water only): part of the flow, not held back.
+    removed : float
+        Water that other components took off the sheet between calls by
+        lowering ``surface_water__depth`` (``runoff_model="grid"``, where that
+        field is the sheet; e.g. Landlab's ``SoilInfiltrationGreenAmpt``);
+        water they put there by raising it is ``added``. Water only.
     released, entrained, deposited : float
         Cumulative transfers bed -> flow (release, entrainment) and flow -> bed.
         ``released`` is all that a release set moving, the water that
@@ -54,12 +60,13 @@ class VolumeBudget:
     deposited: float
     pending: float = 0.0
     runoff: float = 0.0
+    removed: float = 0.0
 
     @property
     def imbalance(self):
         """What the stores hold beyond what came in (m3); zero to round-off."""
         stores = self.moving + self.bed + self.outflow + self.pending + self.runoff
-        return stores - (self.initial_bed + self.added + self.external)
+        return stores - (self.initial_bed + self.added + self.external - self.removed)
 
     @property
     def relative_error(self):
