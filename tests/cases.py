@@ -100,6 +100,8 @@ def dam_break(particle_spacing, particle_height, times, reservoir=40, length=120
     water[core[grid.x_of_node[core] < dam]] = h_res
     if particle_height is not None:  # None: the component's default
         kwargs["particle_height"] = particle_height
+    # (the reservoir is water particles: with the grid's sheet the field would be the sheet)
+    kwargs.setdefault("runoff_model", "particles")
     flow = DebrisFlowParticles(grid, manning_n=0.0, particle_spacing=particle_spacing, **kwargs)
     depth = grid.at_node["debris_flow__flow_depth"].reshape(grid.shape)
     profiles = []
@@ -166,6 +168,7 @@ def hillside_with_film(film, gradient, **kwargs):
     grid.add_ones("soil__depth", at="node")
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes] = film
+    kwargs.setdefault("runoff_model", "particles")  # the film is water particles
     return grid, DebrisFlowParticles(grid, critical_slope=0.15, **kwargs)
 
 

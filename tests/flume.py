@@ -30,6 +30,7 @@ def run_inflow(grid, duration, inflow_depth=0.05, inflow_at=(105, 112), step=1.0
 
     Returns the component and the outflow soil and water volumes per step.
     """
+    kwargs.setdefault("runoff_model", "particles")  # the inflow is water particles
     flow = DebrisFlowParticles(grid, **kwargs)
     water = grid.at_node["surface_water__depth"]
     core = grid.core_nodes

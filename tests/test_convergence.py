@@ -331,7 +331,7 @@ def test_keywords_and_the_default_particle_height():
     flow = DebrisFlowParticles(grid)
     assert flow.particle_height == 0.5  # no layer yet: DEFAULT_PARTICLE_HEIGHT
     assert flow.smoothing_length == "variable"
-    water = grid.add_zeros("surface_water__depth", at="node")
+    water = grid.at_node["surface_water__depth"]  # the grid's sheet added it, empty
     water[grid.core_nodes[:3]] = [0.4, 1.2, 0.8]
     assert DebrisFlowParticles(grid).particle_height == pytest.approx(2.4 / 100)  # < 1.2 / 4
     wide = flat_grid((8, 8))  # 36 core nodes under 1.2 m: 43.2 m3, 144 particles at 0.3 m

@@ -232,7 +232,7 @@ def channel_uptake(dx, d0, courant):
     """Bed soil taken up per m3 of water poured into the loose channel."""
     grid = loose_channel(dx)
     flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant,
-                               erosion_law="mixing")
+                               erosion_law="mixing", runoff_model="particles")
     per_water = pour(grid, flow, 4.0, 30, 45)
     assert flow.budget.relative_error < 1e-9
     return per_water
@@ -321,7 +321,7 @@ def test_bed_strength_apart_from_runout_friction():
         water = grid.add_zeros("surface_water__depth", at="node")
         beside = core & (np.abs(y - 15.5) >= 8) & (x > 42)
         water[beside] = 0.01
-        flow = DebrisFlowParticles(grid, critical_slope=0.15,
+        flow = DebrisFlowParticles(grid, critical_slope=0.15, runoff_model="particles",
                                    bed_critical_slope=bed_critical_slope, erosion_law="mixing")
         for _ in range(60):
             flow.run_one_step(1.0)

@@ -143,7 +143,8 @@ def test_flume_uptake_does_not_depend_on_the_particle_size(flume_runs, dx, d0, c
 def channel_uptake(dx, d0, courant):
     """Bed soil taken up per m3 of water poured into the loose channel, shear law."""
     grid = loose_channel(dx)
-    flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant)
+    flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant,
+                               runoff_model="particles")
     per_water = pour(grid, flow, 4.0, 30, 45)
     assert flow.budget.relative_error < 1e-9
     return per_water

@@ -37,7 +37,7 @@ def tilted_lake(gradient, per_cell, shape=(20, 20), **kw):
     core = grid.core_nodes
     water[core] = z[core].max() + 1.0 - z[core]
     flow = DebrisFlowParticles(grid, particle_height=1.0 / per_cell, manning_n=0.03,
-                               pressure_model="balanced", **kw)
+                               pressure_model="balanced", runoff_model="particles", **kw)
     return grid, flow, float(water.sum())  # 1 m2 cells
 
 
@@ -61,7 +61,7 @@ def bowl_lake(per_cell, shape=(20, 20), curvature=0.01, level=0.5, **kw):
     core = grid.core_nodes
     water[core] = np.maximum(level - z[core], 0.0)
     flow = DebrisFlowParticles(grid, particle_height=level / per_cell, manning_n=0.03,
-                               pressure_model="balanced", **kw)
+                               pressure_model="balanced", runoff_model="particles", **kw)
     return grid, flow, float(water.sum())  # 1 m2 cells
 
 

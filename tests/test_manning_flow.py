@@ -36,7 +36,7 @@ def draining_sheet(courant, dx=1.0, duration=30.0, particle_spacing=None):
     core = grid.core_nodes
     water[core[(grid.x_of_node[core] >= 10.0) & (grid.x_of_node[core] <= 70.0)]] = DEPTH
     flow = DebrisFlowParticles(grid, manning_n=MANNING, courant_number=courant,
-                               particle_spacing=particle_spacing)
+                               particle_spacing=particle_spacing, runoff_model="particles")
     flow.run_one_step(duration)
     return flow
 

@@ -70,7 +70,8 @@ def test_rain_on_wet_cells_joins_at_once_and_the_particles_stay_fine_enough():
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes] = 0.01
     flow = DebrisFlowParticles(grid, manning_n=0.0, rainfall_intensity=0.0,
-                               rain_particle_depth=HOLD_BACK, particle_height=0.005)
+                               rain_particle_depth=HOLD_BACK, particle_height=0.005,
+                               runoff_model="particles")
     flow.run_one_step(0.5)  # the lake joins the flow
     flow.rainfall_intensity = 1200.0
     flow.run_one_step(59.5)  # to t = 60 s, a rain tick: all of its rain has joined
@@ -103,7 +104,7 @@ def test_still_water_is_still_and_runoff_is_not():
     grid = flat_grid((12, 12))
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes] = 0.5
-    lake = DebrisFlowParticles(grid, particle_height=0.5)
+    lake = DebrisFlowParticles(grid, particle_height=0.5, runoff_model="particles")
     elapsed, at_rest = lake.run_until_rest(60.0, dt=5.0)
     assert at_rest and elapsed == 5.0
     assert not lake.is_moving and lake.moving_volume == pytest.approx(50.0, rel=1e-12)

@@ -23,7 +23,8 @@ def lake_at_rest(per_cell, **keywords):
     grid = flat_grid((22, 22))
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes] = 1.0
-    return grid, DebrisFlowParticles(grid, particle_height=1.0 / per_cell, **keywords)
+    return grid, DebrisFlowParticles(grid, particle_height=1.0 / per_cell,
+                                     runoff_model="particles", **keywords)
 
 
 @pytest.mark.parametrize("per_cell", [1, 1.6, 2, 3, 4])

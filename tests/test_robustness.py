@@ -71,7 +71,8 @@ def test_hard_cases_stay_finite(make):
     make(grid)
     water = grid.add_zeros("surface_water__depth", at="node")
     water[grid.core_nodes[:8]] = 0.02
-    flow = DebrisFlowParticles(grid, critical_slope=0.2, relaxation_steps=20)
+    flow = DebrisFlowParticles(grid, critical_slope=0.2, relaxation_steps=20,
+                               runoff_model="particles")
     assert flow.number_of_particles == 0
     for _ in range(3):
         flow.run_one_step(1.0)

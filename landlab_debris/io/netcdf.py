@@ -78,12 +78,13 @@ _BUDGET_DOC = {
              "released soil)",
     "pending": "rain held back on the cells, not yet turned into particles",
     "runoff": "volume flowing on the grid as the sheet of runoff",
+    "removed": "volume other components took off the sheet of runoff (surface_water__depth)",
     "external": "net change of the bed made by other components",
     "released": "cumulative volume released from the bed",
     "entrained": "cumulative volume entrained from the bed",
     "deposited": "cumulative volume deposited on the bed",
     "imbalance": "moving + bed + outflow + pending + runoff - (initial_bed + added + "
-                 "external)",
+                 "external - removed)",
     "relative_error": "|imbalance| relative to everything that entered the stores",
 }
 
