@@ -58,15 +58,15 @@ class DebrisFlowParticles(ParametersMixIn, InputsMixIn, RainfallMixIn, SteppingM
     when released (``debris_flow__release_thickness``) or entrained by a flow;
     particles held at rest by the yield term join it.
 
-    Material enters at the start of each :meth:`run_one_step`:
-    ``debris_flow__release_thickness`` is taken out of ``soil__depth`` and
-    moves as particles with the bed's concentration (``max_concentration``
-    for in-situ soil), and ``surface_water__depth`` becomes water particles
-    (c = 0); both fields are then set to zero, so that a coupled water
-    component neither loses nor doubles water. Only core nodes release or
-    take water: a positive value of either field on a boundary node (open or
-    closed) raises ``ValueError`` naming the field and the first such node,
-    rather than being left silently in the field.
+    Material enters at the start of each :meth:`run_one_step`: ``debris_flow__release_thickness``
+    is taken out of ``soil__depth``, moves as particles with the bed's concentration
+    (``max_concentration`` for in-situ soil) and is set to zero. ``surface_water__depth`` is the
+    grid's sheet of runoff (``runoff_model="grid"``; the particles' depth is
+    ``debris_flow__flow_depth``), written after each call: what another component raised or
+    lowered there since (infiltration) joins or leaves the sheet (docs/model.md Section 8a).
+    With ``"particles"`` it becomes water particles (c = 0) and is set to zero. Only core
+    nodes release or take water: a positive value of either field on a boundary node raises
+    ``ValueError`` naming the field and the first such node.
 
     Soil and water mix (``diffusion_coefficient`` D > 0): neighbouring
     particles swap equal volumes of mixture as :math:`\partial c/\partial t =

@@ -9,7 +9,10 @@ and seed them.
 
 #: Soil that fails and moves at the next step (taken out of ``soil__depth``).
 RELEASE = "debris_flow__release_thickness"
-#: Water on the surface, seeded as water particles at the next step.
+#: Water on the surface: with ``runoff_model="grid"`` the grid's sheet of runoff (written
+#: after every step; what another component changes there joins or leaves the sheet), with
+#: ``"particles"`` seeded as water particles at the next step. (Its ``doc`` below is
+#: Landlab's own, word for word, as every shared field's; docs/fields.md says the rest.)
 WATER = "surface_water__depth"
 #: Rain (mm/hr) added to the component's ``rainfall_intensity``.
 RAIN = "rainfall__flux"

@@ -1,8 +1,9 @@
 """Source fields into particles: taken off the grid and the bed, seeded, relaxed.
 
 At the start of each :meth:`.DebrisFlowParticles.run_one_step`,
-``debris_flow__release_thickness`` is taken out of the bed and
-``surface_water__depth`` is taken as water (:func:`take_source`); rain joins
+``debris_flow__release_thickness`` is taken out of the bed and, with
+``runoff_model="particles"``, ``surface_water__depth`` is taken as water
+(:func:`take_source`; with the grid's sheet that field is the sheet); rain joins
 once a cell has gathered enough (:meth:`.rain.Rain.ready`). Each layer
 becomes a batch of particles on a lattice (:mod:`.seeding`), relaxed inside
 the cells it came from and added to the flow (:func:`seed_layer`). The
