@@ -281,7 +281,7 @@ class Rain:
             return 0.0, 0.0
         self._pending[core] = after
         added = float(change[change > 0.0].sum() * self._area)
-        removed = float(-change[change < 0.0].sum() * self._area)
+        removed = 0.0 - float(change[change < 0.0].sum() * self._area)  # (never -0.0)
         if added > 0.0:
             self._any_pending = True
             self._poured = True
