@@ -47,7 +47,8 @@ class RainfallMixIn:
     @property
     def runoff_depth(self):
         """Depth (m) of the runoff on each node not yet in the particles, read-only: the
-        grid's sheet with ``runoff_model="grid"``, else the rain each cell holds back."""
+        grid's sheet with ``runoff_model="grid"`` (which the field ``surface_water__depth``
+        holds after each call), else the rain each cell holds back."""
         return self._rain.pending_depth
 
     @property
