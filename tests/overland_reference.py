@@ -163,6 +163,18 @@ class RunoffRecord:
         """Largest interval-mean outflow discharge (m3/s)."""
         return float(self.discharge.max()) if self.discharge.size else 0.0
 
+    def peak_discharge_over(self, window):
+        """Largest mean outflow discharge (m3/s) over consecutive ``window`` s from 0.
+
+        Records at a finer interval give a comparable peak this way (the
+        outflow is interpolated linearly between records).
+        """
+        if not (window > 0.0 and np.isfinite(window)):
+            raise ValueError(f"window: must be finite and > 0, got {window!r}")
+        ends = window * np.arange(int(self.times[-1] / window * (1.0 + 1e-12)) + 1)
+        volume = [self.outflow_fraction_at(t) * self.rain_volume for t in ends]
+        return float(np.max(np.diff(volume) / window))
+
     @property
     def peak_time(self):
         """Middle of the interval of the peak discharge (s)."""
@@ -216,6 +228,62 @@ def dem_grid(path, *, boundaries="watershed"):
     outlet = grid.set_watershed_boundary_condition(z, nodata_value=NODATA,
                                                    return_outlet_id=True)
     return grid, int(np.asarray(outlet).ravel()[0])
+
+
+def coarsened_dem_grid(path, factor=2):
+    """The watershed of :func:`dem_grid` on cells ``factor`` times as wide: block means.
+
+    Each ``factor x factor`` block of the DEM's pixels (from the lower left;
+    a last partial row or column is dropped) becomes one cell with their mean
+    elevation, or NODATA (closed) if any of them is NODATA, so that every
+    coarse cell is terrain; the outlet is the block that holds the fine grid's
+    outlet, opened with ``set_watershed_boundary_condition_outlet_id`` (every
+    other perimeter and NODATA node closed), the same layout as the fine grid.
+
+    Parameters
+    ----------
+    path : str or path-like
+        An ESRI ASCII grid (or any raster GDAL reads).
+    factor : int, optional
+        Cells per side of a block.
+
+    Returns
+    -------
+    grid : RasterModelGrid
+        With ``topographic__elevation``, ``dx`` the DEM's times ``factor``.
+    outlet : int
+        The outlet node.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> hugo = Path(__file__).resolve().parent.parent / "examples/hugo_site/hugo_site.asc"
+    >>> grid, outlet = coarsened_dem_grid(hugo)
+    >>> grid.shape, grid.dx, int(grid.status_at_node[outlet])
+    ((27, 38), 20.0, 1)
+    """
+    if not (isinstance(factor, int) and factor >= 1):
+        raise ValueError(f"factor: must be an integer >= 1, got {factor!r}")
+    fine, fine_outlet = dem_grid(path)
+    rows, cols = fine.shape[0] // factor, fine.shape[1] // factor
+    # the perimeter is closed but is terrain; NODATA nodes hold NODATA (grid_from_dem)
+    dem = fine.at_node["topographic__elevation"].reshape(fine.shape)
+    z = np.where(dem == NODATA, np.nan, dem)
+    row, col = divmod(fine_outlet, fine.shape[1])
+    blocks = z[:rows * factor, :cols * factor].reshape(rows, factor, cols, factor)
+    coarse = blocks.mean(axis=(1, 3))  # NaN where any pixel of the block is NODATA
+    if not (row // factor < rows and col // factor < cols):
+        raise ValueError("factor: the outlet falls in the rows or columns it drops")
+    outlet = (row // factor) * cols + col // factor
+    if np.isnan(coarse.flat[outlet]):
+        raise ValueError("factor: the outlet's block holds NODATA")
+    grid = RasterModelGrid((rows, cols), xy_spacing=fine.dx * factor,
+                           xy_of_lower_left=(fine.x_of_node[0] + 0.5 * (factor - 1) * fine.dx,
+                                             fine.y_of_node[0] + 0.5 * (factor - 1) * fine.dx))
+    elevation = np.where(np.isnan(coarse), NODATA, coarse).ravel()
+    grid.add_field("topographic__elevation", elevation, at="node")
+    grid.set_watershed_boundary_condition_outlet_id(outlet, elevation, nodata_value=NODATA)
+    return grid, int(outlet)
 
 
 def tilted_v_grid(dx=20.0, *, plane_width=800.0, length=1000.0, channel_width=20.0,
@@ -335,7 +403,9 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
     -------
     RunoffRecord
         ``extra`` holds ``steps`` (internal steps), ``min_dt``, ``median_dt``
-        (s) and ``max_depth`` (m, the deepest water at any record).
+        (s), ``max_depth`` and ``min_depth`` (m, the deepest and the shallowest
+        water at any record: without ``steep_slopes`` a depth below zero says
+        that ``alpha`` is too large for the terrain).
 
     Examples
     --------
@@ -369,7 +439,7 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
     records = _record_times(storm, interval)
     t, out, adjustment = 0.0, 0.0, 0.0
     times, volume_out, moving = [], [], []
-    dts, max_depth = [], 0.0
+    dts, max_depth, min_depth = [], 0.0, np.inf
     start, cpu = time.perf_counter(), time.process_time()
     for record in records:
         while t < record:
@@ -392,6 +462,7 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
         fast = _speed_at_nodes(grid, q, h)[core] > STILL_SPEED
         moving.append(float((np.maximum(h[core] - h_init, 0.0) * fast).sum()) * area / rain_volume)
         max_depth = max(max_depth, float(h[core].max()))
+        min_depth = min(min_depth, float(h[core].min()))
     wall = time.perf_counter() - start
     on_grid = float(h[core].sum()) * area - initial
     times, volume_out = np.array(times), np.array(volume_out)
@@ -404,7 +475,81 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
         on_grid=on_grid, imbalance=on_grid + out - rain_volume - adjustment,
         adjustment=adjustment, wall_time=wall, cpu_time=time.process_time() - cpu,
         extra={"steps": int(dts.size), "min_dt": float(dts.min()),
-               "median_dt": float(np.median(dts)), "max_depth": max_depth},
+               "median_dt": float(np.median(dts)), "max_depth": max_depth,
+               "min_depth": min_depth},
+    )
+
+
+# -- KinwaveImplicitOverlandFlow ----------------------------------------------------------
+def run_kinwave(grid, storm, *, mannings_n, dt=5.0, interval=30.0):
+    """Run Landlab's ``KinwaveImplicitOverlandFlow`` (Manning, implicit) on ``grid`` for ``storm``.
+
+    A kinematic wave: the friction slope is the bed's, so there is no Froude
+    cap, but water on a flat or in a pit has no bed slope to leave by and
+    stays (the component routes over the bed by ``FlowAccumulator``'s MFD).
+    Its steps are all ``dt`` (the component computes its coefficients from
+    the first step's length), which must divide ``interval`` and the storm's
+    duration. The outflow is the discharge it sends into the open nodes.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With ``topographic__elevation``, boundaries set.
+    storm : Storm
+    mannings_n : float
+    dt, interval : float, optional
+        Step and recording interval (s).
+
+    Returns
+    -------
+    RunoffRecord
+        ``moving_fraction`` is NaN (the component gives no velocities);
+        ``extra`` holds ``steps`` and ``max_depth`` (m). The imbalance is the
+        tolerance of its Newton solve (about 1e-8 of the rain).
+
+    Examples
+    --------
+    >>> grid, outlet, n = tilted_v_grid(100.0, channel_width=100.0)
+    >>> record = run_kinwave(grid, Storm(10.8, 600.0, 900.0), mannings_n=0.015,
+    ...                      dt=60.0, interval=300.0)
+    >>> 0.0 < record.outflow_fraction_at(900.0) < 1.0
+    True
+    """
+    from landlab.components import KinwaveImplicitOverlandFlow
+
+    records = _record_times(storm, interval)
+    for name, length in (("interval", records), ("duration", storm.duration)):
+        if not np.allclose(np.round(np.asarray(length) / dt) * dt, length):
+            raise ValueError(f"dt: must divide the {name}, got {dt!r}")
+    flow = KinwaveImplicitOverlandFlow(grid, runoff_rate=storm.intensity,
+                                       roughness=mannings_n, depth_exp=5.0 / 3.0)
+    h = grid.at_node["surface_water__depth"]
+    inflow = grid.at_node["surface_water_inflow__discharge"]
+    status = grid.status_at_node
+    opened = np.flatnonzero((status != NodeStatus.CORE) & (status != NodeStatus.CLOSED))
+    core, area = grid.core_nodes, grid.dx * grid.dy
+    rain_volume = storm.intensity * MM_PER_HR * storm.duration * core.size * area
+    steps, out, volume_out = 0, 0.0, []
+    start, cpu = time.perf_counter(), time.process_time()
+    for record in records:
+        while steps * dt < record * (1.0 - 1e-12):
+            flow.runoff_rate = storm.intensity if steps * dt < storm.duration * (
+                1.0 - 1e-12) else 0.0
+            flow.run_one_step(dt)
+            out += float(inflow[opened].sum()) * dt
+            steps += 1
+        volume_out.append(out)
+    wall = time.perf_counter() - start
+    on_grid = float(h[core].sum()) * area
+    volume_out = np.array(volume_out)
+    discharge = np.diff(np.concatenate(([0.0], volume_out))) / np.diff(
+        np.concatenate(([0.0], records)))
+    return RunoffRecord(
+        model="KinwaveImplicitOverlandFlow", storm=storm, times=records, discharge=discharge,
+        volume_out=volume_out, moving_fraction=np.full(records.size, np.nan),
+        rain_volume=rain_volume, on_grid=on_grid, imbalance=on_grid + out - rain_volume,
+        adjustment=0.0, wall_time=wall, cpu_time=time.process_time() - cpu,
+        extra={"steps": steps, "max_depth": float(h[core].max())},
     )
 
 
