@@ -375,7 +375,7 @@ def _speed_at_nodes(grid, q_at_link, h_at_node):
 
 
 def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, alpha=ALPHA,
-                      theta=THETA, steep_slopes=True):
+                      theta=THETA, steep_slopes=True, max_step=None):
     """Run Landlab's ``OverlandFlow`` on ``grid`` for ``storm``; record the outflow.
 
     Each internal step is one call of ``run_one_step`` with the component's
@@ -398,6 +398,11 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
         ``steep_slopes=True`` and the step-independent :data:`ALPHA` and
         :data:`THETA` (Landlab's defaults are 0.7 and 0.8; see the module's
         notes).
+    max_step : float, optional
+        Longest step (s). ``OverlandFlow``'s step follows the deepest water
+        only, so on a grid still dry (``h_init`` deep) it is tens of seconds
+        long while rain falls and the flow on steep slopes is fast; with
+        ``steep_slopes`` its limiters keep that stable, without them it is not.
 
     Returns
     -------
@@ -445,7 +450,7 @@ def run_overland_flow(grid, storm, *, mannings_n, interval=30.0, h_init=1e-5, al
         while t < record:
             raining = t < storm.duration
             stop = min(record, storm.duration) if raining else record
-            dt = min(of.calc_time_step(), stop - t)
+            dt = min(of.calc_time_step(), stop - t, max_step or np.inf)
             of.rainfall_intensity = rain_rate if raining else 0.0
             before = h[core].copy()
             of.run_one_step(dt)

@@ -9,15 +9,16 @@ on each grid, and its change between them to the reference's change.
 
 The reference differs with the storm. In a weak storm Landlab's
 ``OverlandFlow`` with ``steep_slopes`` (its Froude cap) is the standard.
-In an intense one the cap binds (tests/test_grid_runoff.py: on a plane at
-0.3 it holds back 2.5 times the analytic kinematic wave's water), so the
-reference is ``OverlandFlow`` without it, at a small step
-(:data:`UNCAPPED`): on that plane it follows the kinematic wave from 1.5
-equilibrium times on, and on the DEMs it converges as its step shrinks.
-``KinwaveImplicitOverlandFlow`` is not one: it follows the plane as well,
-but routes over the bed, so the DEMs' flats and pits keep the water (0.3 % of
-hugo_site's intense storm out at twice its length, against 20 %;
-docs/validation.md).
+In an intense one the cap binds (60 mm/hr on hugo_site: 0.79 of the outflow
+at twice the storm's length, 0.63 of the peak, of the run without it), so
+the reference is ``OverlandFlow`` without it, its step at most 1 s
+(:data:`UNCAPPED`): on the plane at 0.3 of tests/test_grid_runoff.py it
+follows the analytic kinematic wave to 2.6 % from the equilibrium time on,
+and on the DEMs neither a third of its alpha nor a quarter of its longest
+step moves it by more than 1.5 % (docs/validation.md).
+``KinwaveImplicitOverlandFlow`` follows the plane as well, but it routes over
+the bed, so the DEMs' flats and pits keep the water (0.3 % of hugo_site's
+intense storm out at twice its length, against 20 %).
 """
 
 import functools
@@ -32,13 +33,12 @@ from overland_reference import (Storm, coarsened_dem_grid, dem_grid, run_overlan
 HUGO = Path(__file__).resolve().parent.parent / "examples" / "hugo_site" / "hugo_site.asc"
 #: The weak and the intense storm: 10 mm/hr for 40 minutes, 60 mm/hr for 10, watched for twice.
 WEAK, INTENSE = Storm(10.0, 2400.0, 4800.0), Storm(60.0, 600.0, 1200.0)
-#: ``OverlandFlow`` without its Froude cap: alpha 0.05 (a step a seventh of the capped
-#: reference's) and records every 10 s (the harness cuts its steps there). At alpha 0.35 it
-#: blows up on steep slopes; with 60-s records at 0.05 its depths on hugo_site reach -24 mm
-#: at dry fronts (1 % of the rain as negative water) and its outflow moves by half; at 10-s
-#: records the most negative depth is -0.8 mm, and alpha 0.025 moves hugo_site's outflow by
-#: 1.4 % (10 m) and 6 % (20 m) at the storm's end, 0.1 % at twice its length.
-UNCAPPED = {"alpha": 0.05, "steep_slopes": False, "interval": 10.0}
+#: ``OverlandFlow`` without its Froude cap. Its step follows the deepest water only, so on a
+#: grid still dry it is tens of seconds long while the rain falls; without the cap's limiters
+#: that makes depths go negative (-24 mm on hugo_site) and the outflow depend on where the
+#: harness cuts its steps (by half at the storm's end). At most 1 s, none is below zero on
+#: hugo_site, and alpha 0.1 (Landlab's 0.7 / 7) moves nothing there against 0.35 or 0.025.
+UNCAPPED = {"alpha": 0.1, "steep_slopes": False, "max_step": 1.0}
 #: Manning n of the runs.
 MANNING = 0.05
 
@@ -52,7 +52,7 @@ def hugo_run(factor, storm, model):
         return run_particles(grid, storm, manning_n=MANNING, interval=60.0)
     if model == "OverlandFlow":
         return run_overland_flow(grid, storm, mannings_n=MANNING, interval=60.0)
-    return run_overland_flow(grid, storm, mannings_n=MANNING, **UNCAPPED)
+    return run_overland_flow(grid, storm, mannings_n=MANNING, interval=60.0, **UNCAPPED)
 
 
 def measures(record):
@@ -100,39 +100,46 @@ def test_a_weak_storm_drains_as_overland_flow_does_at_two_resolutions():
 @pytest.mark.slow
 def test_an_intense_storm_drains_as_overland_flow_without_its_froude_cap_at_two_resolutions():
     """60 mm/hr for 10 minutes on hugo_site at 10 and 20 m, against ``OverlandFlow`` without
-    ``steep_slopes`` (:data:`UNCAPPED`): out at the storm's end within 10 % (the reference's
-    own change with half its step, 6 %, and a little), at twice its length and the peak within
-    3 %, on each grid; each changes from 10 to 20 m by the reference's change to within 10 %.
+    ``steep_slopes`` (:data:`UNCAPPED`): out at the storm's end within 10 %, at twice its
+    length and the peak within 3 %, on each grid; and each changes from 10 to 20 m by the
+    reference's change to within 5 %.
 
-    Measured: 10 m 0.0283 / 0.2033 / 1.33 m3/s against 0.0282 / 0.2026 / 1.34; 20 m 0.0679
-    / 0.2921 / 0.98 against 0.0712 / 0.2920 / 0.96. With the cap, ``OverlandFlow`` gives
-    0.0192 / 0.160 / 0.84 at 10 m (0.68 / 0.79 / 0.63 of the reference): it is the one that
-    lags. The reference's water stays on the grid: its negative depths hold < 1e-4 of the rain.
+    Measured: 10 m 0.0283 / 0.2033 / 1.334 m3/s against 0.0276 / 0.2024 / 1.336; 20 m 0.0679
+    / 0.2921 / 0.983 against 0.0650 / 0.2913 / 0.990 (within 4.5 %, 0.7 %). From 10 to 20 m
+    the outflow at the storm's end grows 2.40 times (the reference 2.36), at twice its length
+    1.437 (1.439), the peak 0.737 (0.741). The storm's end is the first 3-7 % of the rain, the
+    fronts' arrival, where the sheet runs ahead of the kinematic wave on the steep plane
+    (1.07 at half its equilibrium time): hence 10 % there. With the cap, ``OverlandFlow``
+    gives 0.0192 / 0.160 / 0.84 at 10 m: 0.70 / 0.79 / 0.63 of the reference.
     """
     ours, theirs, change = compare(INTENSE, "uncapped")
     np.testing.assert_allclose(ours[:, 0], theirs[:, 0], rtol=0.10)
     np.testing.assert_allclose(ours[:, 1:], theirs[:, 1:], rtol=0.03)
-    np.testing.assert_allclose(change, 1.0, atol=0.10)
+    np.testing.assert_allclose(change, 1.0, atol=0.05)
+    capped = measures(hugo_run(1, INTENSE, "OverlandFlow"))
+    assert np.all(capped < 0.85 * theirs[0])  # the cap binds: the reference is not the standard
     for factor in (1, 2):
         reference = hugo_run(factor, INTENSE, "uncapped")
-        assert reference.extra["min_depth"] > -0.005
+        assert reference.extra["min_depth"] > 0.0  # no negative water
         assert abs(reference.imbalance) < 1e-9 * reference.rain_volume
 
 
 def test_overland_flow_without_its_froude_cap_follows_the_kinematic_wave_on_a_steep_plane():
     """The reference of the intense storms on the analytic case where the cap binds: the
     200 m plane at 0.3 under 91 mm/hr (10 m cells), volume out against the kinematic wave at
-    1.5, 2 and 4 equilibrium times within 3 % (measured 0.977 / 0.984 / 0.993); on the rising
-    limb it runs ahead, 1.21 and 1.12 at 0.5 and 1 t_e (the sheet: 1.07, 0.98; with the cap
-    0.41, 0.39)."""
+    1, 1.5, 2 and 4 equilibrium times within 3 % (measured 0.984 / 0.974 / 0.984 / 0.993),
+    at 0.5 within 10 % (1.058; the sheet 1.073). With the cap and Landlab's step it gives
+    0.40 / 0.38 / 0.45 / 0.59 / 0.87; with the cap and steps of 1 s, 0.76 / 0.66 / 0.74 /
+    0.83 / 0.93: the cap holds the water back, and a long step on a dry grid twice as much."""
     from test_grid_runoff import INTENSITY, kinematic_volume_out, plane_grid
 
     _, te = kinematic_volume_out(0.0, 0.3, 200.0, 50.0)
     times = np.array([0.5, 1.0, 1.5, 2.0, 4.0]) * te
     record = run_overland_flow(plane_grid(0.3, 10.0), Storm(INTENSITY, 1600.0, 1600.0),
-                               mannings_n=MANNING, **UNCAPPED)
+                               mannings_n=MANNING, interval=60.0, **UNCAPPED)
     out = np.array([record.outflow_fraction_at(t) for t in times]) * record.rain_volume
     ratio = out / kinematic_volume_out(times, 0.3, 200.0, 50.0)[0]
     print(f"uncapped OverlandFlow / kinematic wave at 0.5-4 t_e: {np.round(ratio, 3)}")
-    np.testing.assert_allclose(ratio[2:], 1.0, atol=0.03)
-    assert np.all(ratio[:2] < 1.3)  # ahead on the rising limb, but bounded
+    assert ratio[0] == pytest.approx(1.0, abs=0.10)
+    np.testing.assert_allclose(ratio[1:], 1.0, atol=0.03)
+    assert record.extra["min_depth"] > 0.0
