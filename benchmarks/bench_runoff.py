@@ -128,6 +128,9 @@ import sys
 import time
 from pathlib import Path
 
+# one OpenMP thread for Landlab's kernels (tests/conftest.py says why), before Landlab loads
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -139,8 +142,11 @@ from overland_reference import (  # noqa: E402
     THETA,
     MM_PER_HR,
     TILTED_V_STORM,
+    UNCAPPED,
     Storm,
+    coarsened_dem_grid,
     dem_grid,
+    run_kinwave,
     run_overland_flow,
     run_particles,
     tilted_v_grid,
@@ -254,6 +260,44 @@ def table(name, make_grid, storm, manning_n, args):
     return reference, defaults, ours
 
 
+def reference_table(name, make_grid, storm, manning_n, args):
+    """Ours against three references on fresh grids from ``make_grid()``; print the table.
+
+    ``OverlandFlow`` with its Froude cap (``steep_slopes``, theta 1, alpha
+    0.35), without it (``overland_reference.UNCAPPED``: alpha 0.1, steps of
+    at most 1 s) and, with ``--kinwave``, ``KinwaveImplicitOverlandFlow``
+    (steps of ``--kinwave-step``; pure Python, minutes on the St. Helens DEM).
+    The peak is the largest mean over ``--interval``.
+    """
+    runs = {"ours": lambda g: run_particles(g, storm, manning_n=manning_n,
+                                            interval=args.interval,
+                                            particle_height=args.particle_height),
+            "OF capped": lambda g: run_overland_flow(g, storm, mannings_n=manning_n,
+                                                     interval=args.interval),
+            "OF uncapped": lambda g: run_overland_flow(g, storm, mannings_n=manning_n,
+                                                       interval=args.interval, **UNCAPPED)}
+    if args.kinwave:
+        runs["Kinwave"] = lambda g: run_kinwave(g, storm, mannings_n=manning_n,
+                                                dt=args.kinwave_step, interval=args.interval)
+    d = storm.duration
+    records = {label: run(make_grid()[0]) for label, run in runs.items()}
+    grid = make_grid()[0]
+    print(f"\n{name}: {grid.number_of_core_nodes} core nodes, dx {grid.dx:g} m; "
+          f"{storm.intensity:g} mm/hr for {d:g} s; ratios to OF uncapped")
+    print(f"  {'':12s} {'out at end':>11s} {'out at 2x':>10s} {'peak m3/s':>10s} "
+          f"{'ratios':>20s} {'min h (m)':>10s} {'wall (s)':>9s}")
+    base = records["OF uncapped"]
+    for label, record in records.items():
+        values = [fraction_at(record, d), fraction_at(record, 2 * d),
+                  record.peak_discharge_over(args.interval)]
+        ratios = [values[0] / fraction_at(base, d), values[1] / fraction_at(base, 2 * d),
+                  values[2] / base.peak_discharge_over(args.interval)]
+        low = record.extra.get("min_depth", float("nan"))
+        print(f"  {label:12s} {values[0]:11.4f} {values[1]:10.4f} {values[2]:10.3f} "
+              + " ".join(f"{r:6.3f}" for r in ratios) + f" {low:10.2g} {record.wall_time:9.1f}")
+    return records
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--dem", type=Path, action="append",
@@ -275,6 +319,17 @@ def main(argv=None):
                         help="the tilted V-catchment (20 m cells) with its own storm, "
                              "10.8 mm/hr for 90 min, 3 hours in all, n 0.015 / 0.15, "
                              "instead of the default DEMs (beside those of --dem)")
+    parser.add_argument("--references", action="store_true",
+                        help="ours against OverlandFlow with and without its Froude cap "
+                             "(and --kinwave) instead of the side-by-side table; the peak "
+                             "over --interval")
+    parser.add_argument("--kinwave", action="store_true",
+                        help="with --references: KinwaveImplicitOverlandFlow too (slow)")
+    parser.add_argument("--kinwave-step", type=float, default=10.0,
+                        help="KinwaveImplicitOverlandFlow's step (s); must divide --interval")
+    parser.add_argument("--coarsen", type=int, default=1,
+                        help="2x2 (or NxN) block means of each DEM, the same outlet "
+                             "(watershed boundaries only)")
     parser.add_argument("--verbose", action="store_true", help="print our progress")
     args = parser.parse_args(argv)
     storm = Storm(args.intensity, args.duration, args.total)
@@ -290,8 +345,12 @@ def main(argv=None):
         if not path.is_file():
             print(f"\n{path}: not found, skipped")
             continue
-        table(path.name, lambda: dem_grid(path, boundaries=args.boundaries), storm,
-              args.manning_n, args)
+        if args.coarsen > 1:
+            make = lambda: coarsened_dem_grid(path, args.coarsen)  # noqa: E731
+        else:
+            make = lambda: dem_grid(path, boundaries=args.boundaries)  # noqa: E731
+        (reference_table if args.references else table)(path.name, make, storm,
+                                                        args.manning_n, args)
     if args.tilted_v:
         print(f"\ntilted V-catchment: {TILTED_V_STORM.intensity:g} mm/hr for "
               f"{TILTED_V_STORM.duration:g} s, {TILTED_V_STORM.total:g} s in all")

@@ -82,6 +82,15 @@ THETA = 1.0
 #: area, 4.86 m3/s) by 4.5 % (10 % with theta 0.8) before settling; at 0.35 and
 #: below its peak is the equilibrium to 1e-3 and the figures above hold.
 ALPHA = 0.35
+#: ``OverlandFlow`` without its Froude cap (``steep_slopes=False``), the reference where the
+#: cap binds (intense storms on steep slopes). Its step follows the deepest water only, so
+#: on a grid still dry it is tens of seconds long while the rain falls; without the cap's
+#: limiters that makes depths go negative (-24 mm on hugo_site at alpha 0.05) and the outflow
+#: depend on where the harness cuts its steps (by half at the storm's end). With steps of at
+#: most 1 s no depth goes below zero on hugo_site (-0.4 mm at most on the St. Helens DEM),
+#: and alpha 0.35, 0.1, 0.05 or 0.025, or steps of at most 0.25 s, move its outflow there by
+#: < 1.5 %; alpha 0.1 keeps the St. Helens DEM within 0.2 % of 0.05 (0.35 is 8 % off there).
+UNCAPPED = {"alpha": 0.1, "steep_slopes": False, "max_step": 1.0}
 
 
 @dataclass(frozen=True)

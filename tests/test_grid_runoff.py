@@ -74,7 +74,8 @@ def test_the_sheet_follows_the_kinematic_wave_on_a_steep_plane(dx):
     0.991, 0.990 with 5 m. Early on the sheet's front arrives a little ahead
     of the kinematic wave, which has no pressure gradient to spread it. (``OverlandFlow`` with ``steep_slopes``, which
     caps the flow at Froude 1, gives 0.40, 0.39, 0.46, 0.60, 0.87: on steep
-    slopes it is not a reference; docs/model.md Section 8.)
+    slopes it is not a reference; docs/model.md Section 8. Without the cap, its steps at
+    most 1 s, it follows the kinematic wave: tests/test_grid_runoff_terrain.py.)
     """
     _, te = kinematic_volume_out(0.0, 0.3, 200.0, 50.0)
     times = np.array([0.5, 1.0, 1.5, 2.0, 4.0]) * te
@@ -314,30 +315,8 @@ def test_bad_runoff_keywords_are_refused(keywords, match):
 HUGO = Path(__file__).resolve().parent.parent / "examples" / "hugo_site" / "hugo_site.asc"
 
 
-@pytest.mark.slow
-def test_a_weak_storm_on_a_real_dem_drains_as_overland_flow_does():
-    """hugo_site (10 m cells, its watershed outlet), 10 mm/hr for 40 minutes, watched for
-    80, against Landlab's ``OverlandFlow`` on the same grid, n and rain: volume out at the
-    storm's end and at twice its length, and the peak, within 10 %.
-
-    Measured: 0.1003 / 0.4122 of the rain and 0.306 m3/s, against 0.0972 / 0.4113 and
-    0.305 m3/s (OverlandFlow at theta 1, alpha 0.35, ``steep_slopes``). In intense storms
-    the two part where the Froude cap of ``steep_slopes`` binds (docs/model.md Section 8a:
-    60 mm/hr for 10 minutes, out at 20 minutes 0.204 against 0.160, peak 1.33 against 0.84
-    m3/s), where the sheet follows the analytic kinematic wave and ``OverlandFlow`` lags it
-    (test_the_sheet_follows_the_kinematic_wave_on_a_steep_plane).
-    """
-    from overland_reference import Storm, dem_grid, run_overland_flow, run_particles
-
-    storm = Storm(10.0, 2400.0, 4800.0)
-    ours = run_particles(dem_grid(HUGO)[0], storm, manning_n=0.05, interval=60.0)
-    reference = run_overland_flow(dem_grid(HUGO)[0], storm, mannings_n=0.05, interval=60.0)
-    for t in (storm.duration, 2.0 * storm.duration):
-        assert ours.outflow_fraction_at(t) == pytest.approx(reference.outflow_fraction_at(t),
-                                                            rel=0.10), t
-    assert ours.peak_discharge == pytest.approx(reference.peak_discharge, rel=0.10)
-    assert ours.extra["particles"].max() == 0  # bare rock: all of it on the grid
-    assert abs(ours.imbalance) < 1e-9 * ours.rain_volume
+# hugo_site against OverlandFlow, weak and intense storms, at 10 and 20 m cells:
+# tests/test_grid_runoff_terrain.py
 
 
 @pytest.mark.slow

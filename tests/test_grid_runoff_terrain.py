@@ -12,10 +12,11 @@ The reference differs with the storm. In a weak storm Landlab's
 In an intense one the cap binds (60 mm/hr on hugo_site: 0.79 of the outflow
 at twice the storm's length, 0.63 of the peak, of the run without it), so
 the reference is ``OverlandFlow`` without it, its step at most 1 s
-(:data:`UNCAPPED`): on the plane at 0.3 of tests/test_grid_runoff.py it
-follows the analytic kinematic wave to 2.6 % from the equilibrium time on,
-and on the DEMs neither a third of its alpha nor a quarter of its longest
-step moves it by more than 1.5 % (docs/validation.md).
+(``overland_reference.UNCAPPED``, whose notes say why): on the plane at 0.3
+of tests/test_grid_runoff.py it follows the analytic kinematic wave to 2.6 %
+from the equilibrium time on, and on the DEMs neither a third of its alpha
+nor a quarter of its longest step moves it by more than 1.5 %
+(docs/validation.md).
 ``KinwaveImplicitOverlandFlow`` follows the plane as well, but it routes over
 the bed, so the DEMs' flats and pits keep the water (0.3 % of hugo_site's
 intense storm out at twice its length, against 20 %).
@@ -27,18 +28,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from overland_reference import (Storm, coarsened_dem_grid, dem_grid, run_overland_flow,
-                                run_particles)
+from overland_reference import (UNCAPPED, Storm, coarsened_dem_grid, dem_grid,
+                                run_overland_flow, run_particles)
 
 HUGO = Path(__file__).resolve().parent.parent / "examples" / "hugo_site" / "hugo_site.asc"
 #: The weak and the intense storm: 10 mm/hr for 40 minutes, 60 mm/hr for 10, watched for twice.
 WEAK, INTENSE = Storm(10.0, 2400.0, 4800.0), Storm(60.0, 600.0, 1200.0)
-#: ``OverlandFlow`` without its Froude cap. Its step follows the deepest water only, so on a
-#: grid still dry it is tens of seconds long while the rain falls; without the cap's limiters
-#: that makes depths go negative (-24 mm on hugo_site) and the outflow depend on where the
-#: harness cuts its steps (by half at the storm's end). At most 1 s, none is below zero on
-#: hugo_site, and alpha 0.1 (Landlab's 0.7 / 7) moves nothing there against 0.35 or 0.025.
-UNCAPPED = {"alpha": 0.1, "steep_slopes": False, "max_step": 1.0}
 #: Manning n of the runs.
 MANNING = 0.05
 
@@ -100,9 +95,9 @@ def test_a_weak_storm_drains_as_overland_flow_does_at_two_resolutions():
 @pytest.mark.slow
 def test_an_intense_storm_drains_as_overland_flow_without_its_froude_cap_at_two_resolutions():
     """60 mm/hr for 10 minutes on hugo_site at 10 and 20 m, against ``OverlandFlow`` without
-    ``steep_slopes`` (:data:`UNCAPPED`): out at the storm's end within 10 %, at twice its
-    length and the peak within 3 %, on each grid; and each changes from 10 to 20 m by the
-    reference's change to within 5 %.
+    ``steep_slopes``, its steps at most 1 s: out at the storm's end within 10 %, at twice
+    its length and the peak within 3 %, on each grid; and each changes from 10 to 20 m by
+    the reference's change to within 5 %.
 
     Measured: 10 m 0.0283 / 0.2033 / 1.334 m3/s against 0.0276 / 0.2024 / 1.336; 20 m 0.0679
     / 0.2921 / 0.983 against 0.0650 / 0.2913 / 0.990 (within 4.5 %, 0.7 %). From 10 to 20 m
