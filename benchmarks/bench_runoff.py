@@ -111,6 +111,31 @@ out / water left on the grid, m3): 17.7 / 2474 / 0.24 / 1360, 26.5 / 3427 /
 0.94 / 1471, 24.0 / 3414 / 0.95 / 1556, 24.1 / 3401 / 0.95 / 1640, 22.8 /
 3405 / 0.98 / 1679; 1932, 1697, 1631, 1576 and 1586 particles after each.
 
+References where the Froude cap binds (20 Dec 2026, ``--references --interval 60``)
+-------------------------------------------------------------------------------------
+Ours / ``OverlandFlow`` with its cap / ``KinwaveImplicitOverlandFlow``, as ratios to
+``OverlandFlow`` without the cap (``steep_slopes=False``, alpha 0.1, steps of at most 1 s:
+``UNCAPPED`` in ``tests/overland_reference.py``), out at the storm's end, at twice its
+length, and the peak of the 60-s means; 10 minutes of rain unless said:
+
+=============================  ============================  ============================
+                               hugo_site                     St. Helens DEM
+=============================  ============================  ============================
+50 mm/hr, ours                 1.031 / 1.001 / 0.997         1.010 / 1.002 / 0.998
+50 mm/hr, capped               0.723 / 0.946 / 0.947         0.768 / 0.494 / 0.836
+60 mm/hr, ours                 1.026 / 1.005 / 0.998         1.012 / 1.000 / 0.999
+60 mm/hr, capped               0.696 / 0.790 / 0.627         0.777 / 0.632 / 0.947
+60 mm/hr, Kinwave (10-s steps) 0.07 / 0.013 / 0.007          0.92 / 0.11 / 0.079
+60 mm/hr at 20 m, ours         1.044 / 1.003 / 0.992         1.010 / 1.003 / 1.000
+10 mm/hr for 40 min, ours      0.999 / 0.997 / 0.995         0.997 / 0.998 / 1.006
+10 mm/hr for 40 min, capped    0.970 / 0.995 / 0.994         0.704 / 0.928 / 0.918
+=============================  ============================  ============================
+
+Kinwave routes over the bed, so the DEMs' flats and pits keep its water (8.3 m deep in
+St. Helens' pits); it follows the analytic plane of tests/test_grid_runoff.py, as the
+uncapped ``OverlandFlow`` does. Run with ``OMP_NUM_THREADS`` 1 (the script sets it unless
+given): Landlab's OpenMP kernels beside other work made the same runs 10x slower.
+
 Run it
 ------
 ::
@@ -120,6 +145,8 @@ Run it
         --duration 600 --total 1800
     .venv/bin/python benchmarks/bench_runoff.py --max-wall 120   # stop ours after 2 minutes
     .venv/bin/python benchmarks/bench_runoff.py --tilted-v --interval 60
+    .venv/bin/python benchmarks/bench_runoff.py --references --intensity 60 --duration 600 \\
+        --total 1200 --interval 60 [--coarsen 2] [--kinwave]
 """
 
 import argparse

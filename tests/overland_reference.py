@@ -87,9 +87,10 @@ ALPHA = 0.35
 #: on a grid still dry it is tens of seconds long while the rain falls; without the cap's
 #: limiters that makes depths go negative (-24 mm on hugo_site at alpha 0.05) and the outflow
 #: depend on where the harness cuts its steps (by half at the storm's end). With steps of at
-#: most 1 s no depth goes below zero on hugo_site (-0.4 mm at most on the St. Helens DEM),
+#: most 1 s no depth goes below zero in hugo_site's intense storm (-0.02 mm in its weak
+#: one, -0.4 mm at most on the St. Helens DEM),
 #: and alpha 0.35, 0.1, 0.05 or 0.025, or steps of at most 0.25 s, move its outflow there by
-#: < 1.5 %; alpha 0.1 keeps the St. Helens DEM within 0.2 % of 0.05 (0.35 is 8 % off there).
+#: < 0.4 %; alpha 0.1 keeps the St. Helens DEM within 0.2 % of 0.05 (0.35 is 8 % off there).
 UNCAPPED = {"alpha": 0.1, "steep_slopes": False, "max_step": 1.0}
 
 

@@ -14,8 +14,8 @@ at twice the storm's length, 0.63 of the peak, of the run without it), so
 the reference is ``OverlandFlow`` without it, its step at most 1 s
 (``overland_reference.UNCAPPED``, whose notes say why): on the plane at 0.3
 of tests/test_grid_runoff.py it follows the analytic kinematic wave to 2.6 %
-from the equilibrium time on, and on the DEMs neither a third of its alpha
-nor a quarter of its longest step moves it by more than 1.5 %
+from the equilibrium time on, and on hugo_site neither its alpha (0.35 to
+0.025) nor a quarter of its longest step moves it by more than 0.4 %
 (docs/validation.md).
 ``KinwaveImplicitOverlandFlow`` follows the plane as well, but it routes over
 the bed, so the DEMs' flats and pits keep the water (0.3 % of hugo_site's
