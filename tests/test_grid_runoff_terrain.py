@@ -138,3 +138,30 @@ def test_overland_flow_without_its_froude_cap_follows_the_kinematic_wave_on_a_st
     assert ratio[0] == pytest.approx(1.0, abs=0.10)
     np.testing.assert_allclose(ratio[1:], 1.0, atol=0.03)
     assert record.extra["min_depth"] > 0.0
+
+
+STHELENS = HUGO.parent.parent / "sthelens" / "dem.asc"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("storm", [WEAK, INTENSE], ids=["weak", "intense"])
+def test_storms_on_the_sthelens_dem_drain_as_overland_flow_without_its_froude_cap(storm):
+    """Both storms on the St. Helens DEM (10 m, its edges open), against the uncapped
+    reference: out at the storm's end within 10 %, at twice its length and the peak within
+    3 % (the bounds of the intense storm on hugo_site, and why, above).
+
+    Measured (ours / reference): weak 0.997 / 0.998 / 1.006, intense 1.012 / 1.000 /
+    0.999. The DEM is steep enough that the Froude cap binds even in the weak storm:
+    capped ``OverlandFlow`` gives 0.70 / 0.93 / 0.92 of the reference there, so the
+    capped one is not the standard on this DEM in either storm.
+    """
+    grid = dem_grid(STHELENS, boundaries="open")[0]
+    ours = measures(run_particles(grid, storm, manning_n=MANNING, interval=60.0))
+    grid = dem_grid(STHELENS, boundaries="open")[0]
+    reference = run_overland_flow(grid, storm, mannings_n=MANNING, interval=60.0, **UNCAPPED)
+    theirs = measures(reference)
+    print(f"St. Helens, {storm.intensity:g} mm/hr: ours {np.round(ours, 4)}, uncapped "
+          f"{np.round(theirs, 4)}, ratio {np.round(ours / theirs, 3)}")
+    assert ours[0] == pytest.approx(theirs[0], rel=0.10)
+    np.testing.assert_allclose(ours[1:], theirs[1:], rtol=0.03)
+    assert reference.extra["min_depth"] > -1e-3  # at most -0.4 mm measured
