@@ -22,7 +22,8 @@ from .terrain import INTERIOR, downhill_slope, node_of
 
 
 @njit(cache=True)
-def settle_and_remove(data, state, n, settle_time, bed, node_code, raster, spread_length, c_max):
+def settle_and_remove(data, state, n, settle_time, bed, node_code, raster, spread_length, c_max,
+                      suspended_below=0.0):
     """Remove the particles that left or came to rest; those at rest join the bed.
 
     One ordered pass over the particles ``data, state, n`` (:mod:`.bundles`).
@@ -36,7 +37,10 @@ def settle_and_remove(data, state, n, settle_time, bed, node_code, raster, sprea
     not a puddle): a particle wetter than that leaves the rest of its water
     as a water particle where it was, moving again, which runs on or ponds
     (water has no yield, so it never joins the bed this way). ``c_max`` 0
-    lays every particle whole (the end of a run). The remaining particles
+    lays every particle whole (the end of a run). A particle poorer in soil
+    than ``suspended_below`` (muddy water, under the shear law) stays a
+    particle: its soil settles at the law's rate
+    (:func:`.erosion.settle_suspended`). The remaining particles
     are compacted to the front, keeping their order.
 
     Returns
@@ -58,7 +62,8 @@ def settle_and_remove(data, state, n, settle_time, bed, node_code, raster, sprea
             out_soil += data[SOIL, i]
             out_water += data[VOLUME, i] - data[SOIL, i]
             continue
-        if st == HALTED and data[REST_TIME, i] >= settle_time:
+        if (st == HALTED and data[REST_TIME, i] >= settle_time
+                and data[SOIL, i] >= suspended_below * data[VOLUME, i]):
             px = data[X, i]
             py = data[Y, i]
             node = node_of(px, py, x0, y0, dx, nrows, ncols)

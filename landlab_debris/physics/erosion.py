@@ -301,9 +301,6 @@ def share_with_particles(data, state, n, bed, const, work, node_of_particle):
     """
     vx, vy, volume, soil, depth, rest_time = (data[VX], data[VY], data[VOLUME], data[SOIL],
                                               data[DEPTH], data[REST_TIME])
-    thickness, surface, deposit, cell_area = bed.thickness, bed.surface, bed.deposit, bed.cell_area
-    loose, loose_soil, loose_water = bed.loose, bed.loose_soil, bed.loose_water
-    bed_soil, bed_water = bed.soil, bed.water
     c_max = const.c_max
     dep_soil = 0.0
     dep_water = 0.0
@@ -322,15 +319,7 @@ def share_with_particles(data, state, n, bed, const, work, node_of_particle):
                 state[i] = HALTED
                 rest_time[i] = LAID_NOW
                 continue
-            rise_by = (laid + water) / cell_area
-            thickness[node] += rise_by
-            surface[node] += rise_by
-            deposit[node] += rise_by
-            loose[node] += rise_by
-            loose_soil[node] += laid
-            loose_water[node] += water
-            bed_soil[node] += laid
-            bed_water[node] += water
+            lay_on_bed(node, laid, water, bed)
             volume[i] = v - laid - water
             soil[i] = s - laid
             dep_soil += laid
@@ -343,4 +332,74 @@ def share_with_particles(data, state, n, bed, const, work, node_of_particle):
             vy[i] *= v / grown
             volume[i] = grown
             soil[i] = s + taken
+    return dep_soil, dep_water
+
+
+@njit(cache=True)
+def lay_on_bed(node, soil, water, bed):
+    """Lay ``soil`` and ``water`` (m3) on the loose deposit of ``node`` (``bed`` updated)."""
+    thickness, surface, deposit, loose = bed.thickness, bed.surface, bed.deposit, bed.loose
+    loose_soil, loose_water, bed_soil, bed_water = (bed.loose_soil, bed.loose_water, bed.soil,
+                                                    bed.water)
+    rise_by = (soil + water) / bed.cell_area
+    thickness[node] += rise_by
+    surface[node] += rise_by
+    deposit[node] += rise_by
+    loose[node] += rise_by
+    loose_soil[node] += soil
+    loose_water[node] += water
+    bed_soil[node] += soil
+    bed_water[node] += water
+
+
+@njit(cache=True)
+def settle_suspended(data, state, n, dt, bed, nodes, raster, const, below):
+    """Muddy water at rest lays its soil down by the law's deposition rate, not at once.
+
+    A particle ``HALTED`` (held by the yield of its soil, in a pool or at
+    the slow edge of a flow) whose concentration is below ``below`` (it is
+    muddy water, not debris) lays saturated soil on the loose deposit of
+    its node at the rate of :func:`.shear_rates.soil_laid`, towards the
+    c_eq of the node's steepest descent (still: no drag), over its
+    footprint ``V/h``, with the water of the deposit's pores; the rest of
+    its water stays in it. It settles as the moving flow's surplus does
+    (:func:`exchange_at_nodes`): over ``h / w``, not in one settle time, so
+    that water pausing in a pool does not drop a load that the next
+    surge takes up again (issue 23). Returns the soil and water (m3) laid.
+    """
+    x0, y0, dx, nrows, ncols = raster
+    x, y, volume, soil, depth = data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH]
+    surface, node_code = bed.surface, nodes.node_code
+    c_max, density_ratio, grav_accel = const.c_max, const.density_ratio, const.grav_accel
+    dep_soil = 0.0
+    dep_water = 0.0
+    for i in range(n):
+        v = volume[i]
+        s = soil[i]
+        h = depth[i]
+        if state[i] != HALTED or s <= 0.0 or v <= 0.0 or h <= 0.0 or s >= below * v:
+            continue
+        node = node_of(x[i], y[i], x0, y0, dx, nrows, ncols)
+        if node < 0 or node_code[node] != INTERIOR:
+            continue
+        gx, gy = surface_gradient(x[i], y[i], surface, node_code, x0, y0, dx, nrows, ncols)
+        cos_phi = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy) if const.project_on_slope else 1.0
+        c = s / v
+        icr_loose = nodes.icr_max[node]
+        slope = downhill_slope(node, surface, node_code, dx, nrows, ncols)
+        c_eq = equilibrium_concentration(slope, 0.0, h * cos_phi, 1.0 + density_ratio * c,
+                                         grav_accel, icr_loose, c_max, const.relation,
+                                         density_ratio)
+        hold = critical_shear_stress(0.0, c, h * cos_phi, cos_phi, icr_loose, 1.0,
+                                     const.bed_layer_thickness, c_max, density_ratio, grav_accel)
+        laid = soil_laid(s, v, c_eq, hold, const.erosion_coefficient, dt, v / h, c_max,
+                         density_ratio)
+        if laid <= 0.0:
+            continue
+        water = min(laid * (1.0 / c_max - 1.0), v - s)
+        lay_on_bed(node, laid, water, bed)
+        volume[i] = v - laid - water
+        soil[i] = s - laid
+        dep_soil += laid
+        dep_water += water
     return dep_soil, dep_water

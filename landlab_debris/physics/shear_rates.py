@@ -134,23 +134,29 @@ def erosion_rate(shear, critical, density, coefficient):
 
 
 @njit(cache=True)
-def deposition_rate(critical, density, coefficient, concentration, equilibrium):
+def deposition_rate(critical, density, coefficient, concentration, equilibrium, c_max):
     r"""Rate (m/s) at which a flow richer than :math:`c_{eq}` raises its bed.
 
-    :math:`\varepsilon \sqrt{\tau_c/\rho}\, (c - c_{eq}) / c`, with
-    ``critical`` :math:`\tau_c/\rho_w` of the deposit it lays (the shear
-    velocity at which its grains would move again); zero at or below
-    :math:`c_{eq}`.
+    :math:`w\, (c - c_{eq}) / c_{max}`, with the settling speed
+    :math:`w = \varepsilon \sqrt{\tau_c/\rho}` and ``critical``
+    :math:`\tau_c/\rho_w` of the deposit it lays (the shear velocity at
+    which its grains would move again): a flux of soil :math:`w (c - c_{eq})`
+    laid as a deposit at :math:`c_{max}`, so that a flow sheds its surplus
+    over a time :math:`h / w` whatever its concentration (muddy water as a
+    slurry: issue 23's churn came from muddy water dropping all its surplus
+    at once); zero at or below :math:`c_{eq}`.
 
     Examples
     --------
-    >>> round(deposition_rate(4.0, 1.0, 0.05, 0.6, 0.3), 12)
+    >>> round(deposition_rate(4.0, 1.0, 0.05, 0.6, 0.3, 0.6), 12)
     0.05
+    >>> round(deposition_rate(4.0, 1.0, 0.05, 0.03, 0.0, 0.6), 12)   # muddy water
+    0.005
     """
     if concentration <= equilibrium or critical <= 0.0:
         return 0.0
     return (coefficient * math.sqrt(critical / density) * (concentration - equilibrium)
-            / concentration)
+            / c_max)
 
 
 @njit(cache=True)
@@ -171,7 +177,8 @@ def soil_laid(soil, volume, equilibrium, critical, coefficient, dt, footprint, c
     0.02
     """
     c = soil / volume
-    rate = deposition_rate(critical, 1.0 + density_ratio * c, coefficient, c, equilibrium)
+    rate = deposition_rate(critical, 1.0 + density_ratio * c, coefficient, c, equilibrium,
+                           c_max)
     most = (soil - equilibrium * volume) / (1.0 - equilibrium / c_max)
     return min(rate * dt * footprint * c_max, most, soil)
 

@@ -55,8 +55,12 @@ class BedExchange:
         p = self.particles
         ph = self.physics
         geo = self.geometry
+        suspended_below = 0.0
         if deposit_concentration is None:
             deposit_concentration = ph.max_concentration
+            if ph.erosion_law == erosion.SHEAR:
+                # muddy water's soil settles at the law's rate (erosion.settle_suspended)
+                suspended_below = DEBRIS_FRACTION * ph.max_concentration
         raster = geo.raster
         restart_stirred_clocks(p.data, p.state, p.n, raster, self.body_reach, ph.constants,
                                BODY_MOVING_FRACTION, DEBRIS_FRACTION * ph.max_concentration)
@@ -65,7 +69,8 @@ class BedExchange:
         raise_event_records(p.data, p.n, records, arrays.arrival_depth, time, raster)
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, settle_time, arrays.bed_columns(bed, geo.cell_area),
-            arrays.node_code, raster, max(ph.smoothing_length, geo.dx), deposit_concentration)
+            arrays.node_code, raster, max(ph.smoothing_length, geo.dx), deposit_concentration,
+            suspended_below)
         p.n = kept
         self.outflow_soil += out_s
         self.outflow_water += out_w
@@ -143,12 +148,19 @@ class BedExchange:
         self.entrained_water += ent_w
 
     def _exchange_by_shear(self, particles, dt, arrays, bed):
-        """:func:`.physics.erosion.exchange` over ``dt``; tallies both ways."""
+        """:func:`.physics.erosion.exchange` over ``dt``, and the soil muddy water at rest
+        lays (:func:`.physics.erosion.settle_suspended`); tallies both ways."""
         geo = self.geometry
+        ph = self.physics
+        columns, nodes = arrays.bed_columns(bed, geo.cell_area), arrays.node_parameters()
         ent_s, ent_w, dep_s, dep_w = erosion.exchange(
-            particles.data, particles.state, particles.n, dt,
-            arrays.bed_columns(bed, geo.cell_area), arrays.node_parameters(), geo.raster,
-            self.physics.constants, self._exchange_work(), self.cell_work_rows(particles.n)[0])
+            particles.data, particles.state, particles.n, dt, columns, nodes, geo.raster,
+            ph.constants, self._exchange_work(), self.cell_work_rows(particles.n)[0])
+        still_s, still_w = erosion.settle_suspended(
+            particles.data, particles.state, particles.n, dt, columns, nodes, geo.raster,
+            ph.constants, DEBRIS_FRACTION * ph.max_concentration)
+        dep_s += still_s
+        dep_w += still_w
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
         self.deposited_soil += dep_s
