@@ -60,7 +60,7 @@ from .friction import critical_slope_of
 from .integrate import HALTED, MOVING, rest_speed_squared
 from .shear_rates import (basal_shear_parts, capacity, critical_shear_stress,
                           equilibrium_concentration, erosion_rate, soil_laid)
-from .terrain import INTERIOR, downhill_slope, node_of, surface_gradient
+from .terrain import INTERIOR, WALL, downhill_slope, node_of, surface_gradient
 
 #: ``erosion_law`` codes.
 MIXING = 0  # the paper's constant-D exchange across the flow depth (:func:`.entrainment.erode`)
@@ -217,6 +217,10 @@ def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
     coefficient, c_max, relation = const.erosion_coefficient, const.c_max, const.relation
     density_ratio, grav_accel, rest_froude = (const.density_ratio, const.grav_accel,
                                               const.rest_froude)
+    # the flow's depth and pressure are kernel means over 2 H: the slope it
+    # feels is the bed's over as many nodes (issue 23: a bed of whole-metre
+    # steps alternates between flats and risers from node to node)
+    reach = max(1, int(round(2.0 * const.smoothing_length / dx)))
     ent_soil = 0.0
     ent_water = 0.0
     for i in range(n):
@@ -231,7 +235,7 @@ def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
         normal_depth = work[node, _DEPTH] / area
         cos_phi = work[node, _COS] / area
         density = 1.0 + density_ratio * c
-        slope = downhill_slope(node, surface, node_code, dx, nrows, ncols)
+        slope = descent_over(node, surface, node_code, dx, nrows, ncols, reach)
         # what it can carry and keep moving (Takahashi's c_eq less its drag)
         c_eq = equilibrium_concentration(slope, work[node, _FLUID] / area, normal_depth, density,
                                          grav_accel, icr_loose_at_node[node], c_max, relation,
@@ -403,3 +407,28 @@ def settle_suspended(data, state, n, dt, bed, nodes, raster, const, below):
         dep_soil += laid
         dep_water += water
     return dep_soil, dep_water
+
+
+@njit(cache=True)
+def descent_over(node, surface, node_code, dx, nrows, ncols, k):
+    """Steepest descent from ``node`` to the nodes ``k`` away in the eight directions (>= 0)."""
+    row = node // ncols
+    col = node % ncols
+    z = surface[node]
+    steepest = -1.0
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr == 0 and dc == 0:
+                continue
+            r = row + k * dr
+            c = col + k * dc
+            if r < 0 or r >= nrows or c < 0 or c >= ncols:
+                continue
+            other = r * ncols + c
+            if node_code[other] == WALL:
+                continue
+            distance = k * dx * math.sqrt(dr * dr + dc * dc)
+            steepest = max(steepest, (z - surface[other]) / distance)
+    if steepest < 0.0:
+        return downhill_slope(node, surface, node_code, dx, nrows, ncols)
+    return steepest
