@@ -260,6 +260,49 @@ def test_a_uniform_flow_at_capacity_neither_erodes_nor_deposits():
     assert under > 1e-3 * carried  # an erodible bed: a sheet under capacity takes it up
 
 
+def test_muddy_water_at_rest_lays_its_soil_at_the_law_s_rate():
+    """A still pool of muddy water lays its soil over h / w, not in one settle time.
+
+    7 x 7 particles 0.3 m deep at c = 0.03 at rest on a flat walled bed: the
+    yield of their soil holds them (the flow of a pool's edge, or of water
+    pausing on a flat). The law lays soil at a bed rise of ``w (c - c_eq) /
+    c_max`` (``c_eq`` 0 on the flat), with the settling speed ``w = eps
+    sqrt(tau_c / rho)`` of the deposit (1.27 cm/s), so the soil left in the
+    water falls as ``exp(-t w / h)``: measured 8.5 / 35.0 / 99.6 % laid
+    after 2 / 10 / 120 s against 8.1 / 34.5 / 99.4 % (the water shrinks by
+    5 % as it gives the deposit its pore water). Until issue 23's fix the
+    pool laid all of it after the settle time (0.1 s), and on hugo_site
+    water pausing on the flats laid 108 m3 of soil that the next surge took
+    up again.
+    """
+    from landlab_debris.solver.particles import DEPTH
+
+    grid = RasterModelGrid((9, 9), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    grid.add_ones("soil__depth", at="node")
+    flow = DebrisFlowParticles(grid)
+    core = grid.core_nodes
+    h, c = 0.3, 0.03
+    flow._solver.particles.append(grid.x_of_node[core], grid.y_of_node[core],
+                                  np.full(core.size, h), np.full(core.size, c * h))
+    flow._solver.particles.data[DEPTH, :core.size] = h
+    carried, bed = flow.budget.soil.moving, flow.budget.soil.bed
+    # the deposit's critical shear stress: its top layer's weight (no strength, saturated)
+    hold = 0.6 * flow.bed_layer_thickness * 1.65 * 9.81 * 0.7
+    settling = flow.erosion_coefficient * np.sqrt(hold / (1.0 + 1.65 * c))
+    assert settling == pytest.approx(0.0127, abs=1e-4)
+    elapsed = 0.0
+    for dt, tolerance in ((2.0, 0.15), (8.0, 0.1), (110.0, 0.01)):
+        flow.run_one_step(dt)
+        elapsed += dt
+        soil = flow.budget.soil
+        laid = 1.0 - soil.moving / carried
+        assert laid == pytest.approx(1.0 - np.exp(-elapsed * settling / h), rel=tolerance)
+        assert soil.bed - bed == pytest.approx(carried - soil.moving, rel=1e-9)
+    assert flow.number_of_particles == core.size  # its water stays
+
+
 def test_bad_erosion_parameters():
     grid = RasterModelGrid((5, 5))
     grid.add_zeros("topographic__elevation", at="node")
@@ -304,20 +347,21 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
 
     And the erosion lies in the channels: within one node of a node of
     drainage area 5,000 m2 or more (a channel's flow is two or three nodes
-    wide; D8 gives its area to one of them), and most of it on those nodes.
-    Measured 20 Dec 2026 (benchmarks/bench_churn.py), with the runoff on the
-    grid (the default ``runoff_model="grid"``: the hillslopes' films stay a
-    sheet, which their shear cannot make erode): 221.8 m3 of soil entrained
-    for a net bed loss of 48.9 m3 (4.5 times; 48.3 m3 of soil left through
-    the outlet), 100 % of the erosion within one node of the channels, 58 %
-    on the channel nodes themselves. With the rain's particles
-    (``runoff_model="particles"``): 108.2 m3 for 9.72 (11.1 times), 98 %
-    and 27 %; before c_eq became what a flow can carry and keep moving, 160
-    for 9.3 (17 times). The test holds 6 times, not the issue's aim (1.5):
-    the rest is local churn in the channels (169 of the 370 m3 the bed lost
-    and regained), where the DEM's whole-metre terraces make the flow lay
-    soil on the flats and take it up below the next riser (docs/model.md
-    Section 6b).
+    wide; D8 gives its area to one of them), a good part of it on those
+    nodes; gross entrained soil <= 1.5 times the net bed loss (the issue's
+    bound), and little laid back where it was taken. Measured 20 Dec 2026
+    (benchmarks/bench_churn.py, the runoff on the grid, the default): 88.2
+    m3 of soil entrained for a net bed loss of 71.6 m3 (1.23 times; 67.2 m3
+    left through the outlet, 4.5 m3 still in the water), 100 % of the
+    erosion within one node of the channels, 47 % on the channel nodes, 9.1
+    of the 147 m3 of bed eroded laid again on the node it came from (6 %).
+    Before issue 23's fix (c_eq from the node-to-node descent; muddy water
+    laying its soil at once where it paused): 221.8 m3 for 48.9 (4.5
+    times), 58 % on the channel nodes, 169 of 370 m3 laid back: the churn
+    of the flats of the DEM's whole-metre terraces, which also inflated the
+    channel nodes' share. The bounds leave a margin of 1.2 times on the
+    ratio (the issue's 1.5), 0.85 of the channel share (0.4) and 2.4 times
+    on what is laid back (15 %).
     """
     grid, flow, area = rain_on_hugo_site("shear")
     budget = flow.budget
@@ -328,10 +372,12 @@ def test_rain_on_a_real_dem_leaves_its_hillslopes():
     assert lost[hillslope].sum() <= 0.01 * hillslope.sum()
     net = budget.soil.initial_bed - budget.soil.bed
     assert net > 0.0
-    assert budget.soil.entrained <= 6.0 * net
+    assert budget.soil.entrained <= 1.5 * net
     eroded = grid.at_node["debris_flow__erosion_depth"]
     channel = area >= 5000.0
     near = binary_dilation(channel.reshape(grid.shape), np.ones((3, 3))).ravel()
     assert eroded[near].sum() > 0.95 * eroded.sum()
-    assert eroded[channel].sum() > 0.5 * eroded.sum()
+    assert eroded[channel].sum() > 0.4 * eroded.sum()
+    laid_back = np.minimum(eroded, grid.at_node["debris_flow__deposit_thickness"])
+    assert laid_back.sum() <= 0.15 * eroded.sum()
     assert budget.relative_error < 1e-9

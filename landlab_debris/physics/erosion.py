@@ -217,10 +217,6 @@ def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
     coefficient, c_max, relation = const.erosion_coefficient, const.c_max, const.relation
     density_ratio, grav_accel, rest_froude = (const.density_ratio, const.grav_accel,
                                               const.rest_froude)
-    # the flow's depth and pressure are kernel means over 2 H: the slope it
-    # feels is the bed's over as many nodes (issue 23: a bed of whole-metre
-    # steps alternates between flats and risers from node to node)
-    reach = max(1, int(round(2.0 * const.smoothing_length / dx)))
     ent_soil = 0.0
     ent_water = 0.0
     for i in range(n):
@@ -235,7 +231,8 @@ def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
         normal_depth = work[node, _DEPTH] / area
         cos_phi = work[node, _COS] / area
         density = 1.0 + density_ratio * c
-        slope = descent_over(node, surface, node_code, dx, nrows, ncols, reach)
+        slope = descent_over(node, surface, node_code, dx, nrows, ncols,
+                             2.0 * const.smoothing_length)  # over the flow's reach
         # what it can carry and keep moving (Takahashi's c_eq less its drag)
         c_eq = equilibrium_concentration(slope, work[node, _FLUID] / area, normal_depth, density,
                                          grav_accel, icr_loose_at_node[node], c_max, relation,
@@ -410,8 +407,29 @@ def settle_suspended(data, state, n, dt, bed, nodes, raster, const, below):
 
 
 @njit(cache=True)
-def descent_over(node, surface, node_code, dx, nrows, ncols, k):
-    """Steepest descent from ``node`` to the nodes ``k`` away in the eight directions (>= 0)."""
+def descent_over(node, surface, node_code, dx, nrows, ncols, length):
+    """Steepest descent from ``node`` over ``length`` (m): the slope a flow of that reach feels.
+
+    The descent to the nodes ``k = max(1, round(length / dx))`` away in the
+    eight directions (>= 0; walls and nodes off the raster skipped, and
+    :func:`.terrain.downhill_slope` where none is left). The flow's depth and
+    pressure are kernel means over its reach ``2 H``: it resolves the bed no
+    finer than that, and carries what the bed's slope over it lets it carry.
+    From node to node, a DEM of whole-metre steps alternates between flats
+    (no descent: a flow lays its load down) and risers (twice the mean
+    descent: it takes it up again), issue 23's churn on hugo_site.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.array([3.0, 3.0, 2.0, 2.0, 1.0])      # steps of 1 m every 2 nodes
+    >>> code = np.zeros(5, dtype=np.int8)
+    >>> descent_over(1, z, code, 1.0, 1, 5, 1.0), descent_over(1, z, code, 1.0, 1, 5, 2.0)
+    (1.0, 0.5)
+    >>> descent_over(0, z, code, 1.0, 1, 5, 1.0), descent_over(0, z, code, 1.0, 1, 5, 2.0)
+    (0.0, 0.5)
+    """
+    k = max(1, int(round(length / dx)))
     row = node // ncols
     col = node % ncols
     z = surface[node]
