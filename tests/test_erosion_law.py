@@ -100,9 +100,11 @@ def test_a_saturated_bed_grows_the_flow_and_its_runout(flume_runs):
     """The flow takes up most of the bed, more than doubles, and runs farther on the pad.
 
     Measured: 5.04 m3 of soil, the bed's, with 3.4 m3 of pore water, on top of the 6 m3
-    released (2.4 times the volume); 14.0 m on the pad against 8.0 m over the
+    released (2.4 times the volume); 13.5 m on the pad against 8.0 m over the
     rigid flume (18.0 m before c_eq became what a moving flow can carry:
-    on the 2-degree pad the flow now lays down more of what it carries).
+    on the 2-degree pad the flow now lays down more of what it carries; 14.0
+    m before the pad's c_eq was that of its slope over the flow's reach,
+    issue 23).
     """
     wet, rigid = flume_runs["wet"], flume_runs["rigid"]
     assert wet["uptake"] > 0.5 * wet["bed_soil"]
@@ -116,9 +118,9 @@ def test_a_dry_bed_is_hardly_touched_and_the_flow_goes_no_farther(flume_runs):
     """A bed at 10 % saturation loses a small fraction of what the saturated one does.
 
     It holds with its friction, and the flow (at c_max) cannot carry its
-    soil with the air of its pores (measured 0.005 m3, 0.1 % of the wet
-    bed's uptake); it reaches no farther than over the rigid flume (8.0 m
-    both).
+    soil with the air of its pores (measured 0.002 m3, 0.04 % of the wet
+    bed's uptake; 0.005 m3 before issue 23's fix); it reaches no farther
+    than over the rigid flume (8.0 m both).
     """
     dry, wet, rigid = flume_runs["dry"], flume_runs["wet"], flume_runs["rigid"]
     assert dry["uptake"] < 0.05 * wet["uptake"]
@@ -163,10 +165,13 @@ def test_channel_uptake_does_not_depend_on_the_particle_size(channel_reference, 
     """4 m3/s of water over 2 m of loose soil on a 0.25 channel: the same uptake within 10 %.
 
     The issue's bound, at two particle sizes and two steps. Measured 20 Dec
-    2026: 0.1599 m3 of soil per m3 of water at d0 = dx = 2 m; -2.5 % at
-    d0 = dx/2, +0.6 % at half the step, +2.3 % at both, -4.3 % at d0 = dx = 1 m
-    (seeds 0-2 of the seeding jitter: within 1.7 % of one another in each
-    case), so 10 % is 2.3 times the largest difference. It was +22 % at
+    2026 (issue 23's fix: c_eq from the slope over the flow's reach 2H,
+    muddy water laying its soil at the settling rate): 0.1595 m3 of soil per
+    m3 of water at d0 = dx = 2 m; -2.2 % at d0 = dx/2, +2.7 % at half the
+    step, +2.5 % at both, +1.8 % at d0 = dx = 1 m (before it: 0.1599; -2.5,
+    +0.6, +2.3, -4.3 %, with seeds 0-2 of the seeding jitter within 1.7 % of
+    one another in each case), so 10 % is 3.7 times the largest difference
+    (2.3 times before). It was +22 % at
     d0 = dx/2 (+1 % to +32 % over three seeds) while c_eq was Takahashi's
     i_cr^-1(S), the load of a flow at rest: a flow loaded to it stalled under
     its yield, settled where it took the soil up and was taken up again, a

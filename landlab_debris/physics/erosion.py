@@ -33,7 +33,8 @@ friction (a critical slope). The bed is lowered at
     u_* = \sqrt{\tau_b / \rho}, \qquad \tau_b > \tau_c,
 
 towards the concentration the flow can carry and keep moving on the bed's
-slope :math:`S`, that of a steady uniform flow,
+slope :math:`S` (over the flow's reach :math:`2H`, :func:`descent_over`),
+that of a steady uniform flow,
 :math:`c_{eq} = i_{cr}^{-1}(S - \tau_t/\rho g h_n)` with :math:`\tau_t`
 its turbulent (Manning) shear (:func:`.shear_rates.equilibrium_concentration`:
 Takahashi's :math:`i_{cr}^{-1}(S)` less the slope its drag spends, so that a
@@ -43,8 +44,11 @@ concentration with its free pore water, counts against it, so a flow at
 all. A flow richer than :math:`c_{eq}` whose turbulent shear (the Manning
 term) is below half of what moves the grains of a deposit (Krone's band,
 where neither happens) lays saturated soil down at a bed rise of
-:math:`\varepsilon \sqrt{\tau_{c,dep}/\rho}\,(c - c_{eq})/c`, at most down
-to :math:`c_{eq}`; one that comes to rest joins the bed as before.
+:math:`w (c - c_{eq})/c_{max}`, with the settling speed
+:math:`w = \varepsilon \sqrt{\tau_{c,dep}/\rho}`, at most down to
+:math:`c_{eq}`; muddy water held at rest by its yield lays its soil at the
+same rate (:func:`settle_suspended`), and debris that comes to rest joins
+the bed as before.
 Everything is in kinematic units (stresses over :math:`\rho_w`, m2/s2), so
 the water density never enters.
 """
@@ -97,11 +101,12 @@ def exchange(data, state, n, dt, bed, nodes, raster, const, work, node_of_partic
 
     The moving particles over an interior node are one column of flow
     (:func:`gather_columns`). Where the column carries more than c_eq of the
-    steepest descent from the node, less the slope its turbulent drag spends
+    bed's descent from the node over the flow's reach ``2 H``
+    (:func:`descent_over`), less the slope its turbulent drag spends
     (:func:`.shear_rates.equilibrium_concentration`), and its
     turbulent shear is below :data:`DEPOSITION_SHEAR` of what moves a
     deposit's grains, it lays saturated soil (at ``c_max``) there at the rate
-    of :func:`deposition_rate`, at most down to c_eq; where it carries no
+    of :func:`.shear_rates.deposition_rate`, at most down to c_eq; where it carries no
     more, if it moves faster than ``rest_froude`` times ``sqrt(g h)`` and its
     shear stress exceeds the critical shear stress of the layer exposed there
     (loose deposit: no strength, saturated, ``critical_slope``; in-situ soil:
