@@ -17,10 +17,16 @@ erosion of the event's own deposits is told apart from that of in-situ soil by
 watching the loose layer across each call of the shear exchange (a wrapper of
 ``BedExchange._exchange_by_shear``: the one place this script reaches inside).
 
-Run: ``.venv/bin/python benchmarks/bench_churn.py`` (1.5-3 min on one core).
-Measured 20 Dec 2026 (docs/model.md Section 6b): 108.2 m3 of soil entrained
-for a net bed loss of 9.72 m3 (11.1x), the same bit for bit on one and two
-threads; before the moving c_eq, 160 for 9.3 (17x).
+``--smooth-dem`` runs the same on the DEM smoothed by a 3 x 3 mean (over its
+core nodes), without its whole-metre terraces: how much of the churn is theirs.
+
+Run: ``.venv/bin/python benchmarks/bench_churn.py [--smooth-dem]`` (under a
+minute on one core). Measured 20 Dec 2026 (docs/model.md Section 6b): 88.2
+m3 of soil entrained for a net bed loss of 71.6 m3 (1.23x), 9.1 of the 147
+m3 of bed eroded laid back on its node; smoothed, 127.8 for 121.3 (1.05x).
+Before issue 23's fix (c_eq from the node-to-node descent, muddy water
+laying its soil at once): 221.8 for 48.9 (4.5x), 169 of 370 m3 laid back;
+smoothed, 175.8 for 94.5 (1.86x).
 """
 
 import argparse
@@ -56,9 +62,24 @@ def watch_loose_erosion(eroded_loose):
     BedExchange._exchange_by_shear = watched
 
 
-def rain_on_hugo_site(runoff_model="grid"):
+def smooth_core(grid):
+    """Replace the elevation of the core nodes by its 3 x 3 mean over core nodes."""
+    from scipy.ndimage import uniform_filter
+
+    z = grid.at_node["topographic__elevation"]
+    core = np.zeros(grid.number_of_nodes, dtype=bool)
+    core[grid.core_nodes] = True
+    inside = core.reshape(grid.shape).astype(float)
+    total = uniform_filter(np.where(core, z, 0.0).reshape(grid.shape), 3, mode="constant")
+    mean = (total / np.maximum(uniform_filter(inside, 3, mode="constant"), 1e-12)).ravel()
+    z[core] = mean[core]
+
+
+def rain_on_hugo_site(runoff_model="grid", smooth=False):
     """The test's run; returns the grid, the component and the D8 drainage area and slope."""
     grid, _ = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")
+    if smooth:
+        smooth_core(grid)
     FlowAccumulator(grid, flow_director="D8",
                     depression_finder="DepressionFinderAndRouter").run_one_step()
     area = grid.at_node["drainage_area"].copy()
@@ -78,12 +99,14 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--runoff-model", choices=("particles", "grid"), default="grid",
                         help="where the runoff flows (DebrisFlowParticles runoff_model)")
+    parser.add_argument("--smooth-dem", action="store_true",
+                        help="smooth the DEM by a 3 x 3 mean first (no terraces)")
     args = parser.parse_args(argv)
     start = time.process_time()
     shape = dem_grid(ROOT / "examples" / "hugo_site" / "hugo_site.asc")[0].shape
     eroded_loose = np.zeros(shape[0] * shape[1])
     watch_loose_erosion(eroded_loose)
-    grid, flow, area, slope = rain_on_hugo_site(args.runoff_model)
+    grid, flow, area, slope = rain_on_hugo_site(args.runoff_model, args.smooth_dem)
     cpu = time.process_time() - start
     budget = flow.budget
     cell = grid.dx ** 2
@@ -92,10 +115,10 @@ def main(argv=None):
     peak = grid.at_node["debris_flow__max_flow_depth"]
     net = budget.soil.initial_bed - budget.soil.bed
     local = np.minimum(eroded, deposited)
-    print(f"hugo_site, 1 m of soil, 50 mm/hr 30 min + 30 min, runoff_model "
-          f"{args.runoff_model!r} ({cpu:.0f} s CPU)")
+    print(f"hugo_site{' smoothed 3 x 3' if args.smooth_dem else ''}, 1 m of soil, 50 mm/hr "
+          f"30 min + 30 min, runoff_model {args.runoff_model!r} ({cpu:.0f} s CPU)")
     print(f"soil: entrained {budget.soil.entrained:.1f} m3, net bed loss {net:.2f} m3, "
-          f"gross / net {budget.soil.entrained / net:.1f}; out {budget.soil.outflow:.2f}, "
+          f"gross / net {budget.soil.entrained / net:.2f}; out {budget.soil.outflow:.2f}, "
           f"still moving {budget.soil.moving:.2f}")
     print(f"bed eroded {eroded.sum():.1f} m3: local churn {local.sum():.1f}, transport "
           f"{deposited.sum() - local.sum():.1f}, the rest net ({eroded.sum() - deposited.sum():.1f}"
@@ -104,6 +127,12 @@ def main(argv=None):
     print(f"of the erosion: the event's deposits {loose.sum():.1f} m3, in-situ soil "
           f"{eroded.sum() - loose.sum():.1f}")
     channel = area >= CHANNEL_AREA
+    hillslope = np.zeros(grid.number_of_nodes, dtype=bool)
+    hillslope[grid.core_nodes] = True
+    hillslope &= ~channel
+    lost = -np.minimum(grid.at_node["soil__depth"][hillslope] - 1.0, 0.0)
+    print(f"hillslopes (area < {CHANNEL_AREA:.0f} m2, {hillslope.sum()} core nodes): "
+          f"{1.0 - lost.sum() / hillslope.sum():.4f} of their soil kept")
     near = binary_dilation(channel.reshape(shape), np.ones((3, 3))).ravel()
     print(f"in the channels (area >= {CHANNEL_AREA:.0f} m2, {channel.sum()} nodes): "
           f"{eroded[channel].sum() / eroded.sum():.2f} of the erosion; within one node of them "
