@@ -276,22 +276,28 @@ def test_muddy_water_at_rest_lays_its_soil_at_the_law_s_rate():
     water falls as ``exp(-t w / h)``: measured 8.5 / 35.0 / 99.6 % laid
     after 2 / 10 / 120 s against 8.1 / 34.5 / 99.4 % (the water shrinks by
     5 % as it gives the deposit its pore water). Until issue 23's fix the
-    pool laid all of it after the settle time (0.1 s), and on hugo_site
-    water pausing on the flats laid 108 m3 of soil that the next surge took
+    pool laid all of it after the settle time (0.1 s), as it still does with
+    ``erosion_coefficient`` 0 (the law's exchange off), and on hugo_site
+    water pausing on the flats laid 112 m3 of soil that the next surge took
     up again.
     """
     from landlab_debris.solver.particles import DEPTH
 
-    grid = RasterModelGrid((9, 9), xy_spacing=1.0)
-    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
-    grid.add_zeros("topographic__elevation", at="node")
-    grid.add_ones("soil__depth", at="node")
-    flow = DebrisFlowParticles(grid)
-    core = grid.core_nodes
     h, c = 0.3, 0.03
-    flow._solver.particles.append(grid.x_of_node[core], grid.y_of_node[core],
-                                  np.full(core.size, h), np.full(core.size, c * h))
-    flow._solver.particles.data[DEPTH, :core.size] = h
+
+    def pool(**keywords):
+        grid = RasterModelGrid((9, 9), xy_spacing=1.0)
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+        grid.add_zeros("topographic__elevation", at="node")
+        grid.add_ones("soil__depth", at="node")
+        flow = DebrisFlowParticles(grid, **keywords)
+        core = grid.core_nodes
+        flow._solver.particles.append(grid.x_of_node[core], grid.y_of_node[core],
+                                      np.full(core.size, h), np.full(core.size, c * h))
+        flow._solver.particles.data[DEPTH, :core.size] = h
+        return flow, core.size
+
+    flow, particles = pool()
     carried, bed = flow.budget.soil.moving, flow.budget.soil.bed
     # the deposit's critical shear stress: its top layer's weight (no strength, saturated)
     hold = 0.6 * flow.bed_layer_thickness * 1.65 * 9.81 * 0.7
@@ -305,7 +311,11 @@ def test_muddy_water_at_rest_lays_its_soil_at_the_law_s_rate():
         laid = 1.0 - soil.moving / carried
         assert laid == pytest.approx(1.0 - np.exp(-elapsed * settling / h), rel=tolerance)
         assert soil.bed - bed == pytest.approx(carried - soil.moving, rel=1e-9)
-    assert flow.number_of_particles == core.size  # its water stays
+    assert flow.number_of_particles == particles  # its water stays
+    # with the shear law's exchange off, a particle at rest joins the bed as before
+    off, _ = pool(erosion_coefficient=0.0)
+    off.run_one_step(1.0)
+    assert off.budget.soil.moving == 0.0
 
 
 def test_bad_erosion_parameters():

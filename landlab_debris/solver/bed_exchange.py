@@ -58,9 +58,7 @@ class BedExchange:
         suspended_below = 0.0
         if deposit_concentration is None:
             deposit_concentration = ph.max_concentration
-            if ph.erosion_law == erosion.SHEAR:
-                # muddy water's soil settles at the law's rate (erosion.settle_suspended)
-                suspended_below = DEBRIS_FRACTION * ph.max_concentration
+            suspended_below = self.suspended_below
         raster = geo.raster
         restart_stirred_clocks(p.data, p.state, p.n, raster, self.body_reach, ph.constants,
                                BODY_MOVING_FRACTION, DEBRIS_FRACTION * ph.max_concentration)
@@ -76,6 +74,18 @@ class BedExchange:
         self.outflow_water += out_w
         self.deposited_soil += dep_s
         self.deposited_water += dep_w
+
+    @property
+    def suspended_below(self):
+        """Concentration below which a particle at rest is muddy water, whose soil settles at
+        the shear law's rate (:func:`.physics.erosion.settle_suspended`) rather than joining
+        the bed with it: ``DEBRIS_FRACTION`` of c_max while that law's exchange runs (D and
+        ``erosion_coefficient`` above 0), else 0 (every particle at rest joins the bed)."""
+        ph = self.physics
+        if (ph.erosion_law == erosion.SHEAR and ph.diffusion > 0.0
+                and ph.erosion_coefficient > 0.0):
+            return DEBRIS_FRACTION * ph.max_concentration
+        return 0.0
 
     @property
     def body_reach(self):
@@ -158,7 +168,7 @@ class BedExchange:
             ph.constants, self._exchange_work(), self.cell_work_rows(particles.n)[0])
         still_s, still_w = erosion.settle_suspended(
             particles.data, particles.state, particles.n, dt, columns, nodes, geo.raster,
-            ph.constants, DEBRIS_FRACTION * ph.max_concentration)
+            ph.constants, self.suspended_below)
         dep_s += still_s
         dep_w += still_w
         self.entrained_soil += ent_s
