@@ -167,7 +167,9 @@ def soil_laid(soil, volume, equilibrium, critical, coefficient, dt, footprint, c
     The column holds ``soil`` in ``volume`` (m3) over ``footprint`` (m2);
     it raises its bed at :func:`deposition_rate` with the ``critical``
     shear stress of the deposit it lays, as soil at ``c_max`` with its pore
-    water, and keeps at least ``equilibrium`` concentration.
+    water, and keeps at least ``equilibrium`` concentration (none where that is
+    ``c_max``: on a slope steeper than its critical slope a flow can carry
+    anything).
 
     Examples
     --------
@@ -175,8 +177,12 @@ def soil_laid(soil, volume, equilibrium, critical, coefficient, dt, footprint, c
     0.03
     >>> round(soil_laid(0.31, 1.0, 0.3, 4.0, 0.05, 100.0, 1.0, 0.6, 0.0), 12)  # down to c_eq
     0.02
+    >>> soil_laid(0.03, 1.0, 0.6, 4.0, 0.05, 1.0, 1.0, 0.6, 0.0)   # c_eq = c_max: nothing
+    0.0
     """
     c = soil / volume
+    if c <= equilibrium or equilibrium >= c_max:
+        return 0.0
     rate = deposition_rate(critical, 1.0 + density_ratio * c, coefficient, c, equilibrium,
                            c_max)
     most = (soil - equilibrium * volume) / (1.0 - equilibrium / c_max)
