@@ -33,7 +33,8 @@ friction (a critical slope). The bed is lowered at
     u_* = \sqrt{\tau_b / \rho}, \qquad \tau_b > \tau_c,
 
 towards the concentration the flow can carry and keep moving on the bed's
-slope :math:`S`, that of a steady uniform flow,
+slope :math:`S` (over the flow's reach :math:`2H`, :func:`descent_over`),
+that of a steady uniform flow,
 :math:`c_{eq} = i_{cr}^{-1}(S - \tau_t/\rho g h_n)` with :math:`\tau_t`
 its turbulent (Manning) shear (:func:`.shear_rates.equilibrium_concentration`:
 Takahashi's :math:`i_{cr}^{-1}(S)` less the slope its drag spends, so that a
@@ -43,8 +44,11 @@ concentration with its free pore water, counts against it, so a flow at
 all. A flow richer than :math:`c_{eq}` whose turbulent shear (the Manning
 term) is below half of what moves the grains of a deposit (Krone's band,
 where neither happens) lays saturated soil down at a bed rise of
-:math:`\varepsilon \sqrt{\tau_{c,dep}/\rho}\,(c - c_{eq})/c`, at most down
-to :math:`c_{eq}`; one that comes to rest joins the bed as before.
+:math:`w (c - c_{eq})/c_{max}`, with the settling speed
+:math:`w = \varepsilon \sqrt{\tau_{c,dep}/\rho}`, at most down to
+:math:`c_{eq}`; muddy water held at rest by its yield lays its soil at the
+same rate (:func:`settle_suspended`), and debris that comes to rest joins
+the bed as before.
 Everything is in kinematic units (stresses over :math:`\rho_w`, m2/s2), so
 the water density never enters.
 """
@@ -60,7 +64,7 @@ from .friction import critical_slope_of
 from .integrate import HALTED, MOVING, rest_speed_squared
 from .shear_rates import (basal_shear_parts, capacity, critical_shear_stress,
                           equilibrium_concentration, erosion_rate, soil_laid)
-from .terrain import INTERIOR, downhill_slope, node_of, surface_gradient
+from .terrain import INTERIOR, WALL, downhill_slope, node_of, surface_gradient
 
 #: ``erosion_law`` codes.
 MIXING = 0  # the paper's constant-D exchange across the flow depth (:func:`.entrainment.erode`)
@@ -97,11 +101,12 @@ def exchange(data, state, n, dt, bed, nodes, raster, const, work, node_of_partic
 
     The moving particles over an interior node are one column of flow
     (:func:`gather_columns`). Where the column carries more than c_eq of the
-    steepest descent from the node, less the slope its turbulent drag spends
+    bed's descent from the node over the flow's reach ``2 H``
+    (:func:`descent_over`), less the slope its turbulent drag spends
     (:func:`.shear_rates.equilibrium_concentration`), and its
     turbulent shear is below :data:`DEPOSITION_SHEAR` of what moves a
     deposit's grains, it lays saturated soil (at ``c_max``) there at the rate
-    of :func:`deposition_rate`, at most down to c_eq; where it carries no
+    of :func:`.shear_rates.deposition_rate`, at most down to c_eq; where it carries no
     more, if it moves faster than ``rest_froude`` times ``sqrt(g h)`` and its
     shear stress exceeds the critical shear stress of the layer exposed there
     (loose deposit: no strength, saturated, ``critical_slope``; in-situ soil:
@@ -231,7 +236,8 @@ def exchange_at_nodes(n, dt, bed, nodes, raster, const, work, node_of_particle):
         normal_depth = work[node, _DEPTH] / area
         cos_phi = work[node, _COS] / area
         density = 1.0 + density_ratio * c
-        slope = downhill_slope(node, surface, node_code, dx, nrows, ncols)
+        slope = descent_over(node, surface, node_code, dx, nrows, ncols,
+                             2.0 * const.smoothing_length)  # over the flow's reach
         # what it can carry and keep moving (Takahashi's c_eq less its drag)
         c_eq = equilibrium_concentration(slope, work[node, _FLUID] / area, normal_depth, density,
                                          grav_accel, icr_loose_at_node[node], c_max, relation,
@@ -301,9 +307,6 @@ def share_with_particles(data, state, n, bed, const, work, node_of_particle):
     """
     vx, vy, volume, soil, depth, rest_time = (data[VX], data[VY], data[VOLUME], data[SOIL],
                                               data[DEPTH], data[REST_TIME])
-    thickness, surface, deposit, cell_area = bed.thickness, bed.surface, bed.deposit, bed.cell_area
-    loose, loose_soil, loose_water = bed.loose, bed.loose_soil, bed.loose_water
-    bed_soil, bed_water = bed.soil, bed.water
     c_max = const.c_max
     dep_soil = 0.0
     dep_water = 0.0
@@ -322,15 +325,7 @@ def share_with_particles(data, state, n, bed, const, work, node_of_particle):
                 state[i] = HALTED
                 rest_time[i] = LAID_NOW
                 continue
-            rise_by = (laid + water) / cell_area
-            thickness[node] += rise_by
-            surface[node] += rise_by
-            deposit[node] += rise_by
-            loose[node] += rise_by
-            loose_soil[node] += laid
-            loose_water[node] += water
-            bed_soil[node] += laid
-            bed_water[node] += water
+            lay_on_bed(node, laid, water, bed)
             volume[i] = v - laid - water
             soil[i] = s - laid
             dep_soil += laid
@@ -344,3 +339,119 @@ def share_with_particles(data, state, n, bed, const, work, node_of_particle):
             volume[i] = grown
             soil[i] = s + taken
     return dep_soil, dep_water
+
+
+@njit(cache=True)
+def lay_on_bed(node, soil, water, bed):
+    """Lay ``soil`` and ``water`` (m3) on the loose deposit of ``node`` (``bed`` updated)."""
+    thickness, surface, deposit, loose = bed.thickness, bed.surface, bed.deposit, bed.loose
+    loose_soil, loose_water, bed_soil, bed_water = (bed.loose_soil, bed.loose_water, bed.soil,
+                                                    bed.water)
+    rise_by = (soil + water) / bed.cell_area
+    thickness[node] += rise_by
+    surface[node] += rise_by
+    deposit[node] += rise_by
+    loose[node] += rise_by
+    loose_soil[node] += soil
+    loose_water[node] += water
+    bed_soil[node] += soil
+    bed_water[node] += water
+
+
+@njit(cache=True)
+def settle_suspended(data, state, n, dt, bed, nodes, raster, const, below):
+    """Muddy water at rest lays its soil down by the law's deposition rate, not at once.
+
+    A particle ``HALTED`` (held by the yield of its soil, in a pool or at
+    the slow edge of a flow) whose concentration is below ``below`` (it is
+    muddy water, not debris) lays saturated soil on the loose deposit of
+    its node at the rate of :func:`.shear_rates.soil_laid`, towards the
+    c_eq of the node's steepest descent (still: no drag), over its
+    footprint ``V/h``, with the water of the deposit's pores; the rest of
+    its water stays in it. It settles as the moving flow's surplus does
+    (:func:`exchange_at_nodes`): over ``h / w``, not in one settle time, so
+    that water pausing in a pool does not drop a load that the next
+    surge takes up again (issue 23). Returns the soil and water (m3) laid.
+    """
+    x0, y0, dx, nrows, ncols = raster
+    x, y, volume, soil, depth = data[X], data[Y], data[VOLUME], data[SOIL], data[DEPTH]
+    surface, node_code = bed.surface, nodes.node_code
+    c_max, density_ratio, grav_accel = const.c_max, const.density_ratio, const.grav_accel
+    dep_soil = 0.0
+    dep_water = 0.0
+    for i in range(n):
+        v = volume[i]
+        s = soil[i]
+        h = depth[i]
+        if state[i] != HALTED or s <= 0.0 or v <= 0.0 or h <= 0.0 or s >= below * v:
+            continue
+        node = node_of(x[i], y[i], x0, y0, dx, nrows, ncols)
+        if node < 0 or node_code[node] != INTERIOR:
+            continue
+        gx, gy = surface_gradient(x[i], y[i], surface, node_code, x0, y0, dx, nrows, ncols)
+        cos_phi = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy) if const.project_on_slope else 1.0
+        c = s / v
+        icr_loose = nodes.icr_max[node]
+        slope = downhill_slope(node, surface, node_code, dx, nrows, ncols)
+        c_eq = equilibrium_concentration(slope, 0.0, h * cos_phi, 1.0 + density_ratio * c,
+                                         grav_accel, icr_loose, c_max, const.relation,
+                                         density_ratio)
+        hold = critical_shear_stress(0.0, c, h * cos_phi, cos_phi, icr_loose, 1.0,
+                                     const.bed_layer_thickness, c_max, density_ratio, grav_accel)
+        laid = soil_laid(s, v, c_eq, hold, const.erosion_coefficient, dt, v / h, c_max,
+                         density_ratio)
+        if laid <= 0.0:
+            continue
+        water = min(laid * (1.0 / c_max - 1.0), v - s)
+        lay_on_bed(node, laid, water, bed)
+        volume[i] = v - laid - water
+        soil[i] = s - laid
+        dep_soil += laid
+        dep_water += water
+    return dep_soil, dep_water
+
+
+@njit(cache=True)
+def descent_over(node, surface, node_code, dx, nrows, ncols, length):
+    """Steepest descent from ``node`` over ``length`` (m): the slope a flow of that reach feels.
+
+    The descent to the nodes ``k = max(1, round(length / dx))`` away in the
+    eight directions (>= 0; walls and nodes off the raster skipped, and
+    :func:`.terrain.downhill_slope` where none is left). The flow's depth and
+    pressure are kernel means over its reach ``2 H``: it resolves the bed no
+    finer than that, and carries what the bed's slope over it lets it carry.
+    From node to node, a DEM of whole-metre steps alternates between flats
+    (no descent: a flow lays its load down) and risers (twice the mean
+    descent: it takes it up again), issue 23's churn on hugo_site.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.array([3.0, 3.0, 2.0, 2.0, 1.0])      # steps of 1 m every 2 nodes
+    >>> code = np.zeros(5, dtype=np.int8)
+    >>> descent_over(1, z, code, 1.0, 1, 5, 1.0), descent_over(1, z, code, 1.0, 1, 5, 2.0)
+    (1.0, 0.5)
+    >>> descent_over(0, z, code, 1.0, 1, 5, 1.0), descent_over(0, z, code, 1.0, 1, 5, 2.0)
+    (0.0, 0.5)
+    """
+    k = max(1, int(round(length / dx)))
+    row = node // ncols
+    col = node % ncols
+    z = surface[node]
+    steepest = -1.0
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr == 0 and dc == 0:
+                continue
+            r = row + k * dr
+            c = col + k * dc
+            if r < 0 or r >= nrows or c < 0 or c >= ncols:
+                continue
+            other = r * ncols + c
+            if node_code[other] == WALL:
+                continue
+            distance = k * dx * math.sqrt(dr * dr + dc * dc)
+            steepest = max(steepest, (z - surface[other]) / distance)
+    if steepest < 0.0:
+        return downhill_slope(node, surface, node_code, dx, nrows, ncols)
+    return steepest

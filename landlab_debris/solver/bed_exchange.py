@@ -55,8 +55,10 @@ class BedExchange:
         p = self.particles
         ph = self.physics
         geo = self.geometry
+        suspended_below = 0.0
         if deposit_concentration is None:
             deposit_concentration = ph.max_concentration
+            suspended_below = self.suspended_below
         raster = geo.raster
         restart_stirred_clocks(p.data, p.state, p.n, raster, self.body_reach, ph.constants,
                                BODY_MOVING_FRACTION, DEBRIS_FRACTION * ph.max_concentration)
@@ -65,12 +67,25 @@ class BedExchange:
         raise_event_records(p.data, p.n, records, arrays.arrival_depth, time, raster)
         kept, out_s, out_w, dep_s, dep_w = settle_and_remove(
             p.data, p.state, p.n, settle_time, arrays.bed_columns(bed, geo.cell_area),
-            arrays.node_code, raster, max(ph.smoothing_length, geo.dx), deposit_concentration)
+            arrays.node_code, raster, max(ph.smoothing_length, geo.dx), deposit_concentration,
+            suspended_below)
         p.n = kept
         self.outflow_soil += out_s
         self.outflow_water += out_w
         self.deposited_soil += dep_s
         self.deposited_water += dep_w
+
+    @property
+    def suspended_below(self):
+        """Concentration below which a particle at rest is muddy water, whose soil settles at
+        the shear law's rate (:func:`.physics.erosion.settle_suspended`) rather than joining
+        the bed with it: ``DEBRIS_FRACTION`` of c_max while that law's exchange runs (D and
+        ``erosion_coefficient`` above 0), else 0 (every particle at rest joins the bed)."""
+        ph = self.physics
+        if (ph.erosion_law == erosion.SHEAR and ph.diffusion > 0.0
+                and ph.erosion_coefficient > 0.0):
+            return DEBRIS_FRACTION * ph.max_concentration
+        return 0.0
 
     @property
     def body_reach(self):
@@ -143,12 +158,19 @@ class BedExchange:
         self.entrained_water += ent_w
 
     def _exchange_by_shear(self, particles, dt, arrays, bed):
-        """:func:`.physics.erosion.exchange` over ``dt``; tallies both ways."""
+        """:func:`.physics.erosion.exchange` over ``dt``, and the soil muddy water at rest
+        lays (:func:`.physics.erosion.settle_suspended`); tallies both ways."""
         geo = self.geometry
+        ph = self.physics
+        columns, nodes = arrays.bed_columns(bed, geo.cell_area), arrays.node_parameters()
         ent_s, ent_w, dep_s, dep_w = erosion.exchange(
-            particles.data, particles.state, particles.n, dt,
-            arrays.bed_columns(bed, geo.cell_area), arrays.node_parameters(), geo.raster,
-            self.physics.constants, self._exchange_work(), self.cell_work_rows(particles.n)[0])
+            particles.data, particles.state, particles.n, dt, columns, nodes, geo.raster,
+            ph.constants, self._exchange_work(), self.cell_work_rows(particles.n)[0])
+        still_s, still_w = erosion.settle_suspended(
+            particles.data, particles.state, particles.n, dt, columns, nodes, geo.raster,
+            ph.constants, self.suspended_below)
+        dep_s += still_s
+        dep_w += still_w
         self.entrained_soil += ent_s
         self.entrained_water += ent_w
         self.deposited_soil += dep_s
