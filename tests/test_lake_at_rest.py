@@ -3,18 +3,24 @@
 Closed 20 x 20 node boxes of 1 m cells, the bed tilted along x, water to a
 level 1 m above the highest core node (1 m deep at the shallow end), Manning
 n 0.03, the default slope projection, ``pressure_model="balanced"`` (its
-default fixed smoothing length). Measured on 19 Dec 2026, largest speed after
-60 s / 10 minutes: 1 % at 1 and 2 particles per cell 1.0e-5 / 1.9e-5 and
-8.4e-5 / 1.1e-4 m/s; 5 % 8.4e-5 / 4.0e-5 and 9.3e-5 / 8.4e-5; 20 % 5.3e-5 /
-1.5e-4 and 1.8e-4 / 1.1e-4; 1 % at 4 particles per cell 6.8e-4 / 6.8e-4
-(medians 4e-6 to 1.1e-4). With ``pressure_model="sph"`` the same lakes
-reached 4.5e-3 to 0.45 m/s after 60 s, and 2.7e-3 to 6.5 m/s after 10
-minutes. The bound is the issue's 1e-3 m/s, on the fastest particle, not the
-median. Not covered (they fail): 4 particles per cell over 5 % and 20 % (the
-deep end holds 7.6 and more per cell, where the relaxation of a seeded layer
-stalls, Section 9). A lake whose shoreline lies inside the domain (a bowl,
-:func:`bowl_lake`) is not at rest either: its tests below hold the speeds it
-reaches today, and the issue's bound is kept as an expected failure.
+default fixed smoothing length). Measured on 20 Dec 2026, largest speed after
+60 s / 10 minutes at 1, 2 and 4 particles per cell (at the shallow end; the
+deep end of the 20 % lake holds 18): 1 % 9.6e-6 / 1.9e-5, 8.4e-5 / 1.1e-4,
+6.8e-4 / 6.8e-4 m/s; 5 % 8.4e-5 / 4.0e-5, 9.3e-5 / 8.4e-5, 3.1e-4 / 4.3e-4;
+20 % 5.3e-5 / 1.5e-4, 1.8e-4 / 1.1e-4, 2.3e-4 / 2.3e-4 (medians 8e-6 to
+8e-5). The four-per-cell lakes over 5 % and 20 % are still since the
+relaxation waits 4,000 steps for progress and a seeded particle stays in its
+cell (docs/model.md Section 3; they moved at 1.7e-2 and 1.6e-2 m/s before).
+With ``pressure_model="sph"`` the same lakes reached 4.5e-3 to 0.45 m/s after
+60 s, and 2.7e-3 to 6.5 m/s after 10 minutes. The bound is the issue's 1e-3
+m/s, on the fastest particle, not the median. Not covered, and failing: the
+same lakes in a box half as wide (10 x 20 nodes) pass at every tilt and count
+but 5 % at four per cell, whose relaxation reaches 3e-6 g and which still
+moves at 2.8e-3 m/s after a minute and 1.3e-2 after ten (a slow growth not
+yet understood; the 20 % lake there is at 9.3e-4 after ten). A lake whose
+shoreline lies inside the domain (a bowl, :func:`bowl_lake`) is not at rest
+either: its tests below hold the speeds it reaches today, and the issue's
+bound is kept as an expected failure.
 """
 
 import functools
