@@ -144,11 +144,12 @@ def contour_runout(grid, source, change, threshold=CHANGED):
     return best
 
 
-def sthelens(call=1.0, **flow):
-    """The example run to rest (at most 600 s) in calls of ``call`` s, with ``flow`` keywords.
+def sthelens(call=1.0, max_time=600.0, **flow):
+    """The example run to rest (at most ``max_time`` s) in calls of ``call`` s, with ``flow``
+    keywords.
 
     Returns the runout (m), the changed footprint (m2) and the time to rest
-    (s, None if it was still moving at 600 s).
+    (s, None if it was still moving at ``max_time``).
     """
     import warnings
 
@@ -165,7 +166,7 @@ def sthelens(call=1.0, **flow):
     component = DebrisFlowParticles(grid, **keywords, **flow)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        elapsed, at_rest = component.run_until_rest(600.0, dt=call)
+        elapsed, at_rest = component.run_until_rest(max_time, dt=call)
     change = grid.at_node["debris_flow__net_bed_change"]
     footprint = float(np.count_nonzero(np.abs(change) > CHANGED) * grid.dx * grid.dy)
     return contour_runout(grid, case.source, change), footprint, elapsed if at_rest else None
@@ -190,10 +191,19 @@ def test_sthelens_comes_to_rest_at_the_defaults(sthelens_at_defaults):
           f"footprint {footprint} m2, at rest after {rest} s (mapped runout 763 m)")
     assert all(t is not None and t <= 600.0 for t in rest)
     # the seeds agree within 8 % (particles amplify round-off; docs/parameters.md):
-    # 752.7 / 797.8 / 790.8 m (5.8 %) with the shear erosion law, which takes up
-    # soil along the path; 1-2 % with the mixing law, which took none up
+    # 799.4 / 795.8 / 797.1 m (0.5 %, 20 Dec 2026, the shear law's c_eq over the
+    # flow's reach); 752.7 / 797.8 / 790.8 m (5.8 %) with its node-to-node descent
     assert np.ptp(runout) < 0.08 * runout.mean()
 
+
+#: How long a run at another knob may take to come to rest (s). The issue's 600 s is
+#: for the defaults (above); the others are compared as deposits, so they run to rest:
+#: at half the particle height seeds 1 and 2 stop after 637 and 791 s (20 Dec 2026),
+#: their last particles held in clusters of near-coincident pairs that stir each
+#: other for minutes (docs/parameters.md, Resolution), and stopped at 600 s their
+#: footprint left out what was still moving (13,400 and 12,600 m2 against 17,800
+#: and 16,700 at rest).
+KNOB_MAX_TIME = 1200.0
 
 KNOBS = {
     "half the default particle height": {"particle_height": 22_481.0 / 100 / 100 / 2},
@@ -215,9 +225,10 @@ def test_sthelens_does_not_depend_on_the_knobs(sthelens_at_defaults, knob):
     6 % whatever its knobs. Figures: docs/parameters.md, Resolution.
     """
     runout, footprint, _ = sthelens_at_defaults
-    other_runout, other_footprint, rest = _over_seeds(**KNOBS[knob])
+    other_runout, other_footprint, rest = _over_seeds(max_time=KNOB_MAX_TIME, **KNOBS[knob])
     print(f"{knob}: runout {np.round(other_runout, 1)} m (defaults {np.round(runout, 1)}), "
           f"footprint {other_footprint} m2 (defaults {footprint}), rest {rest} s")
+    assert all(t is not None for t in rest)  # deposits compared, not a flow in progress
     assert other_runout.mean() == pytest.approx(runout.mean(), rel=0.05)
     assert other_footprint.mean() == pytest.approx(footprint.mean(), rel=0.10)
 
