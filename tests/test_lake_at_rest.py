@@ -16,8 +16,11 @@ With ``pressure_model="sph"`` the same lakes reached 4.5e-3 to 0.45 m/s after
 m/s, on the fastest particle, not the median. Not covered, and failing: the
 same lakes in a box half as wide (10 x 20 nodes) pass at every tilt and count
 but 5 % at four per cell, whose relaxation reaches 3e-6 g and which still
-moves at 2.8e-3 m/s after a minute and 1.3e-2 after ten (a slow growth not
-yet understood; the 20 % lake there is at 9.3e-4 after ten). A lake whose
+moves at 2.8e-3 m/s after a minute and 1.3e-2 after ten: a growth from
+1.6e-4 at 10 s, e-folding in about 25 s, the same at ``courant_number`` 0.2 (so
+of the operator, not the step), which starts in the deep corner, 7 particles
+per cell, and saturates at 1-2e-2 (seed 1: 4e-3); the 20 % lake there is at
+9.3e-4 after ten. A lake whose
 shoreline lies inside the domain (a bowl, :func:`bowl_lake`) is not at rest
 either: its tests below hold the speeds it reaches today, and the issue's
 bound is kept as an expected failure.
