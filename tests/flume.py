@@ -84,6 +84,18 @@ def pour(grid, flow, discharge, pour_time, total_time, at=(-20.0, -8.0)):
     return (soil_before - budget.soil.bed) / budget.water.added
 
 
+def channel_uptake(dx, d0, courant, erosion_law):
+    """Bed soil taken up per m3 of water: 4 m3/s poured for 30 s into :func:`loose_channel`
+    (``dx``), watched for 45 s, at particle spacing ``d0`` and ``courant``, under
+    ``erosion_law``; the budget closes to 1e-9."""
+    grid = loose_channel(dx)
+    flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant,
+                               erosion_law=erosion_law, runoff_model="particles")
+    per_water = pour(grid, flow, 4.0, 30, 45)
+    assert flow.budget.relative_error < 1e-9
+    return per_water
+
+
 #: The USGS debris-flow flume in kind (Reid et al. 2011; Iverson et al. 2011):
 #: 95 m long at 31 degrees, 2 m wide, ending on a 2-degree runout pad; 6 m3
 #: of saturated debris behind a gate at its head; a bed 12 cm thick (normal

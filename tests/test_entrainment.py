@@ -5,7 +5,7 @@ import pytest
 from landlab import RasterModelGrid
 
 from cases import COURANT, HALF_COURANT, hillside_with_film, release
-from flume import flume, loose_channel, pour, run_inflow
+from flume import channel_uptake, flume, run_inflow
 from landlab_debris import DebrisFlowParticles
 
 FLUME = dict(length=60, width=3, bed_from=3, bed_to=45, soil=5.0)
@@ -228,19 +228,9 @@ def test_loose_flow_does_not_entrain_an_equally_loose_bed(law):
     assert budget.relative_error < 1e-9
 
 
-def channel_uptake(dx, d0, courant):
-    """Bed soil taken up per m3 of water poured into the loose channel."""
-    grid = loose_channel(dx)
-    flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant,
-                               erosion_law="mixing", runoff_model="particles")
-    per_water = pour(grid, flow, 4.0, 30, 45)
-    assert flow.budget.relative_error < 1e-9
-    return per_water
-
-
 @pytest.fixture(scope="module")
 def reference_uptake():
-    return channel_uptake(2.0, 2.0, COURANT)
+    return channel_uptake(2.0, 2.0, COURANT, "mixing")
 
 
 @pytest.mark.parametrize("dx, d0, courant", [(4.0, 4.0, COURANT), (1.0, 1.0, COURANT),
@@ -263,7 +253,7 @@ def test_uptake_does_not_depend_on_the_particle_size(dx, d0, courant, reference_
     difference. The first build took up 4x more per halving of d0.
     """
     assert 0.1 < reference_uptake <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
-    assert channel_uptake(dx, d0, courant) == pytest.approx(reference_uptake, rel=0.06)
+    assert channel_uptake(dx, d0, courant, "mixing") == pytest.approx(reference_uptake, rel=0.06)
 
 
 

@@ -16,7 +16,7 @@ from landlab import RasterModelGrid
 from scipy.ndimage import binary_dilation
 
 from cases import COURANT, HALF_COURANT, hillside_with_film
-from flume import USGS, loose_channel, pour, usgs_flume
+from flume import USGS, channel_uptake, usgs_flume
 from landlab_debris import DebrisFlowParticles
 
 FLUME_FLOW = dict(critical_slope=0.35, manning_n=0.02, particle_height=0.125)
@@ -142,20 +142,10 @@ def test_flume_uptake_does_not_depend_on_the_particle_size(flume_runs, dx, d0, c
     assert run["uptake"] == pytest.approx(flume_runs["wet"]["uptake"], rel=0.10)
 
 
-def channel_uptake(dx, d0, courant):
-    """Bed soil taken up per m3 of water poured into the loose channel, shear law."""
-    grid = loose_channel(dx)
-    flow = DebrisFlowParticles(grid, particle_spacing=d0, courant_number=courant,
-                               runoff_model="particles")
-    per_water = pour(grid, flow, 4.0, 30, 45)
-    assert flow.budget.relative_error < 1e-9
-    return per_water
-
-
 @pytest.fixture(scope="module")
 def channel_reference():
     """The loose channel's uptake at d0 = dx = 2 m and the default step."""
-    return channel_uptake(2.0, 2.0, COURANT)
+    return channel_uptake(2.0, 2.0, COURANT, "shear")
 
 
 @pytest.mark.parametrize("dx, d0, courant", [(2.0, 1.0, COURANT), (2.0, 2.0, HALF_COURANT),
@@ -184,7 +174,7 @@ def test_channel_uptake_does_not_depend_on_the_particle_size(channel_reference, 
     resolution, not the exchange's.
     """
     assert 0.05 < channel_reference <= 0.214 / (1.0 - 0.214)  # a real uptake, within capacity
-    assert channel_uptake(dx, d0, courant) == pytest.approx(channel_reference, rel=0.10)
+    assert channel_uptake(dx, d0, courant, "shear") == pytest.approx(channel_reference, rel=0.10)
 
 
 @pytest.mark.parametrize("film", [0.005, 0.02])
